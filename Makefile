@@ -1,0 +1,74 @@
+# sewerrt: `make run` renders the default scene to build/default.png,
+# `make test` builds and runs the whole test suite (also under ASan+UBSan).
+# The Debian packages in deps/debian-packages.txt are installed when missing.
+
+BUILD   ?= build
+SAN     ?=
+CC      ?= cc
+PKGS    := libcjson libpng assimp
+
+WARN    := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes
+OPT     := -O2 -g
+ifeq ($(SAN),1)
+OPT     := -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+endif
+ifeq ($(SAN),thread)
+OPT     := -O1 -g -fsanitize=thread
+endif
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS))
+PKG_LIBS   = $(shell pkg-config --libs $(PKGS))
+CPPFLAGS   = -Iinclude -Isrc -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS)
+CFLAGS_ALL = $(WARN) $(OPT) -fvisibility=hidden -MMD -MP $(CFLAGS)
+LDLIBS_ALL = $(PKG_LIBS) -lpthread -lm $(LDLIBS)
+
+LIB_SRC  := $(sort $(wildcard src/*/*.c))
+CLI_SRC  := $(sort $(wildcard cli/*.c))
+TEST_SRC := $(sort $(wildcard tests/*.c))
+LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
+CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
+TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
+
+.PHONY: all deps run test test-fast test-san clean
+.DEFAULT_GOAL := all
+
+all: deps $(BUILD)/sewerrt $(BUILD)/run_tests
+
+deps:
+	@sh tools/install-deps.sh
+
+$(BUILD)/obj/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS_ALL) -c $< -o $@
+
+$(BUILD)/libsewerrt.a: $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/sewerrt: $(CLI_OBJ) $(BUILD)/libsewerrt.a
+	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
+
+$(BUILD)/run_tests: $(TEST_OBJ) $(BUILD)/libsewerrt.a
+	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
+
+run: all
+	$(BUILD)/sewerrt -o $(BUILD)/default.png
+
+# The public header alone must compile as C11.
+$(BUILD)/header-check.o: include/sewerrt/sewerrt.h
+	@mkdir -p $(BUILD)
+	printf '#include <sewerrt/sewerrt.h>\nint main(void) { return srt_status_name(SRT_OK) == 0; }\n' | \
+		$(CC) -std=c11 -Wall -Wextra -Wpedantic -Werror -Iinclude -x c -c - -o $@
+
+test-fast: all $(BUILD)/header-check.o
+	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) $(BUILD)/run_tests
+	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) sh tests/cli_test.sh
+
+test-san:
+	$(MAKE) BUILD=build/san SAN=1 test-fast
+
+test: test-fast test-san
+
+clean:
+	rm -rf build
+
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_OBJ:.o=.d)

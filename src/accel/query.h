@@ -1,0 +1,39 @@
+/* Scene queries used by the tracer: the closest hit, and the shadow
+ * (any-hit) query that may stop at the first opaque occluder. */
+#ifndef SRT_ACCEL_QUERY_H
+#define SRT_ACCEL_QUERY_H
+
+#include "scene/scene_impl.h"
+
+struct hit {
+	double t;
+	int object;
+	uint32_t prim;       /* triangle index for meshes */
+	double alpha, beta;  /* barycentrics of V2, V3 (meshes) */
+};
+
+/* Closest hit in [r->tmin, r->tmax]; on a hit r->tmax shrinks to its t. */
+bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
+		     bool use_bounds);
+
+/* What a shadow ray from its origin over [tmin, tmax] lets through:
+ * 0 behind an opaque object; a transparent object filters by its
+ * transparency times its colour (no refraction of the shadow ray). */
+struct rgb scene_transmittance(const struct srt_scene *s, const struct ray *r,
+			       bool use_bounds);
+
+/* Surface data at a hit. Normals point out of the surface as modelled
+ * (sphere outward, board +y, mesh by winding or vertex normals). */
+struct surface {
+	struct vec3 point;
+	struct vec3 ng;      /* geometric normal, unit */
+	struct vec3 ns;      /* shading normal, unit */
+	struct rgb vcolor;   /* interpolated vertex colour (white when none) */
+	double uv[2];
+	int material;
+};
+
+void scene_surface(const struct srt_scene *s, const struct ray *r,
+		   const struct hit *h, struct surface *out);
+
+#endif

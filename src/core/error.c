@@ -1,0 +1,50 @@
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "core/error.h"
+
+const char *srt_status_name(enum srt_status code)
+{
+	switch (code) {
+	case SRT_OK: return "ok";
+	case SRT_ERR_IO: return "i/o error";
+	case SRT_ERR_PARSE: return "parse error";
+	case SRT_ERR_INVALID: return "invalid value";
+	case SRT_ERR_NOMEM: return "out of memory";
+	case SRT_ERR_STATE: return "invalid state";
+	}
+	return "unknown error";
+}
+
+bool srt_fail(struct srt_error *err, enum srt_status code, const char *fmt, ...)
+{
+	if (!err)
+		return false;
+	va_list ap;
+	va_start(ap, fmt);
+	err->code = code;
+	vsnprintf(err->message, sizeof err->message, fmt, ap);
+	va_end(ap);
+	return false;
+}
+
+void srt_error_prefix(struct srt_error *err, const char *fmt, ...)
+{
+	if (!err)
+		return;
+	char old[sizeof err->message];
+	va_list ap;
+	memcpy(old, err->message, sizeof old);
+	va_start(ap, fmt);
+	int n = vsnprintf(err->message, sizeof err->message, fmt, ap);
+	va_end(ap);
+	if (n >= 0 && (size_t)n < sizeof err->message) {
+		size_t room = sizeof err->message - (size_t)n;
+		size_t len = strnlen(old, sizeof old - 1);
+		if (len >= room)
+			len = room - 1;
+		memcpy(err->message + n, old, len);
+		err->message[(size_t)n + len] = '\0';
+	}
+}

@@ -1,0 +1,30 @@
+/* One error model: a status code plus "where: what" text in struct
+ * srt_error. err may be NULL everywhere. */
+#ifndef SRT_CORE_ERROR_H
+#define SRT_CORE_ERROR_H
+
+#include "sewerrt/sewerrt.h"
+
+#if defined(__GNUC__)
+#define SRT_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define SRT_PRINTF(a, b)
+#endif
+
+/* Sets err (if not NULL) and returns false, so callers can
+ * `return srt_fail(...)`. */
+bool srt_fail(struct srt_error *err, enum srt_status code, const char *fmt, ...)
+	SRT_PRINTF(3, 4);
+
+/* Prefixes an existing message with more context ("scene.json: ..."). */
+void srt_error_prefix(struct srt_error *err, const char *fmt, ...) SRT_PRINTF(2, 3);
+
+static inline void srt_error_clear(struct srt_error *err)
+{
+	if (err) {
+		err->code = SRT_OK;
+		err->message[0] = '\0';
+	}
+}
+
+#endif

@@ -1,0 +1,51 @@
+/* PNG through libpng's simplified API (no setjmp in our code). */
+#include <png.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/error.h"
+#include "image/image_impl.h"
+
+static bool write_gray_or_rgb(const struct srt_image *img, FILE *f, const char *path,
+			      bool mask, struct srt_error *err)
+{
+	size_t n = (size_t)img->width * img->height;
+	int channels = mask ? 1 : 3;
+	uint8_t *buf = malloc(n * channels);
+	if (!buf)
+		return srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory encoding PNG", path);
+	for (size_t k = 0; k < n; k++) {
+		if (mask)
+			buf[k] = img->mask[k] ? 255 : 0;
+		else
+			for (int c = 0; c < 3; c++)
+				buf[3 * k + c] = image_srgb8(img->rgb[3 * k + c]);
+	}
+	png_image pi;
+	memset(&pi, 0, sizeof pi);
+	pi.version = PNG_IMAGE_VERSION;
+	pi.width = (png_uint_32)img->width;
+	pi.height = (png_uint_32)img->height;
+	pi.format = mask ? PNG_FORMAT_GRAY : PNG_FORMAT_RGB;
+	/* the 8-bit values are already sRGB-encoded; libpng tags the file sRGB */
+	int ok = png_image_write_to_stdio(&pi, f, 0, buf, 0, NULL);
+	free(buf);
+	if (!ok) {
+		srt_fail(err, SRT_ERR_IO, "%s: cannot write PNG: %s", path, pi.message);
+		png_image_free(&pi);
+		return false;
+	}
+	return true;
+}
+
+bool image_write_png(const struct srt_image *img, FILE *f, const char *path,
+		     struct srt_error *err)
+{
+	return write_gray_or_rgb(img, f, path, false, err);
+}
+
+bool image_write_mask_png(const struct srt_image *img, FILE *f, const char *path,
+			  struct srt_error *err)
+{
+	return write_gray_or_rgb(img, f, path, true, err);
+}

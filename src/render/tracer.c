@@ -1,0 +1,87 @@
+#include "render/tracer.h"
+
+#include "accel/query.h"
+#include "shade/optics.h"
+#include "shade/phong.h"
+
+static struct rgb to_rgb(struct srt_color c)
+{
+	return rgb(c.r, c.g, c.b);
+}
+
+/* Steps 3-4: one shadow ray per light, Phong from the unoccluded ones. */
+static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
+			       const struct srt_material *m, struct rgb surface,
+			       struct vec3 n, struct vec3 ng, struct vec3 v)
+{
+	const struct srt_scene *s = t->scene;
+	struct rgb sum = rgb(0, 0, 0);
+	for (size_t k = 0; k < s->nlights; k++) {
+		const struct srt_light *L = &s->lights[k];
+		struct vec3 to = v3_sub(v3(L->position.x, L->position.y, L->position.z),
+					sf->point);
+		double dist = v3_len(to);
+		if (!(dist > 0.0))
+			continue;
+		struct vec3 l = v3_scale(to, 1.0 / dist);
+		if (v3_dot(l, n) <= 0.0)
+			continue; /* light behind the surface: no shadow ray needed */
+		struct ray sr = {ray_offset_origin(sf->point, ng, l), l, 0.0, dist};
+		t->shadow_rays++;
+		struct rgb pass = scene_transmittance(s, &sr, t->settings->bounding_spheres);
+		if (pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0)
+			continue;
+		double k_int = L->intensity;
+		if (L->falloff == SRT_FALLOFF_INVERSE_SQUARE)
+			k_int /= dist * dist; /* eq. 2 */
+		struct rgb light = rgb_mul(rgb_scale(to_rgb(L->color), k_int), pass);
+		sum = rgb_add(sum, phong_light(m, surface, n, l, v, light));
+	}
+	return sum;
+}
+
+struct rgb trace_ray(struct tracer *t, struct ray *r, int depth)
+{
+	const struct srt_scene *s = t->scene;
+	struct hit h;
+	if (!scene_intersect(s, r, &h, t->settings->bounding_spheres))
+		return to_rgb(t->settings->background); /* step 2 */
+
+	struct surface sf;
+	scene_surface(s, r, &h, &sf);
+	const struct srt_material *m = &s->materials[sf.material];
+	struct rgb surface = rgb_mul(to_rgb(m->color), sf.vcolor);
+
+	/* Shade with normals on the viewer's side; remember which side the ray
+	 * came from to tell entering from leaving. */
+	bool entering = v3_dot(r->dir, sf.ng) < 0.0;
+	struct vec3 ng = entering ? sf.ng : v3_neg(sf.ng);
+	struct vec3 n = v3_dot(r->dir, sf.ns) < 0.0 ? sf.ns : v3_neg(sf.ns);
+	struct vec3 v = v3_neg(r->dir);
+
+	struct rgb color = phong_ambient(m, surface, to_rgb(t->settings->ambient));
+	color = rgb_add(color, shade_lights(t, &sf, m, surface, n, ng, v));
+
+	if (depth >= t->settings->max_depth) /* step 5 */
+		return color;
+	double k_reflect = m->reflection;
+	if (m->transparency > 0.0) {
+		/* Snell with air outside every object (media are not nested). */
+		double eta = entering ? 1.0 / m->ior : m->ior;
+		struct vec3 dt;
+		if (optics_refract(r->dir, n, eta, &dt)) {
+			struct ray rr = {ray_offset_origin(sf.point, ng, dt), dt, 0.0, INFINITY};
+			t->secondary_rays++;
+			color = rgb_madd(color, trace_ray(t, &rr, depth + 1), m->transparency);
+		} else {
+			k_reflect += m->transparency; /* total internal reflection */
+		}
+	}
+	if (k_reflect > 0.0) {
+		struct vec3 dr = optics_reflect(r->dir, n);
+		struct ray rr = {ray_offset_origin(sf.point, ng, dr), dr, 0.0, INFINITY};
+		t->secondary_rays++;
+		color = rgb_madd(color, trace_ray(t, &rr, depth + 1), k_reflect);
+	}
+	return color;
+}

@@ -1,0 +1,78 @@
+/* The scene's inside: objects as a closed set of shapes (enum + switch),
+ * materials, lights, the scene's own camera and settings. */
+#ifndef SRT_SCENE_IMPL_H
+#define SRT_SCENE_IMPL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "geometry/board.h"
+#include "geometry/bsphere.h"
+#include "math/transform.h"
+#include "sewerrt/sewerrt.h"
+
+enum shape_kind { SHAPE_SPHERE, SHAPE_BOARD, SHAPE_MESH };
+
+/* A triangle mesh. Vertex attributes are optional (NULL when absent):
+ * normals fall back to the flat face normal, colours to white, uvs to 0. */
+struct mesh {
+	size_t nvert, ntri;
+	struct vec3 *pos;      /* nvert */
+	struct vec3 *normal;   /* nvert or NULL */
+	struct rgb *color;     /* nvert or NULL */
+	double (*uv)[2];       /* nvert or NULL */
+	uint32_t (*tri)[3];    /* ntri, indices into the vertices */
+	int *tri_material;     /* ntri scene material indices, or NULL */
+};
+
+struct mesh *mesh_create(size_t nvert, size_t ntri, bool normals, bool colors,
+			 bool uvs, bool per_tri_material);
+void mesh_destroy(struct mesh *m);
+
+struct object {
+	enum shape_kind kind;
+	int material;            /* scene material index */
+	struct srt_pivot pivot;
+	/* local description, as given */
+	union {
+		struct { struct vec3 center; double radius; } sphere;
+		struct { double width, depth; } board;
+	} local;
+	struct mesh *mesh;       /* SHAPE_MESH: local vertices, owned */
+	/* world-space data, made by commit */
+	struct vec3 w_center;    /* sphere */
+	double w_radius;         /* sphere */
+	struct board_geom w_board;
+	struct mesh *w_mesh;     /* SHAPE_MESH: transformed copy, owned */
+	struct bsphere bound;
+};
+
+struct srt_scene {
+	struct srt_material *materials;
+	size_t nmaterials, cap_materials;
+	struct object *objects;
+	size_t nobjects, cap_objects;
+	struct srt_light *lights;
+	size_t nlights, cap_lights;
+	struct srt_camera_desc camera;
+	struct srt_render_settings settings;
+	bool committed;
+};
+
+/* Defaults used by srt_scene_create and the JSON loader. */
+struct srt_camera_desc scene_default_camera(void);
+struct srt_render_settings scene_default_settings(void);
+
+/* Adds an object that takes ownership of mesh (freed on failure too). */
+int scene_add_mesh(struct srt_scene *scene, struct mesh *mesh, int material,
+		   const struct srt_pivot *pivot, struct srt_error *err);
+
+/* Mesh import through assimp (scene/mesh_import.c). Appends the file's
+ * materials to the scene when use_file_materials; returns a mesh or NULL. */
+struct mesh *mesh_import_file(struct srt_scene *scene, const char *path,
+			      bool use_file_materials, struct srt_error *err);
+
+bool pivot_valid(const struct srt_pivot *p, struct srt_error *err);
+bool material_valid(const struct srt_material *m, struct srt_error *err);
+
+#endif

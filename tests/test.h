@@ -1,0 +1,34 @@
+/* The test runner's checks. A test is a void function; it fails when any
+ * CHECK in it fails. Suites are tables ending in {NULL, NULL}, listed in
+ * tests/main.c. */
+#ifndef SRT_TEST_H
+#define SRT_TEST_H
+
+#include <math.h>
+#include <stdbool.h>
+
+struct test_case {
+	const char *name;
+	void (*fn)(void);
+};
+
+bool test_check(bool ok, const char *expr, const char *file, int line);
+bool test_check_near(double got, double want, double tol, const char *expr,
+		     const char *file, int line);
+
+#define CHECK(cond) test_check((cond), #cond, __FILE__, __LINE__)
+/* |got - want| <= tol; NaN always fails. */
+#define CHECK_NEAR(got, want, tol) \
+	test_check_near((got), (want), (tol), #got, __FILE__, __LINE__)
+
+/* Path of the built program and folder (SEWERRT_BIN, SEWERRT_BUILD). */
+const char *test_bin(void);
+const char *test_build_dir(void);
+
+/* A deterministic generator for property tests (splitmix64). */
+struct test_rng {
+	unsigned long long s;
+};
+double test_rand(struct test_rng *r); /* uniform in [0, 1) */
+
+#endif
