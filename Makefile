@@ -1,5 +1,6 @@
 # sewerrt: `make run` renders the default scene to build/default.png,
-# `make test` builds and runs the whole test suite (also under ASan+UBSan).
+# `make test` builds and runs the whole test suite (also under ASan+UBSan,
+# and the threaded suites under TSan).
 # The Debian packages in deps/debian-packages.txt are installed when missing.
 
 BUILD   ?= build
@@ -28,7 +29,7 @@ LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 
-.PHONY: all deps run test test-fast test-san clean
+.PHONY: all deps run test test-fast test-san test-tsan clean
 .DEFAULT_GOAL := all
 
 all: deps $(BUILD)/sewerrt $(BUILD)/run_tests
@@ -66,7 +67,12 @@ test-fast: all $(BUILD)/header-check.o
 test-san:
 	$(MAKE) BUILD=build/san SAN=1 test-fast
 
-test: test-fast test-san
+# ThreadSanitizer over the suites that run the threaded renderer.
+test-tsan:
+	$(MAKE) BUILD=build/tsan SAN=thread all
+	SEWERRT_BUILD=build/tsan build/tsan/run_tests render scene
+
+test: test-fast test-san test-tsan
 
 clean:
 	rm -rf build

@@ -65,7 +65,7 @@ bool camera_init(struct camera *cam, const struct srt_camera_desc *d, int width,
 			break;
 		if (!isfinite(d->fov_deg) || d->fov_deg < 0 || d->fov_deg >= 180)
 			return srt_fail(err, SRT_ERR_INVALID,
-					"fov: must be in (0, 180) degrees, got %g", d->fov_deg);
+					"fov: must be in (0, 180) degrees (0: use pinhole_distance), got %g", d->fov_deg);
 		if (d->fov_deg > 0) {
 			/* tan(fov/2) = (real_width/2) / d_s (thesis 4.2.2) */
 			double half = d->fov_deg * (3.14159265358979323846 / 360.0);

@@ -239,6 +239,9 @@ int srt_scene_add_mesh_file(struct srt_scene *s, const char *path, int material,
 		srt_fail(err, SRT_ERR_INVALID, "material: index %d does not exist", material);
 		return -1;
 	}
+	struct srt_pivot pv = pivot_or_identity(pivot);
+	if (!pivot_valid(&pv, err)) /* before the import adds the file's materials */
+		return -1;
 	struct mesh *m = mesh_import_file(s, path, material < 0, err);
 	if (!m)
 		return -1;

@@ -1,0 +1,242 @@
+/* Image tests: analytic scenes checked numerically, thread-count
+ * independence, and the default scene against a committed reference. */
+#include <png.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "image/image_impl.h"
+#include "sewerrt/sewerrt.h"
+#include "test.h"
+
+static const struct srt_color black = {0, 0, 0};
+
+static struct srt_render_settings settings(int w, int h)
+{
+	struct srt_render_settings st = {w, h, 5, black, black, true, 0};
+	return st;
+}
+
+static struct srt_camera_desc camera(enum srt_camera_kind kind, struct srt_vec3 pos,
+				     struct srt_vec3 at, struct srt_vec3 up, double rw)
+{
+	struct srt_camera_desc c = {kind, pos, at, up, rw, 0, 0, 0};
+	return c;
+}
+
+static int count_lit(const struct srt_image *img)
+{
+	int n = 0;
+	for (int y = 0; y < srt_image_height(img); y++)
+		for (int x = 0; x < srt_image_width(img); x++) {
+			struct srt_color c = srt_image_pixel(img, x, y);
+			n += c.r + c.g + c.b > 0;
+		}
+	return n;
+}
+
+static struct srt_scene *sphere_scene(void)
+{
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material m = srt_material_default();
+	m.ambient = 1.0;
+	int mi = srt_scene_add_material(s, &m, NULL);
+	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1.0, mi, NULL, NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	return s;
+}
+
+static void plain_sphere_projected_area(void)
+{
+	/* Parallel projection of a unit sphere onto a 4 x 4 rectangle seen by
+	 * 200 x 200 pixels (0.02 a pixel): a disc of pi / 0.02^2 = 7853.98
+	 * pixels, whatever the distance (thesis 5.2). Ambient light only. */
+	struct srt_scene *s = sphere_scene();
+	struct srt_render_settings st = settings(200, 200);
+	st.ambient = (struct srt_color){1, 1, 1};
+	struct srt_camera_desc c = camera(SRT_CAMERA_PLAIN, (struct srt_vec3){0, 0, 10},
+					  (struct srt_vec3){0, 0, 0},
+					  (struct srt_vec3){0, 1, 0}, 4.0);
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	int near_area = count_lit(img);
+	srt_image_destroy(img);
+	c.position.z = 100; /* moved back: the same image */
+	img = srt_render(s, &c, &st, NULL, NULL);
+	CHECK(count_lit(img) == near_area);
+	CHECK_NEAR(near_area, 7853.98, 40);
+	srt_image_destroy(img);
+	c.real_width = 8.0; /* doubled rectangle: a quarter of the area */
+	img = srt_render(s, &c, &st, NULL, NULL);
+	CHECK_NEAR(count_lit(img), 7853.98 / 4, 20);
+	srt_image_destroy(img);
+	srt_scene_destroy(s);
+}
+
+static void lit_board_exact_values(void)
+{
+	/* A board under one white light of intensity 100 at height 10 with
+	 * inverse-square fall-off, seen straight down by a plain camera.
+	 * Diffuse 0.5, no ambient or specular: at (x, 0, z), d^2 = x^2 + z^2
+	 * + 100 and cos = 10 / d, so the value is 0.5 * 100 / d^2 * 10 / d
+	 * (eq. 2, 19). Centre: 0.5. */
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material m = {{1, 1, 1}, 0, 0.5, 0, 1, 0, 0, 1};
+	int mi = srt_scene_add_material(s, &m, NULL);
+	srt_scene_add_board(s, 40, 40, mi, NULL, NULL);
+	struct srt_light l = {{0, 10, 0}, {1, 1, 1}, 100, SRT_FALLOFF_INVERSE_SQUARE};
+	srt_scene_add_light(s, &l, NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	/* 21 x 21 pixels over 21 x 21 units: pixel (x, y) centre sees
+	 * world (x - 10, 0, y - 10) (up = -z, so image rows run along +z) */
+	struct srt_render_settings st = settings(21, 21);
+	struct srt_camera_desc c = camera(SRT_CAMERA_PLAIN, (struct srt_vec3){0, 5, 0},
+					  (struct srt_vec3){0, 0, 0},
+					  (struct srt_vec3){0, 0, -1}, 21.0);
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	const int px[][2] = {{10, 10}, {13, 10}, {10, 2}, {0, 20}};
+	for (size_t k = 0; k < sizeof px / sizeof px[0]; k++) {
+		double x = px[k][0] - 10.0, z = px[k][1] - 10.0;
+		double d = sqrt(x * x + z * z + 100.0);
+		double want = 0.5 * 100.0 / (d * d) * 10.0 / d;
+		struct srt_color got = srt_image_pixel(img, px[k][0], px[k][1]);
+		CHECK_NEAR(got.r, want, 1e-6);
+		CHECK_NEAR(got.b, want, 1e-6);
+	}
+	CHECK_NEAR(srt_image_pixel(img, 10, 10).g, 0.5, 1e-6);
+	srt_image_destroy(img);
+	srt_scene_destroy(s);
+}
+
+static void fisheye_mask_is_inscribed_circle(void)
+{
+	/* 200 x 100: the circle has radius 50 px, area pi 50^2 = 7853.98 */
+	struct srt_scene *s = sphere_scene();
+	struct srt_render_settings st = settings(200, 100);
+	struct srt_camera_desc c = camera(SRT_CAMERA_FISHEYE180, (struct srt_vec3){0, 0, 10},
+					  (struct srt_vec3){0, 0, 0},
+					  (struct srt_vec3){0, 1, 0}, 1.0);
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	int valid = 0;
+	for (int y = 0; y < 100; y++)
+		for (int x = 0; x < 200; x++)
+			valid += srt_image_mask(img, x, y);
+	CHECK_NEAR(valid, 7853.98, 40);
+	CHECK(srt_image_mask(img, 100, 50) == 1);
+	CHECK(srt_image_mask(img, 0, 0) == 0);
+	CHECK(srt_image_mask(img, 40, 50) == 0); /* 60 px left of the centre */
+	srt_image_destroy(img);
+	srt_scene_destroy(s);
+}
+
+static void same_image_for_any_thread_count(void)
+{
+	struct srt_scene *s = srt_scene_create_default(NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	struct srt_camera_desc c = srt_scene_camera(s);
+	struct srt_render_settings st = srt_scene_settings(s);
+	st.width = 96;
+	st.height = 72;
+	st.threads = 1;
+	struct srt_image *a = srt_render(s, &c, &st, NULL, NULL);
+	st.threads = 3;
+	struct srt_image *b = srt_render(s, &c, &st, NULL, NULL);
+	CHECK(!memcmp(a->rgb, b->rgb, sizeof(float) * 3 * 96 * 72));
+	srt_image_destroy(a);
+	srt_image_destroy(b);
+	srt_scene_destroy(s);
+}
+
+/* ---- the reference image ---- */
+
+#define REF_W 320
+#define REF_H 240
+#define REF_PATH "tests/ref/default-320x240.png"
+#define PIXEL_TOL 3        /* 8-bit levels, per channel */
+#define SHARE_TOL 0.002    /* of pixels allowed beyond PIXEL_TOL */
+
+static uint8_t *read_png_rgb(const char *path, int *w, int *h)
+{
+	png_image pi;
+	memset(&pi, 0, sizeof pi);
+	pi.version = PNG_IMAGE_VERSION;
+	if (!png_image_begin_read_from_file(&pi, path))
+		return NULL;
+	pi.format = PNG_FORMAT_RGB;
+	uint8_t *buf = malloc(PNG_IMAGE_SIZE(pi));
+	if (!buf || !png_image_finish_read(&pi, NULL, buf, 0, NULL)) {
+		free(buf);
+		png_image_free(&pi);
+		return NULL;
+	}
+	*w = (int)pi.width;
+	*h = (int)pi.height;
+	return buf;
+}
+
+static void default_scene_matches_reference(void)
+{
+	struct srt_scene *s = srt_scene_create_default(NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	struct srt_camera_desc c = srt_scene_camera(s);
+	struct srt_render_settings st = srt_scene_settings(s);
+	st.width = REF_W;
+	st.height = REF_H;
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	srt_scene_destroy(s);
+	if (!CHECK(img != NULL))
+		return;
+	if (getenv("SEWERRT_UPDATE_REFERENCE")) {
+		CHECK(srt_image_write(img, REF_PATH, NULL));
+		fprintf(stderr, "  wrote %s\n", REF_PATH);
+	}
+	int w = 0, h = 0;
+	uint8_t *ref = read_png_rgb(REF_PATH, &w, &h);
+	if (!CHECK(ref != NULL && w == REF_W && h == REF_H)) {
+		free(ref);
+		srt_image_destroy(img);
+		return;
+	}
+	/* diff image: the absolute difference, amplified 16x */
+	struct srt_image *diff = srt_image_create(REF_W, REF_H, NULL);
+	int beyond = 0, worst = 0;
+	for (int y = 0; y < REF_H; y++)
+		for (int x = 0; x < REF_W; x++) {
+			const float *p = img->rgb + 3 * ((size_t)y * REF_W + x);
+			const uint8_t *q = ref + 3 * ((size_t)y * REF_W + x);
+			int m = 0;
+			double dc[3];
+			for (int k = 0; k < 3; k++) {
+				int d = abs((int)image_srgb8(p[k]) - (int)q[k]);
+				m = d > m ? d : m;
+				dc[k] = fmin(1.0, d * 16.0 / 255.0);
+			}
+			worst = m > worst ? m : worst;
+			beyond += m > PIXEL_TOL;
+			srt_image_set_pixel(diff, x, y, (struct srt_color){dc[0], dc[1], dc[2]});
+		}
+	double share = (double)beyond / (REF_W * REF_H);
+	if (!CHECK(share <= SHARE_TOL)) {
+		char path[512];
+		snprintf(path, sizeof path, "%s/default-diff.png", test_build_dir());
+		srt_image_write(diff, path, NULL);
+		snprintf(path, sizeof path, "%s/default-got.png", test_build_dir());
+		srt_image_write(img, path, NULL);
+		fprintf(stderr, "  %d pixels (%.3f%%) differ by more than %d levels "
+			"(worst %d); see %s/default-diff.png and default-got.png; "
+			"SEWERRT_UPDATE_REFERENCE=1 regenerates\n",
+			beyond, 100 * share, PIXEL_TOL, worst, test_build_dir());
+	}
+	free(ref);
+	srt_image_destroy(diff);
+	srt_image_destroy(img);
+}
+
+const struct test_case tests_render[] = {
+	{"plain_sphere_projected_area", plain_sphere_projected_area},
+	{"lit_board_exact_values", lit_board_exact_values},
+	{"fisheye_mask_is_inscribed_circle", fisheye_mask_is_inscribed_circle},
+	{"same_image_for_any_thread_count", same_image_for_any_thread_count},
+	{"default_scene_matches_reference", default_scene_matches_reference},
+	{NULL, NULL},
+};
