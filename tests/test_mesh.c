@@ -605,7 +605,7 @@ static void real_models(void)
 {
 	const char *root = getenv("SEWERRT_ASSIMP_MODELS");
 	if (!root)
-		root = "/usr/share/assimp-testmodels";
+		root = "/usr/share/assimp"; /* Debian assimp-testmodels */
 	static const char *const layouts[] = {"models/", "", "models-nonbsd/"};
 	static const char *const names_[] = {"OBJ/spider.obj", "OBJ/box.obj",
 					      "PLY/Wuson.ply", "PLY/cube.ply"};

@@ -1,0 +1,331 @@
+#!/bin/sh
+# End-to-end tests of the sewerrt program: bad input must give one line
+# "sewerrt: MESSAGE" on stderr that names the place, exit 1 (bad input) or
+# 2 (bad usage), and leave no image or temporary file behind; good input
+# must exit 0 and write a PNG. Prints "ok NAME" / "FAIL NAME" per case and
+# ends with "N passed, N failed".
+#
+#   SEWERRT_BIN=build/sewerrt sh tests/cli_test.sh
+set -u
+
+BIN=${SEWERRT_BIN:-build/sewerrt}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+DATA=$ROOT/tests/data/json
+THESIS=$ROOT/scenes/thesis.json
+
+if [ ! -x "$BIN" ]; then
+	echo "cli_test: $BIN is not an executable (set SEWERRT_BIN)" >&2
+	exit 1
+fi
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/sewerrt-cli.XXXXXX") || exit 1
+trap 'rm -rf "$TMP"' EXIT
+trap 'exit 1' INT TERM HUP
+mkdir "$TMP/scenes"
+
+passed=0
+failed=0
+
+# begin NAME: a fresh, empty output folder $out; stdout and stderr go
+# beside it, so that $out holds only what the program wrote there.
+begin() {
+	name=$1
+	ok=1
+	why=
+	out=$TMP/$name
+	mkdir "$out"
+	stdout=$TMP/$name.stdout
+	stderr=$TMP/$name.stderr
+}
+
+bad() {
+	ok=0
+	why="$why
+    $1"
+}
+
+# run STATUS ARGS...: runs the program, expects exit status STATUS.
+run() {
+	want=$1
+	shift
+	"$BIN" "$@" >"$stdout" 2>"$stderr"
+	got=$?
+	[ "$got" -eq "$want" ] || bad "exit status $got, wanted $want"
+}
+
+# says TEXT: stderr contains TEXT.
+says() {
+	grep -F -q -e "$1" "$stderr" || bad "stderr lacks: $1"
+}
+
+# one_error_line: stderr is exactly one line "sewerrt: ...".
+one_error_line() {
+	lines=$(wc -l <"$stderr" | tr -d ' ')
+	[ "$lines" -eq 1 ] || bad "stderr has $lines lines, wanted 1"
+	head -n 1 "$stderr" | grep -q '^sewerrt: ' || bad "stderr does not start with 'sewerrt: '"
+}
+
+# nothing_written: the output folder is still empty.
+nothing_written() {
+	left=$(ls -A "$out")
+	[ -z "$left" ] || bad "left behind: $(echo $left)"
+}
+
+# is_png FILE: FILE starts with the 8-byte PNG signature.
+is_png() {
+	if [ ! -f "$1" ]; then
+		bad "no file $1"
+		return
+	fi
+	sig=$(od -An -tx1 -N8 "$1" | tr -d ' \n')
+	[ "$sig" = 89504e470d0a1a0a ] || bad "$1 is not a PNG (starts $sig)"
+}
+
+end() {
+	if [ "$ok" -eq 1 ]; then
+		echo "ok $name"
+		passed=$((passed + 1))
+	else
+		echo "FAIL $name$why"
+		sed -e 's/^/    stderr: /' "$stderr" | head -n 5
+		failed=$((failed + 1))
+	fi
+}
+
+# scene NAME: writes stdin to $TMP/scenes/NAME and prints the path.
+scene() {
+	cat >"$TMP/scenes/$1"
+	echo "$TMP/scenes/$1"
+}
+
+# bad_input NAME SCENE TEXT...: the scene file is rejected with exit 1 and
+# a message that contains every TEXT.
+bad_input() {
+	begin "$1"
+	file=$2
+	shift 2
+	run 1 "$file" --width 64 --height 48 -o "$out/img.png"
+	one_error_line
+	for text in "$@"; do
+		says "$text"
+	done
+	nothing_written
+	end
+}
+
+# bad_usage NAME TEXT ARGS...: the command line is rejected with exit 2.
+bad_usage() {
+	begin "$1"
+	text=$2
+	shift 2
+	run 2 "$THESIS" -o "$out/img.png" "$@"
+	one_error_line
+	says "$text"
+	nothing_written
+	end
+}
+
+# ---- bad scene files ------------------------------------------------------
+
+bad_input missing_scene_file "$TMP/scenes/no-such-scene.json" \
+	"no-such-scene.json" "cannot open"
+
+f=$(scene not_json.json <<'EOF'
+{
+  "render": {"width": 64
+  "height": 48}
+}
+EOF
+)
+bad_input not_json "$f" "not_json.json:3:3: not valid JSON"
+
+bad_input mesh_file_as_scene "$DATA/broken.obj" "broken.obj:1:1: not valid JSON"
+
+f=$(scene unknown_key.json <<'EOF'
+{
+  "render": {"width": 64},
+  "objetcs": []
+}
+EOF
+)
+bad_input unknown_key "$f" "unknown_key.json:3:3: objetcs: unknown key" 'did you mean "objects"'
+
+f=$(scene unknown_nested_key.json <<'EOF'
+{
+  "objects": [
+    {"type": "sphere", "radius": 1,
+     "pivot": {"scael": 2}}
+  ]
+}
+EOF
+)
+bad_input unknown_nested_key "$f" "unknown_nested_key.json:4:16: objects[0].pivot.scael: unknown key"
+
+f=$(scene wrong_type.json <<'EOF'
+{
+  "objects": [
+    {"type": "sphere", "radius": "big"}
+  ]
+}
+EOF
+)
+bad_input wrong_type "$f" 'wrong_type.json:3:34: objects[0].radius: must be a number, got "big"'
+
+f=$(scene wrong_length.json <<'EOF'
+{"camera": {"position": [0, 1]}}
+EOF
+)
+bad_input wrong_length "$f" "wrong_length.json:1:25: camera.position: must be an array of 3 numbers"
+
+f=$(scene infinite.json <<'EOF'
+{
+  "objects": [
+    {"type": "sphere",
+     "radius": 1e999}
+  ]
+}
+EOF
+)
+bad_input infinite_number "$f" "infinite.json:4:16: objects[0].radius: must be a finite number, got 1e999"
+
+f=$(scene negative_radius.json <<'EOF'
+{
+  "objects": [
+    {"type": "sphere", "radius": 1},
+    {"type": "sphere", "center": [2, 0, 0],
+     "radius": -1}
+  ]
+}
+EOF
+)
+bad_input negative_radius "$f" \
+	"negative_radius.json:5:16: objects[1].radius: must be a finite number > 0, got -1"
+
+f=$(scene zero_direction.json <<'EOF'
+{
+  "camera": {
+    "position": [1, 2, 3],
+    "look_at": [1, 2, 3]
+  }
+}
+EOF
+)
+bad_input zero_direction "$f" "zero_direction.json:4:16: camera.look_at: equals position"
+
+f=$(scene up_parallel.json <<'EOF'
+{
+  "camera": {"position": [0, 9, 0], "look_at": [0, 0, 0], "up": [0, -1, 0]}
+}
+EOF
+)
+bad_input up_parallel "$f" "up_parallel.json:2:65: camera.up:" "parallel"
+
+f=$(scene file_width_zero.json <<'EOF'
+{"render": {"width": 0}}
+EOF
+)
+bad_input file_width_zero "$f" "file_width_zero.json:1:22: render.width: must be an integer from 1 to 65536, got 0"
+
+f=$(scene unknown_material.json <<'EOF'
+{
+  "materials": {"gold": {"color": [1, 0.8, 0.2]}},
+  "objects": [{"type": "sphere", "radius": 1, "material": "glod"}]
+}
+EOF
+)
+bad_input unknown_material "$f" "unknown_material.json:3:59: objects[0].material: unknown material" 'did you mean "gold"'
+
+f=$(scene unknown_type.json <<'EOF'
+{"objects": [{"type": "cube"}]}
+EOF
+)
+bad_input unknown_object_type "$f" 'unknown_type.json:1:23: objects[0].type: unknown object type "cube"'
+
+bad_input missing_mesh_file "$DATA/mesh_missing.json" \
+	"mesh_missing.json:3:28: objects[0].file:" "tests/data/json/no-such-mesh.obj"
+
+bad_input broken_mesh_file "$DATA/mesh_broken.json" \
+	"mesh_broken.json:3:28: objects[0].file:" "tests/data/json/broken.obj"
+
+# ---- bad command lines ----------------------------------------------------
+
+bad_usage width_zero "--width" --width 0
+bad_usage width_huge "1000000000" --width 1000000000
+bad_usage height_not_a_number "--height" --height 12abc
+bad_usage unknown_option "--frobnicate" --frobnicate
+bad_usage missing_value "-o" -o
+bad_usage bad_position "--position" --position 1,2
+bad_usage bad_position_nan "--position" --position 1,nan,3
+bad_usage bad_camera "--camera" --camera fisheye
+bad_usage bad_fov "--fov" --fov 180
+bad_usage bad_depth "--depth" --depth -1
+bad_usage two_scenes "one scene file" "$THESIS"
+
+# ---- outputs that cannot be written ---------------------------------------
+
+begin unwritable_output
+run 1 "$THESIS" --width 64 --height 48 -o "$out/no-such-dir/img.png"
+one_error_line
+says "no-such-dir/img.png"
+nothing_written
+end
+
+begin output_is_a_folder
+mkdir "$out/taken.png"
+run 1 "$THESIS" --width 64 --height 48 -o "$out/taken.png"
+one_error_line
+says "taken.png"
+left=$(ls -A "$out")
+[ "$left" = taken.png ] || bad "left behind: $(echo $left)"
+[ -z "$(ls -A "$out/taken.png")" ] || bad "wrote into the folder"
+end
+
+begin unwritable_root_output
+run 1 "$THESIS" --width 64 --height 48 -o /nonexistent-dir/x.png
+one_error_line
+says "/nonexistent-dir/x.png"
+[ ! -e /nonexistent-dir ] || bad "/nonexistent-dir exists"
+end
+
+# ---- good runs ------------------------------------------------------------
+
+# ok_render NAME ARGS...: exit 0, a PNG, nothing else, the summary line.
+ok_render() {
+	begin "$1"
+	shift
+	run 0 "$@" --width 64 --height 48 -o "$out/img.png"
+	is_png "$out/img.png"
+	left=$(ls -A "$out")
+	[ "$left" = img.png ] || bad "output folder holds: $(echo $left)"
+	tail -n 1 "$stdout" | grep -q '64x48, [0-9][0-9]* rays' ||
+		bad "no summary line '64x48, N rays' on stdout"
+	[ ! -s "$stderr" ] || bad "stderr is not empty"
+	end
+}
+
+ok_render camera_plain "$THESIS" --camera plain
+ok_render camera_pinhole "$THESIS" --camera pinhole --fov 45
+ok_render camera_fisheye180 "$THESIS" --camera fisheye180
+ok_render camera_fisheye360 "$THESIS" --camera fisheye360
+ok_render built_in_scene --depth 2 --position 0,6,14 --look-at 0,0,0
+ok_render mesh_scene "$DATA/mesh_ok.json"
+
+# scenes/thesis.json is the built-in scene: the same image, byte for byte
+begin thesis_file_renders_like_built_in
+run 0 --width 64 --height 48 -o "$out/built-in.png"
+"$BIN" "$THESIS" --width 64 --height 48 -o "$out/file.png" >/dev/null 2>&1 ||
+	bad "rendering $THESIS failed"
+cmp -s "$out/built-in.png" "$out/file.png" || bad "the two images differ"
+end
+
+begin help
+run 0 --help
+grep -q 'usage: sewerrt' "$stdout" || bad "--help prints no usage"
+end
+
+begin version
+run 0 --version
+grep -q '^sewerrt [0-9]' "$stdout" || bad "--version prints no version"
+end
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
