@@ -308,6 +308,7 @@ ok_render camera_fisheye180 "$THESIS" --camera fisheye180
 ok_render camera_fisheye360 "$THESIS" --camera fisheye360
 ok_render built_in_scene --depth 2 --position 0,6,14 --look-at 0,0,0
 ok_render mesh_scene "$DATA/mesh_ok.json"
+ok_render example_meshes "$ROOT/scenes/meshes.json"
 
 # scenes/thesis.json is the built-in scene: the same image, byte for byte
 begin thesis_file_renders_like_built_in

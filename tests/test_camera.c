@@ -244,7 +244,7 @@ static void pinhole_fov(void)
 
 /* fov_deg = 0 leaves pinhole_distance in charge; a negative fov is bad
  * input, refused rather than silently ignored. */
-static void pinhole_fov_nonpositive_uses_distance(void)
+static void pinhole_fov_zero_uses_distance(void)
 {
 	struct camera c;
 	struct srt_camera_desc d = desc_z(SRT_CAMERA_PINHOLE);
@@ -587,7 +587,7 @@ const struct test_case tests_camera[] = {
 	{"plain_explicit_height_and_rotated", plain_explicit_height_and_rotated},
 	{"pinhole_rays", pinhole_rays},
 	{"pinhole_fov", pinhole_fov},
-	{"pinhole_fov_nonpositive_uses_distance", pinhole_fov_nonpositive_uses_distance},
+	{"pinhole_fov_zero_uses_distance", pinhole_fov_zero_uses_distance},
 	{"pinhole_rotated", pinhole_rotated},
 	{"fisheye180_rays", fisheye180_rays},
 	{"fisheye180_portrait_and_rotated", fisheye180_portrait_and_rotated},
