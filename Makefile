@@ -37,18 +37,28 @@ all: deps $(BUILD)/sewerrt $(BUILD)/run_tests
 deps:
 	@sh tools/install-deps.sh
 
-$(BUILD)/obj/%.o: %.c
+# deps is order-only: under make -j, nothing compiles before the packages
+# are there.
+$(BUILD)/obj/%.o: %.c | deps
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS_ALL) -c $< -o $@
 
-$(BUILD)/libsewerrt.a: $(LIB_OBJ)
+# The library is one relocatable object whose hidden symbols are made
+# local, so only the srt_ API is visible to programs that link it. The
+# tests link the objects themselves, to reach the internals.
+$(BUILD)/sewerrt-lib.o: $(LIB_OBJ)
+	ld -r -o $@.tmp $^
+	objcopy --localize-hidden $@.tmp $@
+	@rm -f $@.tmp
+
+$(BUILD)/libsewerrt.a: $(BUILD)/sewerrt-lib.o
 	@rm -f $@
 	ar rcs $@ $^
 
 $(BUILD)/sewerrt: $(CLI_OBJ) $(BUILD)/libsewerrt.a
 	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
 
-$(BUILD)/run_tests: $(TEST_OBJ) $(BUILD)/libsewerrt.a
+$(BUILD)/run_tests: $(TEST_OBJ) $(LIB_OBJ)
 	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
 
 run: all
@@ -65,12 +75,12 @@ test-fast: all $(BUILD)/header-check.o
 	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) sh tests/cli_test.sh
 
 test-san:
-	$(MAKE) BUILD=build/san SAN=1 test-fast
+	$(MAKE) BUILD=$(BUILD)/san SAN=1 test-fast
 
 # ThreadSanitizer over the suites that run the threaded renderer.
 test-tsan:
-	$(MAKE) BUILD=build/tsan SAN=thread all
-	SEWERRT_BUILD=build/tsan build/tsan/run_tests render scene
+	$(MAKE) BUILD=$(BUILD)/tsan SAN=thread all
+	SEWERRT_BUILD=$(BUILD)/tsan $(BUILD)/tsan/run_tests render tracer scene
 
 test: test-fast test-san test-tsan
 

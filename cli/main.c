@@ -216,14 +216,17 @@ static bool apply_overrides(const struct options *o, struct srt_camera_desc *cam
 		cam->real_width = o->real_width;
 		cam->real_height = 0;
 	} else if (from == SRT_CAMERA_PINHOLE && cam->kind == SRT_CAMERA_PLAIN &&
-		   cam->fov_deg > 0) {
+		   (cam->fov_deg > 0 || cam->pinhole_distance > 0)) {
 		/* A pinhole scene viewed plain: frame what the pinhole frames at
 		 * the look-at distance, rather than its small sensor. */
 		double dx = cam->look_at.x - cam->position.x;
 		double dy = cam->look_at.y - cam->position.y;
 		double dz = cam->look_at.z - cam->position.z;
 		double dist = sqrt(dx * dx + dy * dy + dz * dz);
-		cam->real_width = 2 * dist * tan(cam->fov_deg * 3.14159265358979323846 / 360);
+		double tan_half = cam->fov_deg > 0
+			? tan(cam->fov_deg * 3.14159265358979323846 / 360)
+			: cam->real_width / 2 / cam->pinhole_distance;
+		cam->real_width = 2 * dist * tan_half;
 		cam->real_height = 0;
 	}
 	return true;
@@ -237,6 +240,12 @@ int main(int argc, char **argv)
 		return rc == 1 ? 0 : 2;
 
 	struct srt_error err = {0};
+	/* refuse an unwritable output now, not after a long render */
+	if (!srt_image_path_check(o.output, &err) ||
+	    (o.mask && !srt_image_path_check(o.mask, &err))) {
+		fprintf(stderr, "sewerrt: %s\n", err.message);
+		return 1;
+	}
 	struct srt_scene *scene = o.scene_path ? srt_scene_load_file(o.scene_path, &err)
 					       : srt_scene_create_default(&err);
 	struct srt_image *img = NULL;
@@ -255,8 +264,10 @@ int main(int argc, char **argv)
 		goto fail;
 	if (!srt_image_write(img, o.output, &err))
 		goto fail;
-	if (o.mask && !srt_image_write_mask(img, o.mask, &err))
+	if (o.mask && !srt_image_write_mask(img, o.mask, &err)) {
+		remove(o.output); /* a failed run leaves no output behind */
 		goto fail;
+	}
 	printf("%s: %dx%d, %llu rays (%llu primary, %llu secondary, %llu shadow), %.3f s\n",
 	       o.output, st.width, st.height,
 	       (unsigned long long)(stats.primary_rays + stats.secondary_rays + stats.shadow_rays),

@@ -15,6 +15,7 @@
 	X(scene)      \
 	X(mesh)       \
 	X(json)       \
+	X(tracer)     \
 	X(render)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];

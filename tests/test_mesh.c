@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "accel/query.h"
+#include "scene/surface.h"
 #include "scene/scene_impl.h"
 #include "test.h"
 

@@ -8,6 +8,10 @@
  *
  * Usage: build or load a scene, srt_scene_commit() it, srt_render() it
  * through a camera, write the image.
+ *
+ * Threads: srt_render uses its own worker threads. Several renders of one
+ * committed scene may run at once; changing or committing a scene while a
+ * render of it runs is not allowed. Distinct handles are independent.
  */
 #ifndef SEWERRT_H
 #define SEWERRT_H
@@ -21,6 +25,13 @@ extern "C" {
 #endif
 
 #define SRT_VERSION_STRING "0.1.0"
+
+/* The library is built with hidden visibility; only these are exported. */
+#if defined(__GNUC__)
+#define SRT_API __attribute__((visibility("default")))
+#else
+#define SRT_API
+#endif
 
 /* ---- errors ------------------------------------------------------------ */
 
@@ -38,7 +49,7 @@ struct srt_error {
 	char message[1024]; /* "file:line: field: what is wrong" where known */
 };
 
-const char *srt_status_name(enum srt_status code);
+SRT_API const char *srt_status_name(enum srt_status code);
 
 /* ---- plain values ------------------------------------------------------ */
 
@@ -58,7 +69,7 @@ struct srt_pivot {
 	double scale;
 };
 
-struct srt_pivot srt_pivot_identity(void);
+SRT_API struct srt_pivot srt_pivot_identity(void);
 
 /* Phong material (thesis eq. 18-22) with Whitted's reflection and
  * refraction weights. Channel-wise: colour multiplies ambient and diffuse. */
@@ -73,7 +84,7 @@ struct srt_material {
 	double ior;          /* index of refraction, >= 1 typical, > 0 */
 };
 
-struct srt_material srt_material_default(void);
+SRT_API struct srt_material srt_material_default(void);
 
 enum srt_falloff {
 	SRT_FALLOFF_NONE = 0,
@@ -126,74 +137,79 @@ struct srt_render_settings {
 
 struct srt_scene;
 
-struct srt_scene *srt_scene_create(struct srt_error *err);
-void srt_scene_destroy(struct srt_scene *scene);
+SRT_API struct srt_scene *srt_scene_create(struct srt_error *err);
+SRT_API void srt_scene_destroy(struct srt_scene *scene);
 
 /* The thesis's comparison scene (figure 5.1): a square board, 9 spheres
  * in a 3x3 grid, red, green, blue and white lights above them. */
-struct srt_scene *srt_scene_create_default(struct srt_error *err);
+SRT_API struct srt_scene *srt_scene_create_default(struct srt_error *err);
 
 /* JSON scene files (docs/scene-format.md). name labels messages;
  * base_dir resolves relative mesh paths (NULL: current directory). */
-struct srt_scene *srt_scene_load_json(const char *text, size_t len,
+SRT_API struct srt_scene *srt_scene_load_json(const char *text, size_t len,
 				      const char *name, const char *base_dir,
 				      struct srt_error *err);
-struct srt_scene *srt_scene_load_file(const char *path, struct srt_error *err);
+SRT_API struct srt_scene *srt_scene_load_file(const char *path, struct srt_error *err);
 
 /* Each add returns the new item's index (materials) or object id, or -1. */
-int srt_scene_add_material(struct srt_scene *scene, const struct srt_material *m,
+SRT_API int srt_scene_add_material(struct srt_scene *scene, const struct srt_material *m,
 			   struct srt_error *err);
-int srt_scene_add_sphere(struct srt_scene *scene, struct srt_vec3 center,
+SRT_API int srt_scene_add_sphere(struct srt_scene *scene, struct srt_vec3 center,
 			 double radius, int material,
 			 const struct srt_pivot *pivot, struct srt_error *err);
 /* A finite board: a width x depth rectangle in the local x-z plane,
  * centred on the local origin, normal +y. */
-int srt_scene_add_board(struct srt_scene *scene, double width, double depth,
+SRT_API int srt_scene_add_board(struct srt_scene *scene, double width, double depth,
 			int material, const struct srt_pivot *pivot,
 			struct srt_error *err);
 /* Load a triangle mesh (OBJ, PLY, ... through assimp). material < 0: use the
  * file's own materials where it has them, else the default material. */
-int srt_scene_add_mesh_file(struct srt_scene *scene, const char *path,
+SRT_API int srt_scene_add_mesh_file(struct srt_scene *scene, const char *path,
 			    int material, const struct srt_pivot *pivot,
 			    struct srt_error *err);
-int srt_scene_add_light(struct srt_scene *scene, const struct srt_light *light,
+SRT_API int srt_scene_add_light(struct srt_scene *scene, const struct srt_light *light,
 			struct srt_error *err);
 
-size_t srt_scene_object_count(const struct srt_scene *scene);
-size_t srt_scene_light_count(const struct srt_scene *scene);
+SRT_API size_t srt_scene_object_count(const struct srt_scene *scene);
+SRT_API size_t srt_scene_light_count(const struct srt_scene *scene);
 
 /* The scene's own camera and settings (from its file, or defaults). */
-struct srt_camera_desc srt_scene_camera(const struct srt_scene *scene);
-void srt_scene_set_camera(struct srt_scene *scene, const struct srt_camera_desc *cam);
-struct srt_render_settings srt_scene_settings(const struct srt_scene *scene);
-void srt_scene_set_settings(struct srt_scene *scene,
+SRT_API struct srt_camera_desc srt_scene_camera(const struct srt_scene *scene);
+SRT_API void srt_scene_set_camera(struct srt_scene *scene, const struct srt_camera_desc *cam);
+SRT_API struct srt_render_settings srt_scene_settings(const struct srt_scene *scene);
+SRT_API void srt_scene_set_settings(struct srt_scene *scene,
 			    const struct srt_render_settings *settings);
 
 /* Freeze the scene: apply pivots, compute bounds, validate. Adding to a
  * committed scene un-commits it. */
-bool srt_scene_commit(struct srt_scene *scene, struct srt_error *err);
+SRT_API bool srt_scene_commit(struct srt_scene *scene, struct srt_error *err);
 
 /* ---- images and rendering ---------------------------------------------- */
 
 struct srt_image;
 
-struct srt_image *srt_image_create(int width, int height, struct srt_error *err);
-void srt_image_destroy(struct srt_image *img);
-int srt_image_width(const struct srt_image *img);
-int srt_image_height(const struct srt_image *img);
-/* Linear RGB of pixel (x, y), y = 0 the top row. */
-struct srt_color srt_image_pixel(const struct srt_image *img, int x, int y);
-void srt_image_set_pixel(struct srt_image *img, int x, int y, struct srt_color c);
+SRT_API struct srt_image *srt_image_create(int width, int height, struct srt_error *err);
+SRT_API void srt_image_destroy(struct srt_image *img);
+SRT_API int srt_image_width(const struct srt_image *img);
+SRT_API int srt_image_height(const struct srt_image *img);
+/* Linear RGB of pixel (x, y), y = 0 the top row. x and y must lie in
+ * 0..width-1 and 0..height-1 (not checked: these are per-pixel calls). */
+SRT_API struct srt_color srt_image_pixel(const struct srt_image *img, int x, int y);
+SRT_API void srt_image_set_pixel(struct srt_image *img, int x, int y, struct srt_color c);
 /* 1 where the camera produced a ray, 0 where it produced none. */
-uint8_t srt_image_mask(const struct srt_image *img, int x, int y);
+SRT_API uint8_t srt_image_mask(const struct srt_image *img, int x, int y);
 
 /* Write an image; the format follows the file name's extension (.png).
  * Writes to a temporary name beside path and renames, so a failure leaves
  * no partial file. PNG stores sRGB-encoded 8-bit values. */
-bool srt_image_write(const struct srt_image *img, const char *path,
+SRT_API bool srt_image_write(const struct srt_image *img, const char *path,
 		     struct srt_error *err);
+/* Can an image be written at path? Checks the extension and creates (and
+ * removes) a file beside it, so a long render does not end in "cannot
+ * write". */
+SRT_API bool srt_image_path_check(const char *path, struct srt_error *err);
 /* The validity mask as an 8-bit grey PNG: 255 = ray, 0 = no ray. */
-bool srt_image_write_mask(const struct srt_image *img, const char *path,
+SRT_API bool srt_image_write_mask(const struct srt_image *img, const char *path,
 			  struct srt_error *err);
 
 struct srt_render_stats {
@@ -204,7 +220,7 @@ struct srt_render_stats {
 };
 
 /* Render a committed scene through cam with settings. */
-struct srt_image *srt_render(const struct srt_scene *scene,
+SRT_API struct srt_image *srt_render(const struct srt_scene *scene,
 			     const struct srt_camera_desc *cam,
 			     const struct srt_render_settings *settings,
 			     struct srt_render_stats *stats, struct srt_error *err);

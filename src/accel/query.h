@@ -22,18 +22,4 @@ bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
 struct rgb scene_transmittance(const struct srt_scene *s, const struct ray *r,
 			       bool use_bounds);
 
-/* Surface data at a hit. Normals point out of the surface as modelled
- * (sphere outward, board +y, mesh by winding or vertex normals). */
-struct surface {
-	struct vec3 point;
-	struct vec3 ng;      /* geometric normal, unit */
-	struct vec3 ns;      /* shading normal, unit */
-	struct rgb vcolor;   /* interpolated vertex colour (white when none) */
-	double uv[2];
-	int material;
-};
-
-void scene_surface(const struct srt_scene *s, const struct ray *r,
-		   const struct hit *h, struct surface *out);
-
 #endif

@@ -22,13 +22,18 @@ bool camera_init(struct camera *cam, const struct srt_camera_desc *d, int width,
 	if (!v3_finite(up))
 		return srt_fail(err, SRT_ERR_INVALID, "up: must be finite");
 	struct vec3 fwd = v3_sub(at, p);
-	if (!(v3_len(fwd) > 0.0) || !isfinite(v3_len(fwd)))
+	if (!v3_finite(fwd))
+		return srt_fail(err, SRT_ERR_INVALID,
+				"look_at: too far from position (the view direction overflows)");
+	if (v3_maxabs(fwd) == 0.0)
 		return srt_fail(err, SRT_ERR_INVALID,
 				"look_at: equals position (zero-length view direction)");
-	fwd = v3_norm(fwd);
-	struct vec3 right = v3_cross(fwd, up);
-	/* |fwd x up| = |up| sin(angle): relative test, so scale does not matter */
-	if (!(v3_len(right) > 1e-9 * v3_len(up)))
+	/* divide by the largest component first: squares of 1e200 overflow */
+	fwd = v3_norm(v3_scale(fwd, 1.0 / v3_maxabs(fwd)));
+	double up_max = v3_maxabs(up);
+	struct vec3 right = up_max > 0.0 ? v3_cross(fwd, v3_scale(up, 1.0 / up_max)) : up;
+	/* |fwd x up| = sin(angle) for the scaled up: 1e-9 rad is parallel */
+	if (!(v3_len(right) > 1e-9))
 		return srt_fail(err, SRT_ERR_INVALID,
 				"up: zero or parallel to the view direction");
 	right = v3_norm(right);

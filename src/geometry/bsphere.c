@@ -11,8 +11,9 @@ struct bsphere bsphere_of_points(const struct vec3 *p, size_t n)
 		struct vec3 d = v3_sub(p[i], b.center);
 		r2 = fmax(r2, v3_dot(d, d));
 	}
-	/* Widen by the rounding of the sum so no vertex falls outside. */
-	b.radius = sqrt(r2) * (1.0 + 1e-12) + ray_offset_scale(b.center);
+	/* Widen by more than the rounding of the mean and the distances, so
+	 * no point (nor a hit the exact test accepts) falls outside. */
+	b.radius = sqrt(r2) * (1.0 + 1e-12) + SRT_OFFSET_REL * v3_maxabs(b.center);
 	return b;
 }
 

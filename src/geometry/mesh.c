@@ -1,6 +1,6 @@
 #include <stdlib.h>
 
-#include "scene/scene_impl.h"
+#include "geometry/mesh.h"
 
 struct mesh *mesh_create(size_t nvert, size_t ntri, bool normals, bool colors,
 			 bool uvs, bool per_tri_material)

@@ -11,23 +11,27 @@ struct ray {
 	double tmin, tmax;
 };
 
-/* Relative size of the offset that lifts a secondary ray's origin off the
- * surface it leaves. Intersection error in double grows with the
- * coordinates' magnitude, so the offset does too (not a fixed 1e-4). */
+/* Secondary rays start a little off the surface they leave. A hit point
+ * computed in double carries a rounding error of a few ulps of the
+ * coordinates involved (more at grazing angles); 1e-9 (about 2^-30) is
+ * millions of ulps (2^-52) above that, yet far below anything an image
+ * resolves (a 65536-pixel image resolves 1.5e-5 of its view). */
 #define SRT_OFFSET_REL 1e-9
 
-static inline double ray_offset_scale(struct vec3 p)
+/* The offset at p in a scene whose objects reach extent from the origin:
+ * the error scales with the larger of the two (the ray that found p may
+ * have come from far away). */
+static inline double ray_offset_eps(struct vec3 p, double extent)
 {
-	return SRT_OFFSET_REL * (1.0 + v3_maxabs(p));
+	return SRT_OFFSET_REL * fmax(v3_maxabs(p), extent);
 }
 
-/* The origin p moved off the surface with geometric normal ng, to the side
- * the direction dir goes. */
+/* The origin p moved by eps off the surface with geometric normal ng, to
+ * the side the direction dir goes. */
 static inline struct vec3 ray_offset_origin(struct vec3 p, struct vec3 ng,
-					    struct vec3 dir)
+					    struct vec3 dir, double eps)
 {
-	double e = ray_offset_scale(p);
-	return v3_madd(p, ng, v3_dot(ng, dir) >= 0.0 ? e : -e);
+	return v3_madd(p, ng, v3_dot(ng, dir) >= 0.0 ? eps : -eps);
 }
 
 static inline struct vec3 ray_at(const struct ray *r, double t)

@@ -49,7 +49,7 @@ static void *render_rows(void *arg)
 				continue;
 			}
 			w->primary++;
-			struct rgb c = trace_ray(&t, &r, 0);
+			struct rgb c = trace_ray(&t, &r, 0, 1.0);
 			px[0] = (float)c.r;
 			px[1] = (float)c.g;
 			px[2] = (float)c.b;

@@ -1,6 +1,7 @@
 #include "render/tracer.h"
 
 #include "accel/query.h"
+#include "scene/surface.h"
 #include "shade/optics.h"
 #include "shade/phong.h"
 
@@ -12,7 +13,7 @@ static struct rgb to_rgb(struct srt_color c)
 /* Steps 3-4: one shadow ray per light, Phong from the unoccluded ones. */
 static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 			       const struct srt_material *m, struct rgb surface,
-			       struct vec3 n, struct vec3 ng, struct vec3 v)
+			       struct vec3 n, struct vec3 ng, struct vec3 v, double eps)
 {
 	const struct srt_scene *s = t->scene;
 	struct rgb sum = rgb(0, 0, 0);
@@ -21,12 +22,13 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 		struct vec3 to = v3_sub(v3(L->position.x, L->position.y, L->position.z),
 					sf->point);
 		double dist = v3_len(to);
-		if (!(dist > 0.0))
-			continue;
+		if (!(dist > eps))
+			continue; /* a light on the surface has no direction */
 		struct vec3 l = v3_scale(to, 1.0 / dist);
-		if (v3_dot(l, n) <= 0.0)
+		if (v3_dot(l, n) <= 0.0 || v3_dot(l, ng) <= 0.0)
 			continue; /* light behind the surface: no shadow ray needed */
-		struct ray sr = {ray_offset_origin(sf->point, ng, l), l, 0.0, dist};
+		/* the segment ends at the light: occluders beyond it do not count */
+		struct ray sr = {ray_offset_origin(sf->point, ng, l, eps), l, 0.0, dist};
 		t->shadow_rays++;
 		struct rgb pass = scene_transmittance(s, &sr, t->settings->bounding_spheres);
 		if (pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0)
@@ -40,7 +42,26 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 	return sum;
 }
 
-struct rgb trace_ray(struct tracer *t, struct ray *r, int depth)
+/* The refracted direction, or false on total internal reflection. An
+ * interpolated normal can bend the ray back to the incident side of the
+ * true surface; the geometric normal decides then. Boards are thin sheets:
+ * they have no inside to bend into, so light passes straight through. */
+static bool refracted_dir(const struct ray *r, const struct surface *sf,
+			  const struct srt_material *m, bool entering,
+			  struct vec3 n, struct vec3 ng, struct vec3 *dt)
+{
+	if (sf->thin) {
+		*dt = r->dir;
+		return true;
+	}
+	/* Snell with air outside every object (media are not nested). */
+	double eta = entering ? 1.0 / m->ior : m->ior;
+	if (optics_refract(r->dir, n, eta, dt) && v3_dot(*dt, ng) < 0.0)
+		return true;
+	return optics_refract(r->dir, ng, eta, dt);
+}
+
+struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 {
 	const struct srt_scene *s = t->scene;
 	struct hit h;
@@ -51,37 +72,44 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth)
 	scene_surface(s, r, &h, &sf);
 	const struct srt_material *m = &s->materials[sf.material];
 	struct rgb surface = rgb_mul(to_rgb(m->color), sf.vcolor);
+	double eps = ray_offset_eps(sf.point, s->extent);
 
-	/* Shade with normals on the viewer's side; remember which side the ray
-	 * came from to tell entering from leaving. */
+	/* Shade with normals on the viewer's side; the side the ray came from
+	 * tells entering from leaving. */
 	bool entering = v3_dot(r->dir, sf.ng) < 0.0;
 	struct vec3 ng = entering ? sf.ng : v3_neg(sf.ng);
 	struct vec3 n = v3_dot(r->dir, sf.ns) < 0.0 ? sf.ns : v3_neg(sf.ns);
 	struct vec3 v = v3_neg(r->dir);
 
 	struct rgb color = phong_ambient(m, surface, to_rgb(t->settings->ambient));
-	color = rgb_add(color, shade_lights(t, &sf, m, surface, n, ng, v));
+	color = rgb_add(color, shade_lights(t, &sf, m, surface, n, ng, v, eps));
 
 	if (depth >= t->settings->max_depth) /* step 5 */
 		return color;
 	double k_reflect = m->reflection;
 	if (m->transparency > 0.0) {
-		/* Snell with air outside every object (media are not nested). */
-		double eta = entering ? 1.0 / m->ior : m->ior;
 		struct vec3 dt;
-		if (optics_refract(r->dir, n, eta, &dt)) {
-			struct ray rr = {ray_offset_origin(sf.point, ng, dt), dt, 0.0, INFINITY};
-			t->secondary_rays++;
-			color = rgb_madd(color, trace_ray(t, &rr, depth + 1), m->transparency);
-		} else {
+		if (!refracted_dir(r, &sf, m, entering, n, ng, &dt)) {
 			k_reflect += m->transparency; /* total internal reflection */
+		} else if (weight * m->transparency >= SRT_MIN_RAY_WEIGHT) {
+			struct ray rr = {ray_offset_origin(sf.point, ng, dt, eps), dt, 0.0,
+					 INFINITY};
+			t->secondary_rays++;
+			/* coloured glass filters what is seen through it, as it
+			 * filters the shadows it casts */
+			struct rgb seen = trace_ray(t, &rr, depth + 1, weight * m->transparency);
+			color = rgb_add(color, rgb_scale(rgb_mul(seen, to_rgb(m->color)),
+							 m->transparency));
 		}
 	}
-	if (k_reflect > 0.0) {
+	if (k_reflect > 0.0 && weight * k_reflect >= SRT_MIN_RAY_WEIGHT) {
 		struct vec3 dr = optics_reflect(r->dir, n);
-		struct ray rr = {ray_offset_origin(sf.point, ng, dr), dr, 0.0, INFINITY};
+		if (v3_dot(dr, ng) <= 0.0) /* below the true surface */
+			dr = optics_reflect(r->dir, ng);
+		struct ray rr = {ray_offset_origin(sf.point, ng, dr, eps), dr, 0.0, INFINITY};
 		t->secondary_rays++;
-		color = rgb_madd(color, trace_ray(t, &rr, depth + 1), k_reflect);
+		color = rgb_madd(color, trace_ray(t, &rr, depth + 1, weight * k_reflect),
+				 k_reflect);
 	}
 	return color;
 }

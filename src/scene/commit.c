@@ -34,9 +34,14 @@ static bool commit_object(struct object *o, struct srt_error *err)
 	case SHAPE_SPHERE:
 		o->w_center = transform_point(&xf, o->local.sphere.center);
 		o->w_radius = xf.s * o->local.sphere.radius;
-		o->bound.center = o->w_center;
-		o->bound.radius = o->w_radius * (1.0 + 1e-12) +
-				  ray_offset_scale(o->w_center);
+		if (!v3_finite(o->w_center) || !isfinite(o->w_radius * o->w_radius))
+			return srt_fail(err, SRT_ERR_INVALID,
+					"sphere: centre or radius overflows once placed "
+					"(pivot scale %g)", xf.s);
+		/* the bound is the sphere itself, widened as bsphere_of_points
+		 * does: the two tests round differently */
+		o->bound = bsphere_of_points(&o->w_center, 1);
+		o->bound.radius += o->w_radius * (1.0 + 1e-12);
 		break;
 	case SHAPE_BOARD: {
 		struct board_geom *b = &o->w_board;
@@ -44,6 +49,11 @@ static bool commit_object(struct object *o, struct srt_error *err)
 		b->u = v3_scale(transform_dir(&xf, v3(1, 0, 0)), xf.s * o->local.board.width / 2);
 		b->w = v3_scale(transform_dir(&xf, v3(0, 0, 1)), xf.s * o->local.board.depth / 2);
 		b->n = v3_norm(v3_cross(b->w, b->u));
+		if (!v3_finite(b->c) || !isfinite(v3_dot(b->u, b->u)) ||
+		    !isfinite(v3_dot(b->w, b->w)) || !v3_finite(b->n))
+			return srt_fail(err, SRT_ERR_INVALID,
+					"board: size overflows once placed (pivot scale %g)",
+					xf.s);
 		struct vec3 corners[4] = {
 			v3_add(v3_add(b->c, b->u), b->w), v3_sub(v3_add(b->c, b->u), b->w),
 			v3_add(v3_sub(b->c, b->u), b->w), v3_sub(v3_sub(b->c, b->u), b->w),
@@ -57,6 +67,10 @@ static bool commit_object(struct object *o, struct srt_error *err)
 		if (!o->w_mesh)
 			return srt_fail(err, SRT_ERR_NOMEM, "out of memory committing a mesh");
 		o->bound = bsphere_of_points(o->w_mesh->pos, o->w_mesh->nvert);
+		if (!v3_finite(o->bound.center) || !isfinite(o->bound.radius))
+			return srt_fail(err, SRT_ERR_INVALID,
+					"mesh: vertices overflow once placed (pivot scale %g)",
+					xf.s);
 		break;
 	}
 	return true;
@@ -82,6 +96,12 @@ bool srt_scene_commit(struct srt_scene *s, struct srt_error *err)
 			srt_error_prefix(err, "object %zu: ", i);
 			return false;
 		}
+	}
+	/* how far the scene reaches: the floor of the self-intersection offset */
+	s->extent = 0.0;
+	for (size_t i = 0; i < s->nobjects; i++) {
+		const struct bsphere *b = &s->objects[i].bound;
+		s->extent = fmax(s->extent, v3_maxabs(b->center) + b->radius);
 	}
 	s->committed = true;
 	return true;

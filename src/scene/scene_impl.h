@@ -8,26 +8,11 @@
 
 #include "geometry/board.h"
 #include "geometry/bsphere.h"
+#include "geometry/mesh.h"
 #include "math/transform.h"
 #include "sewerrt/sewerrt.h"
 
 enum shape_kind { SHAPE_SPHERE, SHAPE_BOARD, SHAPE_MESH };
-
-/* A triangle mesh. Vertex attributes are optional (NULL when absent):
- * normals fall back to the flat face normal, colours to white, uvs to 0. */
-struct mesh {
-	size_t nvert, ntri;
-	struct vec3 *pos;      /* nvert */
-	struct vec3 *normal;   /* nvert or NULL */
-	struct rgb *color;     /* nvert or NULL */
-	double (*uv)[2];       /* nvert or NULL */
-	uint32_t (*tri)[3];    /* ntri, indices into the vertices */
-	int *tri_material;     /* ntri scene material indices, or NULL */
-};
-
-struct mesh *mesh_create(size_t nvert, size_t ntri, bool normals, bool colors,
-			 bool uvs, bool per_tri_material);
-void mesh_destroy(struct mesh *m);
 
 struct object {
 	enum shape_kind kind;
@@ -56,6 +41,7 @@ struct srt_scene {
 	size_t nlights, cap_lights;
 	struct srt_camera_desc camera;
 	struct srt_render_settings settings;
+	double extent;  /* max |coordinate| any object reaches, set by commit */
 	bool committed;
 };
 

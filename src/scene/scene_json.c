@@ -2,11 +2,11 @@
  * the tree keeping a path stack, so that every message can say
  * "file:line:col: json.path: what", and adds everything through
  * srt_scene_add_*, which own the value checks. Unknown and repeated keys
- * are errors at every level: a typo must never fall back to a default. */
+ * are errors at every level: a typo must never fall back to a default.
+ * The path stack and messages are in json_report.c, key checking in
+ * json_keys.c, syntax errors in json_syntax.c (json_internal.h). */
 #include <cJSON.h>
-#include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,212 +14,10 @@
 
 #include "camera/camera.h"
 #include "core/error.h"
-#include "scene/json_locate.h"
+#include "scene/json_internal.h"
 #include "scene/scene_impl.h"
 
 #define FORMAT_VERSION 1
-/* a scene file is text; far beyond this it is a mistake, not a scene */
-#define MAX_FILE_BYTES ((size_t)1 << 30)
-
-struct named_material {
-	const char *name; /* points into the cJSON tree */
-	int index;
-};
-
-struct loader {
-	const char *text;
-	size_t len;
-	const char *name;     /* labels messages */
-	const char *base_dir; /* for relative mesh paths, may be NULL */
-	struct srt_error *err;
-	struct srt_scene *scene;
-	struct json_path path; /* where we are */
-	struct named_material *materials;
-	size_t nmaterials;
-};
-
-/* One member of a JSON object, looked up by key in a table of known keys. */
-struct member {
-	const char *key;
-	const cJSON *node; /* NULL: absent */
-	size_t ordinal;    /* position among the object's members */
-};
-
-/* ---- the path stack ------------------------------------------------------ */
-
-/* Depths beyond JSON_PATH_MAX are counted but not stored; json_locate and
- * json_path_format stop at the limit, which the format never reaches.
- * A failing reader returns without popping: the first error ends the load,
- * and the path still says where it happened. */
-static void push_key(struct loader *ld, const char *key, size_t ordinal)
-{
-	if (ld->path.depth < JSON_PATH_MAX)
-		ld->path.seg[ld->path.depth] = (struct json_seg){key, ordinal};
-	ld->path.depth++;
-}
-
-static void push_index(struct loader *ld, size_t index)
-{
-	if (ld->path.depth < JSON_PATH_MAX)
-		ld->path.seg[ld->path.depth] = (struct json_seg){NULL, index};
-	ld->path.depth++;
-}
-
-static void push_member(struct loader *ld, const struct member *m)
-{
-	push_key(ld, m->key, m->node ? m->ordinal : JSON_BY_KEY);
-}
-
-static void pop(struct loader *ld)
-{
-	ld->path.depth--;
-}
-
-static struct json_loc here(const struct loader *ld, bool at_key)
-{
-	struct json_loc loc;
-	json_locate(ld->text, ld->len, &ld->path, at_key, &loc);
-	return loc;
-}
-
-/* ---- messages ------------------------------------------------------------ */
-
-/* Sets the one message, "name:line:col: path: what", for the value at the
- * current path (or its key, at_key), and returns false. */
-static bool fail(struct loader *ld, bool at_key, enum srt_status code,
-		 const char *fmt, ...) SRT_PRINTF(4, 5);
-
-static bool fail(struct loader *ld, bool at_key, enum srt_status code,
-		 const char *fmt, ...)
-{
-	char what[sizeof ld->err->message], where[256];
-	va_list ap;
-	va_start(ap, fmt);
-	vsnprintf(what, sizeof what, fmt, ap);
-	va_end(ap);
-	/* names from the file may hold control characters (cJSON lets raw
-	 * ones into strings); the message must stay one line */
-	for (char *p = what; *p; p++)
-		if ((unsigned char)*p < 32)
-			*p = '?';
-	struct json_loc loc = here(ld, at_key);
-	json_path_format(&ld->path, where, sizeof where);
-	if (where[0])
-		return srt_fail(ld->err, code, "%s:%d:%d: %s: %s", ld->name, loc.line,
-				loc.col, where, what);
-	return srt_fail(ld->err, code, "%s:%d:%d: %s", ld->name, loc.line, loc.col,
-			what);
-}
-
-/* Copies source text for a message, control characters made visible as
- * '?', cut with "..." when longer than the buffer allows. */
-static void quote_source(const char *src, size_t n, char *buf, size_t size)
-{
-	size_t max = size - 4, k;
-	for (k = 0; k < n && k < max; k++)
-		buf[k] = (unsigned char)src[k] < 32 ? '?' : src[k];
-	if (k < n)
-		memcpy(buf + k, "...", 3), k += 3;
-	buf[k] = '\0';
-}
-
-/* What the value at the current path is, for "got ...": its own text for
- * scalars (so 1e999 reads 1e999, not inf), its shape for containers. */
-static const char *describe(const struct loader *ld, const cJSON *node, char *buf,
-			    size_t size)
-{
-	if (cJSON_IsArray(node)) {
-		int n = cJSON_GetArraySize(node);
-		if (n == 0)
-			snprintf(buf, size, "an empty array");
-		else
-			snprintf(buf, size, "an array of %d", n);
-		return buf;
-	}
-	if (cJSON_IsObject(node)) {
-		snprintf(buf, size, "an object");
-		return buf;
-	}
-	struct json_loc loc = here(ld, false);
-	quote_source(ld->text + loc.offset,
-		     json_token_length(ld->text, ld->len, loc.offset), buf, size);
-	return buf;
-}
-
-static bool fail_type(struct loader *ld, const cJSON *node, const char *expected)
-{
-	char got[48];
-	return fail(ld, false, SRT_ERR_INVALID, "must be %s, got %s", expected,
-		    describe(ld, node, got, sizeof got));
-}
-
-/* Optimal string alignment distance (edits plus swaps of neighbours);
- * SIZE_MAX for strings too long to be worth it. */
-static size_t edit_distance(const char *a, const char *b)
-{
-	size_t na = strlen(a), nb = strlen(b);
-	unsigned short d[33][33];
-	if (na > 32 || nb > 32)
-		return SIZE_MAX;
-	for (size_t i = 0; i <= na; i++)
-		d[i][0] = (unsigned short)i;
-	for (size_t j = 0; j <= nb; j++)
-		d[0][j] = (unsigned short)j;
-	for (size_t i = 1; i <= na; i++) {
-		for (size_t j = 1; j <= nb; j++) {
-			unsigned short best = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
-			if (d[i - 1][j] + 1 < best)
-				best = d[i - 1][j] + 1;
-			if (d[i][j - 1] + 1 < best)
-				best = d[i][j - 1] + 1;
-			if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] &&
-			    d[i - 2][j - 2] + 1 < best)
-				best = d[i - 2][j - 2] + 1;
-			d[i][j] = best;
-		}
-	}
-	return d[na][nb];
-}
-
-/* Keeps in *best the candidate closest to s, if close enough to be a
- * likely typo: one edit for short words, two for longer ones, or a long
- * shared start ("translation" for "translate"), ranked last. */
-static void consider(const char *s, const char *candidate, const char **best,
-		     size_t *best_d)
-{
-	size_t d = edit_distance(s, candidate), nc = strlen(candidate), prefix = 0;
-	size_t limit = nc >= 5 ? 2 : 1;
-	while (s[prefix] && s[prefix] == candidate[prefix])
-		prefix++;
-	if (d > limit && prefix >= 4 && prefix + 2 >= nc)
-		d = limit + 1;
-	else if (d > limit)
-		return;
-	if (d < *best_d) {
-		*best = candidate;
-		*best_d = d;
-	}
-}
-
-/* " (did you mean "x"?)" or " (expected one of: a, b, c)". */
-static void hint(const char *s, const char *const *names, size_t n, char *buf,
-		 size_t size)
-{
-	const char *best = NULL;
-	size_t best_d = SIZE_MAX;
-	for (size_t k = 0; k < n; k++)
-		consider(s, names[k], &best, &best_d);
-	if (best) {
-		snprintf(buf, size, " (did you mean \"%s\"?)", best);
-		return;
-	}
-	size_t used = (size_t)snprintf(buf, size, " (expected one of:");
-	for (size_t k = 0; k < n && used < size; k++)
-		used += (size_t)snprintf(buf + used, size - used, "%s %s",
-					 k ? "," : "", names[k]);
-	if (used < size)
-		snprintf(buf + used, size - used, ")");
-}
 
 /* ---- values -------------------------------------------------------------- */
 
@@ -227,10 +25,10 @@ static bool read_number(struct loader *ld, const cJSON *node, double *out)
 {
 	char got[48];
 	if (!cJSON_IsNumber(node))
-		return fail_type(ld, node, "a number");
+		return loader_fail_type(ld, node, "a number");
 	if (!isfinite(node->valuedouble))
-		return fail(ld, false, SRT_ERR_INVALID, "must be a finite number, got %s",
-			    describe(ld, node, got, sizeof got));
+		return loader_fail(ld, false, SRT_ERR_INVALID, "must be a finite number, got %s",
+				   loader_describe(ld, node, got, sizeof got));
 	*out = node->valuedouble;
 	return true;
 }
@@ -240,12 +38,12 @@ static bool read_int(struct loader *ld, const cJSON *node, int lo, int hi, int *
 	char got[48];
 	double v;
 	if (!cJSON_IsNumber(node))
-		return fail_type(ld, node, "an integer");
+		return loader_fail_type(ld, node, "an integer");
 	v = node->valuedouble;
 	if (!(v >= lo && v <= hi && v == floor(v)))
-		return fail(ld, false, SRT_ERR_INVALID,
-			    "must be an integer from %d to %d, got %s", lo, hi,
-			    describe(ld, node, got, sizeof got));
+		return loader_fail(ld, false, SRT_ERR_INVALID,
+				   "must be an integer from %d to %d, got %s", lo, hi,
+				   loader_describe(ld, node, got, sizeof got));
 	*out = (int)v;
 	return true;
 }
@@ -266,23 +64,23 @@ static bool read_range(struct loader *ld, const cJSON *node, double lo, bool lo_
 	if (!isinf(hi) && w > 0 && (size_t)w < sizeof range)
 		snprintf(range + w, sizeof range - (size_t)w, " and %s %g",
 			 hi_open ? "<" : "<=", hi);
-	return fail(ld, false, SRT_ERR_INVALID, "must be a finite number %s, got %s",
-		    range, describe(ld, node, got, sizeof got));
+	return loader_fail(ld, false, SRT_ERR_INVALID, "must be a finite number %s, got %s",
+			   range, loader_describe(ld, node, got, sizeof got));
 }
 
 static bool read_triple(struct loader *ld, const cJSON *node, double v[3],
 			const char *expected, bool non_negative)
 {
 	if (!cJSON_IsArray(node) || cJSON_GetArraySize(node) != 3)
-		return fail_type(ld, node, expected);
+		return loader_fail_type(ld, node, expected);
 	size_t k = 0;
 	for (const cJSON *e = node->child; e; e = e->next, k++) {
-		push_index(ld, k);
+		loader_push_index(ld, k);
 		bool ok = non_negative ? read_range(ld, e, 0, false, INFINITY, false, &v[k])
 				       : read_number(ld, e, &v[k]);
 		if (!ok)
 			return false;
-		pop(ld);
+		loader_pop(ld);
 	}
 	return true;
 }
@@ -311,78 +109,16 @@ static bool read_choice(struct loader *ld, const cJSON *node, const char *what,
 {
 	char got[48], h[256];
 	if (!cJSON_IsString(node))
-		return fail_type(ld, node, "a string");
+		return loader_fail_type(ld, node, "a string");
 	for (size_t k = 0; k < n; k++) {
 		if (!strcmp(node->valuestring, names[k])) {
 			*out = (int)k;
 			return true;
 		}
 	}
-	hint(node->valuestring, names, n, h, sizeof h);
-	return fail(ld, false, SRT_ERR_INVALID, "unknown %s %s%s", what,
-		    describe(ld, node, got, sizeof got), h);
-}
-
-/* ---- objects and their members ------------------------------------------ */
-
-/* The line of the member with the given ordinal in the current object. */
-static int line_of_member(struct loader *ld, const char *key, size_t ordinal)
-{
-	push_key(ld, key, ordinal);
-	int line = here(ld, true).line;
-	pop(ld);
-	return line;
-}
-
-/* Sorts the members of the object node into out[k] for keys[k]. Any other
- * key is an error, as is a repeated one; "comment" (a string) is allowed
- * everywhere and ignored. what names the object for messages. */
-static bool read_members(struct loader *ld, const cJSON *node, const char *what,
-			 const char *const *keys, size_t nkeys, struct member *out)
-{
-	char expected[96];
-	snprintf(expected, sizeof expected, "an object (%s)", what);
-	for (size_t k = 0; k < nkeys; k++)
-		out[k] = (struct member){keys[k], NULL, 0};
-	if (!cJSON_IsObject(node))
-		return fail_type(ld, node, expected);
-	const cJSON *comment = NULL;
-	size_t comment_ord = 0, ord = 0;
-	for (const cJSON *c = node->child; c; c = c->next, ord++) {
-		size_t k;
-		for (k = 0; k < nkeys; k++)
-			if (!strcmp(c->string, keys[k]))
-				break;
-		const cJSON **seen = k < nkeys ? &out[k].node : &comment;
-		size_t *seen_ord = k < nkeys ? &out[k].ordinal : &comment_ord;
-		if (k == nkeys && strcmp(c->string, "comment")) {
-			char h[256];
-			hint(c->string, keys, nkeys, h, sizeof h);
-			push_key(ld, c->string, ord);
-			return fail(ld, true, SRT_ERR_INVALID, "unknown key in %s%s", what, h);
-		}
-		if (*seen) {
-			int first = line_of_member(ld, c->string, *seen_ord);
-			push_key(ld, c->string, ord);
-			return fail(ld, true, SRT_ERR_INVALID,
-				    "repeated key (first given on line %d)", first);
-		}
-		*seen = c;
-		*seen_ord = ord;
-	}
-	if (comment && !cJSON_IsString(comment)) {
-		push_key(ld, "comment", comment_ord);
-		return fail_type(ld, comment, "a string");
-	}
-	return true;
-}
-
-static bool require(struct loader *ld, const struct member *m, const char *what)
-{
-	if (m->node)
-		return true;
-	return fail(ld, false, SRT_ERR_INVALID, "missing \"%s\", which %s needs",
-		    m->key, what);
+	loader_hint(node->valuestring, names, n, h, sizeof h);
+	return loader_fail(ld, false, SRT_ERR_INVALID, "unknown %s %s%s", what,
+			   loader_describe(ld, node, got, sizeof got), h);
 }
 
 /* The get_* read an optional member; absent, *out keeps its default. */
@@ -390,10 +126,10 @@ static bool get_number(struct loader *ld, const struct member *m, double *out)
 {
 	if (!m->node)
 		return true;
-	push_member(ld, m);
+	loader_push_member(ld, m);
 	if (!read_number(ld, m->node, out))
 		return false;
-	pop(ld);
+	loader_pop(ld);
 	return true;
 }
 
@@ -402,10 +138,10 @@ static bool get_range(struct loader *ld, const struct member *m, double lo,
 {
 	if (!m->node)
 		return true;
-	push_member(ld, m);
+	loader_push_member(ld, m);
 	if (!read_range(ld, m->node, lo, lo_open, hi, hi_open, out))
 		return false;
-	pop(ld);
+	loader_pop(ld);
 	return true;
 }
 
@@ -413,10 +149,10 @@ static bool get_int(struct loader *ld, const struct member *m, int lo, int hi, i
 {
 	if (!m->node)
 		return true;
-	push_member(ld, m);
+	loader_push_member(ld, m);
 	if (!read_int(ld, m->node, lo, hi, out))
 		return false;
-	pop(ld);
+	loader_pop(ld);
 	return true;
 }
 
@@ -424,10 +160,10 @@ static bool get_vec3(struct loader *ld, const struct member *m, struct srt_vec3 
 {
 	if (!m->node)
 		return true;
-	push_member(ld, m);
+	loader_push_member(ld, m);
 	if (!read_vec3(ld, m->node, out))
 		return false;
-	pop(ld);
+	loader_pop(ld);
 	return true;
 }
 
@@ -435,10 +171,10 @@ static bool get_color(struct loader *ld, const struct member *m, struct srt_colo
 {
 	if (!m->node)
 		return true;
-	push_member(ld, m);
+	loader_push_member(ld, m);
 	if (!read_color(ld, m->node, out))
 		return false;
-	pop(ld);
+	loader_pop(ld);
 	return true;
 }
 
@@ -446,11 +182,11 @@ static bool get_bool(struct loader *ld, const struct member *m, bool *out)
 {
 	if (!m->node)
 		return true;
-	push_member(ld, m);
+	loader_push_member(ld, m);
 	if (!cJSON_IsBool(m->node))
-		return fail_type(ld, m->node, "true or false");
+		return loader_fail_type(ld, m->node, "true or false");
 	*out = cJSON_IsTrue(m->node);
-	pop(ld);
+	loader_pop(ld);
 	return true;
 }
 
@@ -459,10 +195,10 @@ static bool get_choice(struct loader *ld, const struct member *m, const char *wh
 {
 	if (!m->node)
 		return true;
-	push_member(ld, m);
+	loader_push_member(ld, m);
 	if (!read_choice(ld, m->node, what, names, n, out))
 		return false;
-	pop(ld);
+	loader_pop(ld);
 	return true;
 }
 
@@ -477,11 +213,11 @@ static bool fail_at_field(struct loader *ld, const struct srt_error *e,
 	for (size_t k = 0; colon && k < n; k++) {
 		if (strlen(m[k].key) == flen && !strncmp(m[k].key, e->message, flen)) {
 			/* an absent member is located at its object */
-			push_member(ld, &m[k]);
-			return fail(ld, false, e->code, "%s", colon + 2);
+			loader_push_member(ld, &m[k]);
+			return loader_fail(ld, false, e->code, "%s", colon + 2);
 		}
 	}
-	return fail(ld, false, e->code, "%s", e->message);
+	return loader_fail(ld, false, e->code, "%s", e->message);
 }
 
 /* ---- sections ------------------------------------------------------------ */
@@ -493,7 +229,7 @@ static bool read_render(struct loader *ld, const cJSON *node,
 					   "background", "ambient", "bounding_spheres"};
 	enum { WIDTH, HEIGHT, DEPTH, BACKGROUND, AMBIENT, BOUNDS, NKEYS };
 	struct member m[NKEYS];
-	return read_members(ld, node, "render settings", keys, NKEYS, m) &&
+	return loader_read_members(ld, node, "render settings", keys, NKEYS, m) &&
 	       get_int(ld, &m[WIDTH], 1, SRT_MAX_IMAGE_SIDE, &st->width) &&
 	       get_int(ld, &m[HEIGHT], 1, SRT_MAX_IMAGE_SIDE, &st->height) &&
 	       get_int(ld, &m[DEPTH], 0, SRT_MAX_DEPTH, &st->max_depth) &&
@@ -519,7 +255,7 @@ static bool read_camera(struct loader *ld, const cJSON *node,
 	enum { TYPE, POSITION, LOOK_AT, UP, REAL_W, REAL_H, PINHOLE_D, FOV, NKEYS };
 	struct member m[NKEYS];
 	int kind = (int)cam->kind;
-	if (!read_members(ld, node, "the camera", keys, NKEYS, m) ||
+	if (!loader_read_members(ld, node, "the camera", keys, NKEYS, m) ||
 	    !get_choice(ld, &m[TYPE], "camera type", camera_types, 4, &kind) ||
 	    !get_vec3(ld, &m[POSITION], &cam->position) ||
 	    !get_vec3(ld, &m[LOOK_AT], &cam->look_at) ||
@@ -534,9 +270,9 @@ static bool read_camera(struct loader *ld, const cJSON *node,
 	cam->kind = (enum srt_camera_kind)kind;
 	if (m[PINHOLE_D].node) {
 		if (m[FOV].node) {
-			push_member(ld, &m[PINHOLE_D]);
-			return fail(ld, false, SRT_ERR_INVALID,
-				    "give either fov or pinhole_distance, not both");
+			loader_push_member(ld, &m[PINHOLE_D]);
+			return loader_fail(ld, false, SRT_ERR_INVALID,
+					   "give either fov or pinhole_distance, not both");
 		}
 		cam->fov_deg = 0; /* camera_init: fov 0 means "use the distance" */
 	}
@@ -548,9 +284,9 @@ static bool read_camera(struct loader *ld, const cJSON *node,
 		/* position == look_at: blame look_at, or position if only it is given */
 		if (!strncmp(e.message, "look_at:", 8) && !m[LOOK_AT].node &&
 		    m[POSITION].node) {
-			push_member(ld, &m[POSITION]);
-			return fail(ld, false, e.code,
-				    "equals look_at (zero-length view direction)");
+			loader_push_member(ld, &m[POSITION]);
+			return loader_fail(ld, false, e.code,
+					   "equals look_at (zero-length view direction)");
 		}
 		return fail_at_field(ld, &e, m, NKEYS);
 	}
@@ -568,7 +304,7 @@ static bool read_material(struct loader *ld, const cJSON *node, int *index)
 	       TRANSPARENCY, IOR, NKEYS };
 	struct member m[NKEYS];
 	struct srt_material mat = srt_material_default();
-	if (!read_members(ld, node, "a material", material_keys, NKEYS, m) ||
+	if (!loader_read_members(ld, node, "a material", material_keys, NKEYS, m) ||
 	    !get_color(ld, &m[COLOR], &mat.color) ||
 	    !get_number(ld, &m[AMBIENT], &mat.ambient) ||
 	    !get_number(ld, &m[DIFFUSE], &mat.diffuse) ||
@@ -589,30 +325,30 @@ static bool read_material(struct loader *ld, const cJSON *node, int *index)
 static bool read_materials(struct loader *ld, const cJSON *node)
 {
 	if (!cJSON_IsObject(node))
-		return fail_type(ld, node, "an object of named materials");
+		return loader_fail_type(ld, node, "an object of named materials");
 	size_t n = (size_t)cJSON_GetArraySize(node), ord = 0;
 	ld->materials = calloc(n ? n : 1, sizeof *ld->materials);
 	if (!ld->materials)
-		return fail(ld, false, SRT_ERR_NOMEM, "out of memory");
+		return loader_fail(ld, false, SRT_ERR_NOMEM, "out of memory");
 	for (const cJSON *c = node->child; c; c = c->next, ord++) {
 		for (size_t k = 0; k < ld->nmaterials; k++) {
 			if (!strcmp(ld->materials[k].name, c->string)) {
-				int first = line_of_member(ld, c->string, k);
-				push_key(ld, c->string, ord);
-				return fail(ld, true, SRT_ERR_INVALID,
-					    "repeated material name (first defined on line %d)",
-					    first);
+				int first = loader_line_of_member(ld, c->string, k);
+				loader_push_key(ld, c->string, ord);
+				return loader_fail(ld, true, SRT_ERR_INVALID,
+						   "repeated material name (first defined on line %d)",
+						   first);
 			}
 		}
-		push_key(ld, c->string, ord);
+		loader_push_key(ld, c->string, ord);
 		if (!c->string[0])
-			return fail(ld, true, SRT_ERR_INVALID,
-				    "a material name must not be empty");
+			return loader_fail(ld, true, SRT_ERR_INVALID,
+					   "a material name must not be empty");
 		int index;
 		if (!read_material(ld, c, &index))
 			return false;
 		ld->materials[ld->nmaterials++] = (struct named_material){c->string, index};
-		pop(ld);
+		loader_pop(ld);
 	}
 	return true;
 }
@@ -623,7 +359,7 @@ static bool get_material_ref(struct loader *ld, const struct member *m, int *ind
 {
 	if (!m->node)
 		return true;
-	push_member(ld, m);
+	loader_push_member(ld, m);
 	if (cJSON_IsObject(m->node)) {
 		if (!read_material(ld, m->node, index))
 			return false;
@@ -633,25 +369,25 @@ static bool get_material_ref(struct loader *ld, const struct member *m, int *ind
 		for (k = 0; k < ld->nmaterials; k++) {
 			if (!strcmp(ld->materials[k].name, name))
 				break;
-			consider(name, ld->materials[k].name, &best, &best_d);
+			loader_consider(name, ld->materials[k].name, &best, &best_d);
 		}
 		if (k == ld->nmaterials) {
 			char got[48], h[128] = "";
 			if (best) {
 				char shown[64];
-				quote_source(best, strlen(best), shown, sizeof shown);
+				loader_quote_source(best, strlen(best), shown, sizeof shown);
 				snprintf(h, sizeof h, " (did you mean \"%s\"?)", shown);
 			}
 			else if (!ld->nmaterials)
 				snprintf(h, sizeof h, " (\"materials\" defines none)");
-			return fail(ld, false, SRT_ERR_INVALID, "unknown material %s%s",
-				    describe(ld, m->node, got, sizeof got), h);
+			return loader_fail(ld, false, SRT_ERR_INVALID, "unknown material %s%s",
+					   loader_describe(ld, m->node, got, sizeof got), h);
 		}
 		*index = ld->materials[k].index;
 	} else {
-		return fail_type(ld, m->node, "a material name or a material object");
+		return loader_fail_type(ld, m->node, "a material name or a material object");
 	}
-	pop(ld);
+	loader_pop(ld);
 	return true;
 }
 
@@ -662,8 +398,8 @@ static bool get_pivot(struct loader *ld, const struct member *pm, struct srt_piv
 	struct member m[NKEYS];
 	if (!pm->node)
 		return true;
-	push_member(ld, pm);
-	if (!read_members(ld, pm->node, "a pivot", keys, NKEYS, m) ||
+	loader_push_member(ld, pm);
+	if (!loader_read_members(ld, pm->node, "a pivot", keys, NKEYS, m) ||
 	    !get_vec3(ld, &m[TRANSLATE], &p->translate) ||
 	    !get_vec3(ld, &m[ROTATE], &p->rotate_deg) ||
 	    !get_number(ld, &m[SCALE], &p->scale))
@@ -671,7 +407,7 @@ static bool get_pivot(struct loader *ld, const struct member *pm, struct srt_piv
 	struct srt_error e;
 	if (!pivot_valid(p, &e))
 		return fail_at_field(ld, &e, m, NKEYS);
-	pop(ld);
+	loader_pop(ld);
 	return true;
 }
 
@@ -687,8 +423,8 @@ static bool read_light(struct loader *ld, const cJSON *node)
 	struct member m[NKEYS];
 	struct srt_light l = {{0, 0, 0}, {1, 1, 1}, 1.0, SRT_FALLOFF_NONE};
 	int falloff = (int)l.falloff;
-	if (!read_members(ld, node, "a light", keys, NKEYS, m) ||
-	    !require(ld, &m[POSITION], "a light") ||
+	if (!loader_read_members(ld, node, "a light", keys, NKEYS, m) ||
+	    !loader_require(ld, &m[POSITION], "a light") ||
 	    !get_vec3(ld, &m[POSITION], &l.position) ||
 	    !get_color(ld, &m[COLOR], &l.color) ||
 	    !get_number(ld, &m[INTENSITY], &l.intensity) ||
@@ -730,23 +466,23 @@ static const char *const mesh_keys[] = {"type", "material", "pivot", "file"};
 static bool add_mesh(struct loader *ld, struct member *m, int material,
 		     const struct srt_pivot *pivot)
 {
-	push_member(ld, &m[K_A]);
+	loader_push_member(ld, &m[K_A]);
 	if (!cJSON_IsString(m[K_A].node) || !m[K_A].node->valuestring[0])
-		return fail_type(ld, m[K_A].node, "a file name");
+		return loader_fail_type(ld, m[K_A].node, "a file name");
 	char *path = resolve_path(ld->base_dir, m[K_A].node->valuestring);
 	if (!path)
-		return fail(ld, false, SRT_ERR_NOMEM, "out of memory");
+		return loader_fail(ld, false, SRT_ERR_NOMEM, "out of memory");
 	struct srt_error e;
 	int id = srt_scene_add_mesh_file(ld->scene, path, material, pivot, &e);
 	bool ok = id >= 0;
 	/* the importer's message names the file; make sure of it */
 	if (!ok && strstr(e.message, path))
-		fail(ld, false, e.code, "%s", e.message);
+		loader_fail(ld, false, e.code, "%s", e.message);
 	else if (!ok)
-		fail(ld, false, e.code, "%s: %s", path, e.message);
+		loader_fail(ld, false, e.code, "%s: %s", path, e.message);
 	free(path);
 	if (ok)
-		pop(ld);
+		loader_pop(ld);
 	return ok;
 }
 
@@ -754,7 +490,7 @@ static bool read_object(struct loader *ld, const cJSON *node)
 {
 	struct member m[K_MAX] = {{NULL, NULL, 0}};
 	if (!cJSON_IsObject(node))
-		return fail_type(ld, node, "an object (a sphere, board or mesh)");
+		return loader_fail_type(ld, node, "an object (a sphere, board or mesh)");
 	/* the type decides which keys are allowed, so it is read first */
 	struct member type = {"type", NULL, 0};
 	size_t ord = 0;
@@ -762,8 +498,8 @@ static bool read_object(struct loader *ld, const cJSON *node)
 		if (!strcmp(c->string, "type"))
 			type = (struct member){"type", c, ord};
 	if (!type.node)
-		return fail(ld, false, SRT_ERR_INVALID,
-			    "missing \"type\" (one of: sphere, board, mesh)");
+		return loader_fail(ld, false, SRT_ERR_INVALID,
+				   "missing \"type\" (one of: sphere, board, mesh)");
 	int kind;
 	if (!get_choice(ld, &type, "object type", object_types, 3, &kind))
 		return false;
@@ -780,7 +516,7 @@ static bool read_object(struct loader *ld, const cJSON *node)
 	const char *what = types[kind].what;
 	int material = -1;
 	struct srt_pivot pivot = srt_pivot_identity();
-	if (!read_members(ld, node, what, types[kind].keys, types[kind].nkeys, m) ||
+	if (!loader_read_members(ld, node, what, types[kind].keys, types[kind].nkeys, m) ||
 	    !get_material_ref(ld, &m[K_MATERIAL], &material) ||
 	    !get_pivot(ld, &m[K_PIVOT], &pivot))
 		return false;
@@ -791,7 +527,7 @@ static bool read_object(struct loader *ld, const cJSON *node)
 	case OBJ_SPHERE: {
 		struct srt_vec3 center = {0, 0, 0};
 		double radius = 0;
-		if (!get_vec3(ld, &m[K_A], &center) || !require(ld, &m[K_B], what) ||
+		if (!get_vec3(ld, &m[K_A], &center) || !loader_require(ld, &m[K_B], what) ||
 		    !get_number(ld, &m[K_B], &radius))
 			return false;
 		id = srt_scene_add_sphere(ld->scene, center, radius, material, &pivot, &e);
@@ -800,7 +536,7 @@ static bool read_object(struct loader *ld, const cJSON *node)
 	case OBJ_BOARD: {
 		double width = 0, depth;
 		/* checked one by one: the scene's message names both */
-		if (!require(ld, &m[K_A], what) ||
+		if (!loader_require(ld, &m[K_A], what) ||
 		    !get_range(ld, &m[K_A], 0, true, INFINITY, false, &width))
 			return false;
 		depth = width; /* square unless told otherwise */
@@ -810,7 +546,7 @@ static bool read_object(struct loader *ld, const cJSON *node)
 		break;
 	}
 	case OBJ_MESH:
-		if (!require(ld, &m[K_A], what))
+		if (!loader_require(ld, &m[K_A], what))
 			return false;
 		return add_mesh(ld, m, material, &pivot);
 	}
@@ -824,13 +560,13 @@ static bool read_list(struct loader *ld, const cJSON *node, const char *expected
 		      bool (*fn)(struct loader *, const cJSON *))
 {
 	if (!cJSON_IsArray(node))
-		return fail_type(ld, node, expected);
+		return loader_fail_type(ld, node, expected);
 	size_t k = 0;
 	for (const cJSON *c = node->child; c; c = c->next, k++) {
-		push_index(ld, k);
+		loader_push_index(ld, k);
 		if (!fn(ld, c))
 			return false;
-		pop(ld);
+		loader_pop(ld);
 	}
 	return true;
 }
@@ -845,176 +581,49 @@ static bool read_scene(struct loader *ld, const cJSON *root)
 	struct srt_camera_desc cam = scene_default_camera();
 	int version = FORMAT_VERSION;
 
-	if (!read_members(ld, root, "a scene", keys, NKEYS, m) ||
+	if (!loader_read_members(ld, root, "a scene", keys, NKEYS, m) ||
 	    !get_int(ld, &m[VERSION], 1, INT32_MAX, &version))
 		return false;
 	if (version != FORMAT_VERSION) {
-		push_member(ld, &m[VERSION]);
-		return fail(ld, false, SRT_ERR_INVALID,
-			    "format version %d is newer than this sewerrt reads (%d)",
-			    version, FORMAT_VERSION);
+		loader_push_member(ld, &m[VERSION]);
+		return loader_fail(ld, false, SRT_ERR_INVALID,
+				   "format version %d is newer than this sewerrt reads (%d)",
+				   version, FORMAT_VERSION);
 	}
 	if (m[RENDER].node) {
-		push_member(ld, &m[RENDER]);
+		loader_push_member(ld, &m[RENDER]);
 		if (!read_render(ld, m[RENDER].node, &st))
 			return false;
-		pop(ld);
+		loader_pop(ld);
 	}
 	if (m[CAMERA].node) {
-		push_member(ld, &m[CAMERA]);
+		loader_push_member(ld, &m[CAMERA]);
 		if (!read_camera(ld, m[CAMERA].node, &st, &cam))
 			return false;
-		pop(ld);
+		loader_pop(ld);
 	}
 	/* materials before objects, whatever the order in the file */
 	if (m[MATERIALS].node) {
-		push_member(ld, &m[MATERIALS]);
+		loader_push_member(ld, &m[MATERIALS]);
 		if (!read_materials(ld, m[MATERIALS].node))
 			return false;
-		pop(ld);
+		loader_pop(ld);
 	}
 	if (m[LIGHTS].node) {
-		push_member(ld, &m[LIGHTS]);
+		loader_push_member(ld, &m[LIGHTS]);
 		if (!read_list(ld, m[LIGHTS].node, "an array of lights", read_light))
 			return false;
-		pop(ld);
+		loader_pop(ld);
 	}
 	if (m[OBJECTS].node) {
-		push_member(ld, &m[OBJECTS]);
+		loader_push_member(ld, &m[OBJECTS]);
 		if (!read_list(ld, m[OBJECTS].node, "an array of objects", read_object))
 			return false;
-		pop(ld);
+		loader_pop(ld);
 	}
 	srt_scene_set_settings(ld->scene, &st);
 	srt_scene_set_camera(ld->scene, &cam);
 	return true;
-}
-
-/* Is text cut short: a string or bracket still open at its end? */
-static bool ends_open(const char *t, size_t n)
-{
-	size_t depth = 0;
-	for (size_t i = 0; i < n; i++) {
-		if (t[i] == '"') {
-			for (i++; i < n && t[i] != '"'; i++)
-				if (t[i] == '\\')
-					i++;
-			if (i >= n)
-				return true;
-		} else if (t[i] == '{' || t[i] == '[') {
-			depth++;
-		} else if ((t[i] == '}' || t[i] == ']') && depth > 0) {
-			depth--;
-		}
-	}
-	return depth > 0;
-}
-
-static bool fail_syntax(struct loader *ld, size_t offset, const char *what)
-{
-	struct json_loc loc = json_loc_of_offset(ld->text, ld->len, offset);
-	return srt_fail(ld->err, SRT_ERR_PARSE, "%s:%d:%d: not valid JSON: %s",
-			ld->name, loc.line, loc.col, what);
-}
-
-static size_t skip_space(const char *t, size_t n, size_t i)
-{
-	while (i < n && (unsigned char)t[i] <= 32)
-		i++;
-	return i;
-}
-
-/* The bracket of the innermost container still open before offset q, or 0
- * (also when nesting is deeper than cJSON allows anyway). */
-static char innermost_open(const char *t, size_t q)
-{
-	char stack[CJSON_NESTING_LIMIT + 1];
-	size_t depth = 0;
-	for (size_t i = 0; i < q; i++) {
-		if (t[i] == '"') {
-			for (i++; i < q && t[i] != '"'; i++)
-				if (t[i] == '\\')
-					i++;
-		} else if (t[i] == '{' || t[i] == '[') {
-			if (depth == sizeof stack)
-				return 0;
-			stack[depth++] = t[i];
-		} else if ((t[i] == '}' || t[i] == ']') && depth > 0) {
-			depth--;
-		}
-	}
-	return depth ? stack[depth - 1] : 0;
-}
-
-/* Where an object key should start, cJSON has already stepped past the
- * quote it expected when it fails, so it reports the byte after the
- * culprit. Is off such a case? Then off - 1 is the culprit. */
-static bool key_was_expected(const char *t, size_t off)
-{
-	if (off == 0 || (unsigned char)t[off - 1] <= 32 || t[off - 1] == '"')
-		return false;
-	size_t k = off - 1;
-	while (k > 0 && (unsigned char)t[k - 1] <= 32)
-		k--;
-	return k > 0 && (t[k - 1] == '{' || t[k - 1] == ',') &&
-	       innermost_open(t, off - 1) == '{';
-}
-
-/* Parses ld->text; on failure sets the message and returns NULL. */
-static cJSON *parse(struct loader *ld)
-{
-	const char *t = ld->text;
-	size_t n = ld->len, start = n >= 3 && !memcmp(t, "\xEF\xBB\xBF", 3) ? 3 : 0;
-	const char *nul = memchr(t, '\0', n);
-	if (nul) {
-		fail_syntax(ld, (size_t)(nul - t), "a NUL byte");
-		return NULL;
-	}
-	if (skip_space(t, n, start) == n) {
-		fail_syntax(ld, n, "the text is empty (a scene is a JSON object)");
-		return NULL;
-	}
-	/* cJSON can read one byte past the given length (it looks for a key's
-	 * quote without a bounds check), so it gets a terminated copy */
-	char *copy = malloc(n + 1);
-	if (!copy) {
-		srt_fail(ld->err, SRT_ERR_NOMEM, "%s: out of memory", ld->name);
-		return NULL;
-	}
-	memcpy(copy, t, n);
-	copy[n] = '\0';
-	const char *end = NULL;
-	cJSON *root = cJSON_ParseWithLengthOpts(copy, n, &end, false);
-	size_t off = end && end >= copy && end <= copy + n ? (size_t)(end - copy) : 0;
-	free(copy);
-	char what[96], tok[40];
-	if (!root) {
-		/* cJSON reports the end of a cut-short text as its last byte */
-		if (off + 1 >= n && ends_open(t, n)) {
-			fail_syntax(ld, n, "unexpected end of the text (something is not closed)");
-		} else if (key_was_expected(t, off)) {
-			off--;
-			quote_source(t + off, json_token_length(t, n, off), tok, sizeof tok);
-			snprintf(what, sizeof what, "expected a \"key\" in double quotes, got '%s'",
-				 tok);
-			fail_syntax(ld, off, what);
-		} else {
-			quote_source(t + off, json_token_length(t, n, off), tok, sizeof tok);
-			snprintf(what, sizeof what, "unexpected '%s'", tok);
-			fail_syntax(ld, off, what);
-		}
-		return NULL;
-	}
-	off = skip_space(t, n, off);
-	if (off < n) {
-		quote_source(t + off, json_token_length(t, n, off), tok, sizeof tok);
-		snprintf(what, sizeof what, "unexpected '%s' after the end of the document",
-			 tok);
-		fail_syntax(ld, off, what);
-		cJSON_Delete(root);
-		return NULL;
-	}
-	return root;
 }
 
 struct srt_scene *srt_scene_load_json(const char *text, size_t len, const char *name,
@@ -1029,7 +638,7 @@ struct srt_scene *srt_scene_load_json(const char *text, size_t len, const char *
 		.err = err ? err : &scratch,
 	};
 	srt_error_clear(ld.err);
-	cJSON *root = parse(&ld);
+	cJSON *root = loader_parse(&ld);
 	if (!root)
 		return NULL;
 	ld.scene = srt_scene_create(ld.err);
@@ -1040,78 +649,4 @@ struct srt_scene *srt_scene_load_json(const char *text, size_t len, const char *
 	free(ld.materials);
 	cJSON_Delete(root);
 	return ld.scene;
-}
-
-/* Reads a whole file into a new buffer (NUL-terminated for convenience). */
-static char *read_file(const char *path, size_t *len, struct srt_error *err)
-{
-	FILE *f = fopen(path, "rb");
-	if (!f) {
-		srt_fail(err, SRT_ERR_IO, "%s: cannot open the scene file: %s", path,
-			 strerror(errno));
-		return NULL;
-	}
-	size_t n = 0, cap = 0;
-	char *buf = NULL;
-	for (;;) {
-		if (cap - n < 4096) {
-			size_t nc = cap ? cap * 2 : 65536;
-			char *p = nc <= MAX_FILE_BYTES + 1 ? realloc(buf, nc) : NULL;
-			if (!p) {
-				srt_fail(err, nc > MAX_FILE_BYTES + 1 ? SRT_ERR_IO : SRT_ERR_NOMEM,
-					 "%s: the scene file is too large", path);
-				goto fail;
-			}
-			buf = p;
-			cap = nc;
-		}
-		size_t got = fread(buf + n, 1, cap - n - 1, f);
-		n += got;
-		if (got == 0)
-			break;
-	}
-	if (ferror(f)) {
-		srt_fail(err, SRT_ERR_IO, "%s: cannot read the scene file: %s", path,
-			 strerror(errno));
-		goto fail;
-	}
-	fclose(f);
-	buf[n] = '\0';
-	*len = n;
-	return buf;
-fail:
-	free(buf);
-	fclose(f);
-	return NULL;
-}
-
-struct srt_scene *srt_scene_load_file(const char *path, struct srt_error *err)
-{
-	srt_error_clear(err);
-	if (!path || !path[0]) {
-		srt_fail(err, SRT_ERR_INVALID, "no scene file name given");
-		return NULL;
-	}
-	size_t len;
-	char *text = read_file(path, &len, err);
-	if (!text)
-		return NULL;
-	/* mesh paths are relative to the scene file's folder */
-	char *dir = NULL;
-	const char *slash = strrchr(path, '/');
-	if (slash) {
-		size_t n = slash == path ? 1 : (size_t)(slash - path);
-		dir = malloc(n + 1);
-		if (!dir) {
-			free(text);
-			srt_fail(err, SRT_ERR_NOMEM, "out of memory");
-			return NULL;
-		}
-		memcpy(dir, path, n);
-		dir[n] = '\0';
-	}
-	struct srt_scene *s = srt_scene_load_json(text, len, path, dir, err);
-	free(dir);
-	free(text);
-	return s;
 }

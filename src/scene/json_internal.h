@@ -1,0 +1,99 @@
+/* What the JSON scene loader's files share: the loader's state, the path
+ * stack and messages (json_report.c), strict key checking and suggestions
+ * (json_keys.c) and syntax-error diagnosis (json_syntax.c), used by the
+ * schema walk (scene_json.c). Not part of the library's interface; the
+ * loader_ prefix keeps these names apart from everything else. */
+#ifndef SRT_SCENE_JSON_INTERNAL_H
+#define SRT_SCENE_JSON_INTERNAL_H
+
+#include <cJSON.h>
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "core/error.h"
+#include "scene/json_locate.h"
+
+struct named_material {
+	const char *name; /* points into the cJSON tree */
+	int index;
+};
+
+struct loader {
+	const char *text;
+	size_t len;
+	const char *name;     /* labels messages */
+	const char *base_dir; /* for relative mesh paths, may be NULL */
+	struct srt_error *err;
+	struct srt_scene *scene;
+	struct json_path path; /* where we are */
+	struct named_material *materials;
+	size_t nmaterials;
+};
+
+/* One member of a JSON object, looked up by key in a table of known keys. */
+struct member {
+	const char *key;
+	const cJSON *node; /* NULL: absent */
+	size_t ordinal;    /* position among the object's members */
+};
+
+/* ---- the path stack (json_report.c) -------------------------------------- */
+
+/* A failing reader returns without popping: the first error ends the load,
+ * and the path still says where it happened. */
+void loader_push_key(struct loader *ld, const char *key, size_t ordinal);
+void loader_push_index(struct loader *ld, size_t index);
+/* An absent member (node NULL) is pushed to be found by key. */
+void loader_push_member(struct loader *ld, const struct member *m);
+void loader_pop(struct loader *ld);
+
+/* The line of the member with the given ordinal in the current object. */
+int loader_line_of_member(struct loader *ld, const char *key, size_t ordinal);
+
+/* ---- messages (json_report.c) -------------------------------------------- */
+
+/* Sets the one message, "name:line:col: path: what", for the value at the
+ * current path (or its key, at_key), and returns false. */
+bool loader_fail(struct loader *ld, bool at_key, enum srt_status code,
+		 const char *fmt, ...) SRT_PRINTF(4, 5);
+
+/* "must be <expected>, got <what node is>" at the current path. */
+bool loader_fail_type(struct loader *ld, const cJSON *node, const char *expected);
+
+/* What the value at the current path is, for "got ...": its own text for
+ * scalars (so 1e999 reads 1e999, not inf), its shape for containers. */
+const char *loader_describe(const struct loader *ld, const cJSON *node, char *buf,
+			    size_t size);
+
+/* Copies source text for a message, control characters made visible as
+ * '?', cut with "..." when longer than the buffer allows. */
+void loader_quote_source(const char *src, size_t n, char *buf, size_t size);
+
+/* ---- keys and suggestions (json_keys.c) ---------------------------------- */
+
+/* Keeps in *best the candidate closest to s, if close enough to be a
+ * likely typo: one edit for short words, two for longer ones, or a long
+ * shared start ("translation" for "translate"), ranked last. *best_d
+ * starts at SIZE_MAX. */
+void loader_consider(const char *s, const char *candidate, const char **best,
+		     size_t *best_d);
+
+/* " (did you mean "x"?)" or " (expected one of: a, b, c)". */
+void loader_hint(const char *s, const char *const *names, size_t n, char *buf,
+		 size_t size);
+
+/* Sorts the members of the object node into out[k] for keys[k]. Any other
+ * key is an error, as is a repeated one; "comment" (a string) is allowed
+ * everywhere and ignored. what names the object for messages. */
+bool loader_read_members(struct loader *ld, const cJSON *node, const char *what,
+			 const char *const *keys, size_t nkeys, struct member *out);
+
+/* Fails with "missing "key", which <what> needs" when m is absent. */
+bool loader_require(struct loader *ld, const struct member *m, const char *what);
+
+/* ---- syntax (json_syntax.c) ---------------------------------------------- */
+
+/* Parses ld->text; on failure sets the message and returns NULL. */
+cJSON *loader_parse(struct loader *ld);
+
+#endif

@@ -1,0 +1,181 @@
+/* The recursive tracer: depth limit, total internal reflection, shadow
+ * segments, coloured glass, the weight cut-off. Single rays through a
+ * 1 x 1 plain camera, values worked by hand. */
+#include <stddef.h>
+
+#include "sewerrt/sewerrt.h"
+#include "test.h"
+
+static const struct srt_color black = {0, 0, 0};
+
+/* One pixel, the ray from pos along dir (plain camera, 1 x 1). */
+static struct srt_color one_ray(struct srt_scene *s, struct srt_vec3 pos,
+				struct srt_vec3 at, int depth, struct srt_render_stats *st)
+{
+	struct srt_camera_desc c = {SRT_CAMERA_PLAIN, pos, at, {0, 1, 0}, 1e-6, 0, 0, 0};
+	if (pos.x == at.x && pos.z == at.z)
+		c.up = (struct srt_vec3){0, 0, -1};
+	struct srt_render_settings rs = {1, 1, depth, black, {1, 1, 1}, true, 1};
+	struct srt_color out = {-1, -1, -1};
+	if (!CHECK(srt_scene_commit(s, NULL)))
+		return out;
+	struct srt_image *img = srt_render(s, &c, &rs, st, NULL);
+	if (CHECK(img != NULL))
+		out = srt_image_pixel(img, 0, 0);
+	srt_image_destroy(img);
+	return out;
+}
+
+static struct srt_material ambient_only(double a, double refl, double transp)
+{
+	struct srt_material m = {{1, 1, 1}, a, 0, 0, 1, refl, transp, 1.5};
+	return m;
+}
+
+static void mirror_chain_stops_at_depth(void)
+{
+	/* Two facing mirrors (reflection 0.5, ambient 0.1), the ray bouncing
+	 * between them along z. Each hit adds 0.1 weighted by 0.5^level, the
+	 * last one (at the depth limit) spawns nothing: depth 3 gives
+	 * 0.1 (1 + 0.5 + 0.25 + 0.125) = 0.1875 from 3 secondary rays. */
+	for (int depth = 0; depth <= 3; depth++) {
+		struct srt_scene *s = srt_scene_create(NULL);
+		struct srt_material m = ambient_only(0.1, 0.5, 0);
+		int mi = srt_scene_add_material(s, &m, NULL);
+		struct srt_pivot a = {{0, 0, 0}, {90, 0, 0}, 1};  /* normal +z */
+		struct srt_pivot b = {{0, 0, 10}, {-90, 0, 0}, 1}; /* normal -z */
+		srt_scene_add_board(s, 4, 4, mi, &a, NULL);
+		srt_scene_add_board(s, 4, 4, mi, &b, NULL);
+		struct srt_render_stats st;
+		struct srt_color c = one_ray(s, (struct srt_vec3){0, 0, 5},
+					     (struct srt_vec3){0, 0, 0}, depth, &st);
+		double want = 0.0, w = 1.0;
+		for (int k = 0; k <= depth; k++, w *= 0.5)
+			want += 0.1 * w;
+		CHECK_NEAR(c.r, want, 1e-6);
+		CHECK(st.secondary_rays == (unsigned)depth);
+		srt_scene_destroy(s);
+	}
+}
+
+static void total_internal_reflection_keeps_the_weight(void)
+{
+	/* Inside a glass sphere (ior 1.5, transparency 1, ambient 0.1), a ray
+	 * at height 0.9 along -z meets the surface at cos(incidence) =
+	 * sqrt(1 - 0.81) = 0.436, i.e. 64 deg > asin(1/1.5) = 41.8 deg: totally
+	 * reflected, and (a sphere keeps the angle) so at every later hit.
+	 * The transparency weight goes to the reflection, so each of the
+	 * depth + 1 hits adds 0.1 in full: depth 3 -> 0.4. */
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material m = ambient_only(0.1, 0, 1.0);
+	int mi = srt_scene_add_material(s, &m, NULL);
+	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1, mi, NULL, NULL);
+	struct srt_render_stats st;
+	struct srt_color c = one_ray(s, (struct srt_vec3){0, 0.9, 0},
+				     (struct srt_vec3){0, 0.9, -1}, 3, &st);
+	CHECK_NEAR(c.g, 0.4, 1e-6);
+	CHECK(st.secondary_rays == 3);
+	srt_scene_destroy(s);
+}
+
+static void refraction_enters_and_leaves(void)
+{
+	/* A ray through the centre of a glass sphere passes straight (normal
+	 * incidence both ways): entering, then leaving, then the background.
+	 * The glass is coloured (1, 0.5, 0.25), transparency 0.8, ambient 0:
+	 * it filters twice, so a white board behind it (ambient 1) shows
+	 * 0.8^2 * (1, 0.25, 0.0625). */
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material g = {{1, 0.5, 0.25}, 0, 0, 0, 1, 0, 0.8, 1.5};
+	struct srt_material w = {{1, 1, 1}, 1, 0, 0, 1, 0, 0, 1};
+	int gi = srt_scene_add_material(s, &g, NULL);
+	int wi = srt_scene_add_material(s, &w, NULL);
+	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1, gi, NULL, NULL);
+	struct srt_pivot back = {{0, 0, -5}, {90, 0, 0}, 1};
+	srt_scene_add_board(s, 4, 4, wi, &back, NULL);
+	struct srt_render_stats st;
+	struct srt_color c = one_ray(s, (struct srt_vec3){0, 0, 5},
+				     (struct srt_vec3){0, 0, 0}, 5, &st);
+	CHECK_NEAR(c.r, 0.64, 1e-6);
+	CHECK_NEAR(c.g, 0.16, 1e-6);
+	CHECK_NEAR(c.b, 0.04, 1e-6);
+	CHECK(st.secondary_rays == 2);
+	srt_scene_destroy(s);
+}
+
+static void board_glass_is_thin(void)
+{
+	/* A transparent board has no inside: a ray at 45 deg passes straight
+	 * on. Behind it at z = -4 a small white board (ambient 1) at x = -4
+	 * is hit only by an unbent ray from (0,0,0) along (-1,0,-1). */
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material g = {{1, 1, 1}, 0, 0, 0, 1, 0, 1.0, 1.5};
+	struct srt_material w = {{1, 1, 1}, 1, 0, 0, 1, 0, 0, 1};
+	int gi = srt_scene_add_material(s, &g, NULL);
+	int wi = srt_scene_add_material(s, &w, NULL);
+	struct srt_pivot sheet = {{0, 0, -1}, {90, 0, 0}, 1};
+	struct srt_pivot target = {{-4, 0, -4}, {90, 0, 0}, 1};
+	srt_scene_add_board(s, 10, 10, gi, &sheet, NULL);
+	srt_scene_add_board(s, 0.5, 0.5, wi, &target, NULL);
+	struct srt_color c = one_ray(s, (struct srt_vec3){0, 0, 0},
+				     (struct srt_vec3){-1, 0, -1}, 5, NULL);
+	CHECK_NEAR(c.r, 1.0, 1e-6);
+	srt_scene_destroy(s);
+}
+
+static void occluder_beyond_the_light_casts_no_shadow(void)
+{
+	/* A board under a light at height 5 (intensity 1, no fall-off,
+	 * diffuse 0.5): the point below it is lit 0.5 even with an opaque
+	 * sphere above the light; one between them blocks it. */
+	for (int between = 0; between <= 1; between++) {
+		struct srt_scene *s = srt_scene_create(NULL);
+		struct srt_material m = {{1, 1, 1}, 0, 0.5, 0, 1, 0, 0, 1};
+		int mi = srt_scene_add_material(s, &m, NULL);
+		srt_scene_add_board(s, 10, 10, mi, NULL, NULL);
+		double y = between ? 2.5 : 9.0;
+		srt_scene_add_sphere(s, (struct srt_vec3){0, y, 0}, 1, mi, NULL, NULL);
+		struct srt_light l = {{0, 5, 0}, {1, 1, 1}, 1, SRT_FALLOFF_NONE};
+		srt_scene_add_light(s, &l, NULL);
+		/* look from the side at the point under the light, (0, 0, 0),
+		 * past the sphere (x = 0, y 1.5..3.5) */
+		struct srt_color c = one_ray(s, (struct srt_vec3){0.0, 0.5, 3},
+					     (struct srt_vec3){0.0, 0.0, 0}, 0, NULL);
+		/* hit point (0, 0, 0): l = (0, 1, 0), n = (0, 1, 0) */
+		CHECK_NEAR(c.r, between ? 0.0 : 0.5, 1e-6);
+		srt_scene_destroy(s);
+	}
+}
+
+static void weight_cut_off_bounds_the_ray_tree(void)
+{
+	/* A sphere that reflects and refracts half and half inside a mirror
+	 * sphere doubles the rays at each level without a cut-off; with it a
+	 * ray weighing less than 1/512 is not traced, so at most about
+	 * 2^10 rays follow one pixel however deep the limit. */
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material half = {{1, 1, 1}, 0.1, 0, 0, 1, 0.5, 0.5, 1.3};
+	struct srt_material mirror = {{1, 1, 1}, 0.1, 0, 0, 1, 0.9, 0, 1};
+	int hi = srt_scene_add_material(s, &half, NULL);
+	int mi = srt_scene_add_material(s, &mirror, NULL);
+	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1, hi, NULL, NULL);
+	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 3, mi, NULL, NULL);
+	struct srt_render_stats st;
+	one_ray(s, (struct srt_vec3){0.3, 0.2, 2}, (struct srt_vec3){0.3, 0.2, 0},
+		SRT_MAX_DEPTH, &st);
+	CHECK(st.secondary_rays > 20);
+	CHECK(st.secondary_rays < 4096);
+	srt_scene_destroy(s);
+}
+
+const struct test_case tests_tracer[] = {
+	{"mirror_chain_stops_at_depth", mirror_chain_stops_at_depth},
+	{"total_internal_reflection_keeps_the_weight",
+	 total_internal_reflection_keeps_the_weight},
+	{"refraction_enters_and_leaves", refraction_enters_and_leaves},
+	{"board_glass_is_thin", board_glass_is_thin},
+	{"occluder_beyond_the_light_casts_no_shadow",
+	 occluder_beyond_the_light_casts_no_shadow},
+	{"weight_cut_off_bounds_the_ray_tree", weight_cut_off_bounds_the_ray_tree},
+	{NULL, NULL},
+};
