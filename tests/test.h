@@ -21,6 +21,17 @@ bool test_check_near(double got, double want, double tol, const char *expr,
 #define CHECK_NEAR(got, want, tol) \
 	test_check_near((got), (want), (tol), #got, __FILE__, __LINE__)
 
+/* A struct vec3 against (wx, wy, wz), component by component. */
+#define CHECK_VEC(got, wx, wy, wz, tol)        \
+	do {                                   \
+		struct vec3 g_ = (got);        \
+		CHECK_NEAR(g_.x, (wx), (tol)); \
+		CHECK_NEAR(g_.y, (wy), (tol)); \
+		CHECK_NEAR(g_.z, (wz), (tol)); \
+	} while (0)
+
+#define PI 3.14159265358979323846
+
 /* Path of the built program and folder (SEWERRT_BIN, SEWERRT_BUILD). */
 const char *test_bin(void);
 const char *test_build_dir(void);

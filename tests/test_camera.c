@@ -9,15 +9,6 @@
 #include "test.h"
 
 #define TOL 1e-12
-#define PI 3.14159265358979323846
-
-#define CHECK_VEC(got, wx, wy, wz, tol)        \
-	do {                                   \
-		struct vec3 g_ = (got);        \
-		CHECK_NEAR(g_.x, (wx), (tol)); \
-		CHECK_NEAR(g_.y, (wy), (tol)); \
-		CHECK_NEAR(g_.z, (wz), (tol)); \
-	} while (0)
 
 static struct srt_camera_desc desc(enum srt_camera_kind kind, struct srt_vec3 pos,
 				   struct srt_vec3 look, struct srt_vec3 up)

@@ -16,13 +16,6 @@
 
 #define DATA "tests/data/mesh/"
 
-#define CHECK_VEC(v, X, Y, Z, tol)              \
-	do {                                    \
-		CHECK_NEAR((v).x, (X), (tol));  \
-		CHECK_NEAR((v).y, (Y), (tol));  \
-		CHECK_NEAR((v).z, (Z), (tol));  \
-	} while (0)
-
 static bool names(const struct srt_error *err, const char *text)
 {
 	return strstr(err->message, text) != NULL;
