@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -240,12 +241,6 @@ int main(int argc, char **argv)
 		return rc == 1 ? 0 : 2;
 
 	struct srt_error err = {0};
-	/* refuse an unwritable output now, not after a long render */
-	if (!srt_image_path_check(o.output, &err) ||
-	    (o.mask && !srt_image_path_check(o.mask, &err))) {
-		fprintf(stderr, "sewerrt: %s\n", err.message);
-		return 1;
-	}
 	struct srt_scene *scene = o.scene_path ? srt_scene_load_file(o.scene_path, &err)
 					       : srt_scene_create_default(&err);
 	struct srt_image *img = NULL;
@@ -256,18 +251,30 @@ int main(int argc, char **argv)
 	struct srt_render_settings st = srt_scene_settings(scene);
 	if (!apply_overrides(&o, &cam, &st))
 		goto done;
+	struct srt_output outputs[2] = {{SRT_OUTPUT_COLOR, o.output},
+					{SRT_OUTPUT_MASK, o.mask}};
+	size_t noutputs = o.mask ? 2 : 1;
+	/* refuse an unwritable output now, not after a long render */
+	if (!srt_image_check_outputs(outputs, noutputs, st.width, st.height, &err))
+		goto fail;
 	if (!srt_scene_commit(scene, &err))
 		goto fail;
 	struct srt_render_stats stats;
 	img = srt_render(scene, &cam, &st, &stats, &err);
 	if (!img)
 		goto fail;
-	if (!srt_image_write(img, o.output, &err))
+	/* An interrupt waits until the files are written or removed, so it
+	 * leaves no temporary file behind. */
+	sigset_t stop, old;
+	sigemptyset(&stop);
+	sigaddset(&stop, SIGINT);
+	sigaddset(&stop, SIGTERM);
+	sigaddset(&stop, SIGHUP);
+	sigprocmask(SIG_BLOCK, &stop, &old);
+	bool written = srt_image_write_outputs(img, outputs, noutputs, &err);
+	sigprocmask(SIG_SETMASK, &old, NULL);
+	if (!written)
 		goto fail;
-	if (o.mask && !srt_image_write_mask(img, o.mask, &err)) {
-		remove(o.output); /* a failed run leaves no output behind */
-		goto fail;
-	}
 	printf("%s: %dx%d, %llu rays (%llu primary, %llu secondary, %llu shadow), %.3f s\n",
 	       o.output, st.width, st.height,
 	       (unsigned long long)(stats.primary_rays + stats.secondary_rays + stats.shadow_rays),

@@ -279,6 +279,32 @@ left=$(ls -A "$out")
 [ -z "$(ls -A "$out/taken.png")" ] || bad "wrote into the folder"
 end
 
+# a mask that cannot be written: the existing image is kept as it was
+begin unwritable_mask_keeps_image
+printf old >"$out/img.png"
+run 1 "$THESIS" --width 64 --height 48 -o "$out/img.png" --mask "$out/none/m.png"
+one_error_line
+says "m.png"
+[ "$(cat "$out/img.png")" = old ] || bad "the existing image was changed"
+left=$(ls -A "$out")
+[ "$left" = img.png ] || bad "output folder holds: $(echo $left)"
+end
+
+begin image_and_mask_same_file
+run 1 "$THESIS" --width 64 --height 48 -o "$out/img.png" --mask "$out/img.png"
+one_error_line
+says "named for two outputs"
+nothing_written
+end
+
+begin scene_is_a_fifo
+mkfifo "$TMP/scenes/fifo.json"
+run 1 "$TMP/scenes/fifo.json" --width 64 --height 48 -o "$out/img.png"
+one_error_line
+says "not a regular file"
+nothing_written
+end
+
 begin unwritable_root_output
 run 1 "$THESIS" --width 64 --height 48 -o /nonexistent-dir/x.png
 one_error_line

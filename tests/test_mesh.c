@@ -365,8 +365,29 @@ static void unparsable_file(void)
 	/* assimp refuses these; its reason follows ours */
 	check_rejected(DATA "bad_header.ply", SRT_ERR_PARSE, "cannot read mesh: ");
 	check_rejected("tests/test.h", SRT_ERR_PARSE, "cannot read mesh: ");
-	/* assimp reads only points out of this one: nothing to render */
-	check_rejected(DATA "truncated.ply", SRT_ERR_INVALID, "no triangles");
+	/* 3 vertices of 3 ASCII numbers and a face need 20 bytes at least
+	 * ("0 " each); the body holds 12: refused before assimp reads it */
+	check_rejected(DATA "truncated.ply", SRT_ERR_PARSE, "promises at least 20 bytes");
+	check_rejected(DATA "points_only.obj", SRT_ERR_INVALID, "no triangles");
+}
+
+static void header_counts_checked_before_import(void)
+{
+	/* assimp would allocate what these headers claim before reading:
+	 * 500e6 binary vertices of 3 floats = 6e9 bytes; 3e9 OFF vertices of
+	 * "x y z" (6 bytes at least) + 1 face (8) = 18000000008 bytes */
+	check_rejected(DATA "huge_count.ply", SRT_ERR_PARSE,
+		       "promises at least 6000000000 bytes");
+	check_rejected(DATA "huge_count.off", SRT_ERR_PARSE,
+		       "promises at least 18000000008 bytes");
+	/* a FIFO would block the reader; it is refused unread */
+	char fifo[256];
+	snprintf(fifo, sizeof fifo, "%s/mesh-fifo.obj", test_build_dir());
+	unlink(fifo);
+	if (CHECK(mkfifo(fifo, 0600) == 0)) {
+		check_rejected(fifo, SRT_ERR_IO, "not a regular file");
+		unlink(fifo);
+	}
 }
 
 static void non_finite_rejected(void)
@@ -634,6 +655,7 @@ const struct test_case tests_mesh[] = {
 	{"node_hierarchy_applied", node_hierarchy_applied},
 	{"missing_file", missing_file},
 	{"unparsable_file", unparsable_file},
+	{"header_counts_checked_before_import", header_counts_checked_before_import},
 	{"non_finite_rejected", non_finite_rejected},
 	{"bounding_sphere_of_mesh", bounding_sphere_of_mesh},
 	{"pivot_applied_to_mesh", pivot_applied_to_mesh},

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "image/image_impl.h"
 #include "sewerrt/sewerrt.h"
@@ -232,7 +233,99 @@ static void default_scene_matches_reference(void)
 	srt_image_destroy(img);
 }
 
+/* ---- writing ---- */
+
+static bool file_holds(const char *path, const char *text)
+{
+	char buf[64] = "";
+	FILE *f = fopen(path, "rb");
+	if (!f)
+		return false;
+	size_t n = fread(buf, 1, sizeof buf - 1, f);
+	fclose(f);
+	buf[n] = '\0';
+	return !strcmp(buf, text);
+}
+
+static int files_in(const char *dir)
+{
+	char cmd[600];
+	snprintf(cmd, sizeof cmd, "ls -A '%s' | wc -l", dir);
+	FILE *p = popen(cmd, "r");
+	int n = -1;
+	if (p) {
+		if (fscanf(p, "%d", &n) != 1)
+			n = -1;
+		pclose(p);
+	}
+	return n;
+}
+
+static void outputs_are_all_or_nothing(void)
+{
+	/* The image writes, the mask cannot (its folder does not exist): the
+	 * existing image must survive untouched, and no temporary is left. */
+	char dir[512], img_path[600], mask_path[600];
+	snprintf(dir, sizeof dir, "%s/out-test", test_build_dir());
+	mkdir(dir, 0755);
+	snprintf(img_path, sizeof img_path, "%s/keep.png", dir);
+	snprintf(mask_path, sizeof mask_path, "%s/no-such-folder/mask.png", dir);
+	FILE *f = fopen(img_path, "wb");
+	if (!CHECK(f != NULL))
+		return;
+	fputs("old", f);
+	fclose(f);
+	struct srt_image *img = srt_image_create(4, 4, NULL);
+	struct srt_output outs[2] = {{SRT_OUTPUT_COLOR, img_path}, {SRT_OUTPUT_MASK, mask_path}};
+	struct srt_error err = {0};
+	CHECK(!srt_image_write_outputs(img, outs, 2, &err));
+	CHECK(err.code == SRT_ERR_IO && strstr(err.message, "mask.png") != NULL);
+	CHECK(file_holds(img_path, "old"));
+	CHECK(files_in(dir) == 1);
+	/* two outputs naming one file are refused before anything is written */
+	outs[1].path = img_path;
+	CHECK(!srt_image_write_outputs(img, outs, 2, &err));
+	CHECK(strstr(err.message, "named for two outputs") != NULL);
+	CHECK(!srt_image_check_outputs(outs, 2, 4, 4, &err));
+	/* both written: a PNG and a mask PNG */
+	snprintf(mask_path, sizeof mask_path, "%s/mask.png", dir);
+	outs[1].path = mask_path;
+	CHECK(srt_image_write_outputs(img, outs, 2, &err));
+	int w = 0, h = 0;
+	uint8_t *back = read_png_rgb(mask_path, &w, &h);
+	CHECK(back != NULL && w == 4 && h == 4 && back[0] == 0); /* mask 0: no ray */
+	free(back);
+	CHECK(files_in(dir) == 2);
+	unlink(img_path);
+	unlink(mask_path);
+	rmdir(dir);
+	srt_image_destroy(img);
+}
+
+static void sizes_beyond_memory_or_png_are_refused(void)
+{
+	/* 65536^2 pixels at 13 bytes each are 52 GiB: more than any machine
+	 * we run on, refused before allocating */
+	struct srt_error err = {0};
+	double have = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
+	if (have < 52.0 * (1 << 30)) {
+		CHECK(srt_image_create(65536, 65536, &err) == NULL);
+		CHECK(err.code == SRT_ERR_NOMEM &&
+		      strstr(err.message, "needs 52.0 GiB") != NULL);
+	} else {
+		printf("  skip: this machine has %.0f GiB\n", have / (1 << 30));
+	}
+	/* PNG's one-piece writer takes at most 4 GiB of pixels: 40000^2 RGB
+	 * (4.8e9 bytes) is refused, its mask (1.6e9) is not */
+	struct srt_output color = {SRT_OUTPUT_COLOR, "x.png"};
+	CHECK(!srt_image_check_outputs(&color, 1, 40000, 40000, &err));
+	CHECK(strstr(err.message, "too large for a PNG") != NULL);
+	CHECK(srt_image_check_outputs(&color, 1, 4, 4, &err));
+}
+
 const struct test_case tests_render[] = {
+	{"outputs_are_all_or_nothing", outputs_are_all_or_nothing},
+	{"sizes_beyond_memory_or_png_are_refused", sizes_beyond_memory_or_png_are_refused},
 	{"plain_sphere_projected_area", plain_sphere_projected_area},
 	{"lit_board_exact_values", lit_board_exact_values},
 	{"fisheye_mask_is_inscribed_circle", fisheye_mask_is_inscribed_circle},

@@ -130,6 +130,10 @@ static void bad_values_are_refused(void)
 	CHECK(srt_scene_add_sphere(s, o, NAN, -1, NULL, &err) == -1);
 	CHECK(srt_scene_add_sphere(s, (struct srt_vec3){INFINITY, 0, 0}, 1, -1, NULL, &err) == -1);
 	CHECK(strstr(err.message, "center") != NULL);
+	/* 1e300 squared overflows: refused at once, not found invisible later */
+	CHECK(srt_scene_add_sphere(s, o, 1e300, -1, NULL, &err) == -1);
+	CHECK(strstr(err.message, "radius: 1e+300 is over the limit") != NULL);
+	CHECK(srt_scene_add_sphere(s, (struct srt_vec3){0, 2e150, 0}, 1, -1, NULL, &err) == -1);
 	CHECK(srt_scene_add_sphere(s, o, 1.0, 7, NULL, &err) == -1);
 	CHECK(strstr(err.message, "material") != NULL);
 	struct srt_pivot pv = {{0, 0, 0}, {0, 0, 0}, 0.0};

@@ -131,6 +131,9 @@ struct srt_render_settings {
 };
 
 #define SRT_MAX_IMAGE_SIDE 65536
+/* Largest coordinate, size or scale a scene may hold: squares (in dot
+ * products) stay finite in double precision. */
+#define SRT_MAX_COORD 1e150
 #define SRT_MAX_DEPTH 64
 
 /* ---- scene ------------------------------------------------------------- */
@@ -199,18 +202,35 @@ SRT_API void srt_image_set_pixel(struct srt_image *img, int x, int y, struct srt
 /* 1 where the camera produced a ray, 0 where it produced none. */
 SRT_API uint8_t srt_image_mask(const struct srt_image *img, int x, int y);
 
-/* Write an image; the format follows the file name's extension (.png).
- * Writes to a temporary name beside path and renames, so a failure leaves
- * no partial file. PNG stores sRGB-encoded 8-bit values. */
+/* What an output file holds. */
+enum srt_output_kind {
+	SRT_OUTPUT_COLOR = 0, /* the image; PNG stores sRGB-encoded 8-bit values */
+	SRT_OUTPUT_MASK       /* the validity mask, 8-bit grey: 255 ray, 0 none */
+};
+
+struct srt_output {
+	enum srt_output_kind kind;
+	const char *path; /* the format follows the extension (.png) */
+};
+
+/* Writes n outputs of img. Each goes to a temporary file beside its path;
+ * only when all are written are they renamed into place, so a failure
+ * leaves no partial file and replaces no existing one. Two outputs may
+ * not name the same file. */
+SRT_API bool srt_image_write_outputs(const struct srt_image *img,
+				     const struct srt_output *outputs, size_t n,
+				     struct srt_error *err);
+/* One output: the image, or its mask. */
 SRT_API bool srt_image_write(const struct srt_image *img, const char *path,
-		     struct srt_error *err);
-/* Can an image be written at path? Checks the extension and creates (and
- * removes) a file beside it, so a long render does not end in "cannot
- * write". */
-SRT_API bool srt_image_path_check(const char *path, struct srt_error *err);
-/* The validity mask as an 8-bit grey PNG: 255 = ray, 0 = no ray. */
+			     struct srt_error *err);
 SRT_API bool srt_image_write_mask(const struct srt_image *img, const char *path,
-			  struct srt_error *err);
+				  struct srt_error *err);
+
+/* Can these outputs of a width x height image be written? Checks names,
+ * formats and size limits, and creates (and removes) a file beside each,
+ * so a long render does not end in "cannot write". */
+SRT_API bool srt_image_check_outputs(const struct srt_output *outputs, size_t n,
+				     int width, int height, struct srt_error *err);
 
 struct srt_render_stats {
 	uint64_t primary_rays;

@@ -1,5 +1,6 @@
 #include <math.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include "core/error.h"
 #include "image/image_impl.h"
@@ -13,6 +14,17 @@ struct srt_image *srt_image_create(int width, int height, struct srt_error *err)
 		return NULL;
 	}
 	size_t n = (size_t)width * (size_t)height;
+	/* refuse what cannot fit in memory rather than let the system thrash
+	 * or kill the process half-way */
+	double need = (double)n * (3 * sizeof(float) + 1);
+	double have = (double)sysconf(_SC_PHYS_PAGES) * (double)sysconf(_SC_PAGESIZE);
+	if (have > 0 && need > have) {
+		srt_fail(err, SRT_ERR_NOMEM,
+			 "width/height: a %d x %d image needs %.1f GiB, more than the "
+			 "machine's %.1f GiB", width, height, need / (1 << 30),
+			 have / (1 << 30));
+		return NULL;
+	}
 	struct srt_image *img = calloc(1, sizeof *img);
 	if (img) {
 		img->width = width;

@@ -30,11 +30,8 @@ bool image_write_png(const struct srt_image *img, FILE *f, const char *path,
 bool image_write_mask_png(const struct srt_image *img, FILE *f, const char *path,
 			  struct srt_error *err);
 
-/* Writes through a temporary file beside path, then renames it, so a
- * failure leaves nothing behind. */
-bool image_write_atomic(const struct srt_image *img, const char *path,
-			bool (*write)(const struct srt_image *, FILE *, const char *,
-				      struct srt_error *),
-			struct srt_error *err);
+/* Does a width x height image of channels bytes a pixel fit libpng's
+ * one-piece writer (at most 4 GiB of pixel data)? */
+bool image_png_fits(int width, int height, int channels);
 
 #endif

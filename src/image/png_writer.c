@@ -6,11 +6,19 @@
 #include "core/error.h"
 #include "image/image_impl.h"
 
+bool image_png_fits(int width, int height, int channels)
+{
+	return (double)width * height * channels <= (double)0xFFFFFFFFu;
+}
+
 static bool write_gray_or_rgb(const struct srt_image *img, FILE *f, const char *path,
 			      bool mask, struct srt_error *err)
 {
 	size_t n = (size_t)img->width * img->height;
 	int channels = mask ? 1 : 3;
+	if (!image_png_fits(img->width, img->height, channels))
+		return srt_fail(err, SRT_ERR_INVALID, "%s: %d x %d is too large for a PNG",
+				path, img->width, img->height);
 	uint8_t *buf = malloc(n * channels);
 	if (!buf)
 		return srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory encoding PNG", path);

@@ -1,4 +1,6 @@
-/* Image writers by file extension, and the write-then-rename step. */
+/* Image writers by file extension, and the write-then-rename step that
+ * keeps a failed write from leaving a partial file, or replacing a good
+ * one. */
 #include <errno.h>
 #include <fcntl.h>
 #include <stdatomic.h>
@@ -12,40 +14,62 @@
 #include "core/error.h"
 #include "image/image_impl.h"
 
-static const struct image_writer writers[] = {
+typedef bool (*write_fn)(const struct srt_image *, FILE *, const char *,
+			 struct srt_error *);
+
+/* What each kind of output can be written as. */
+static const struct image_writer color_writers[] = {
 	{".png", image_write_png},
 };
+static const struct image_writer mask_writers[] = {
+	{".png", image_write_mask_png},
+};
+
+static write_fn find_writer(enum srt_output_kind kind, const char *path)
+{
+	const struct image_writer *w = kind == SRT_OUTPUT_MASK ? mask_writers : color_writers;
+	size_t n = kind == SRT_OUTPUT_MASK ? sizeof mask_writers / sizeof mask_writers[0]
+					   : sizeof color_writers / sizeof color_writers[0];
+	const char *dot = strrchr(path, '.');
+	const char *slash = strrchr(path, '/');
+	if (!dot || (slash && dot < slash))
+		return NULL;
+	for (size_t k = 0; k < n; k++)
+		if (!strcasecmp(dot, w[k].extension))
+			return w[k].write;
+	return NULL;
+}
 
 /* Opens a new temporary file beside path. O_EXCL keeps it ours; mode
  * 0666 lets the umask decide the image's permissions as for any file. */
 static int open_temp(const char *path, char **tmp_out)
 {
 	static atomic_uint counter;
-	size_t len = strlen(path);
-	char *tmp = malloc(len + 48);
+	size_t len = strlen(path) + 48;
+	char *tmp = malloc(len);
 	if (!tmp)
 		return -1;
 	for (int attempt = 0; attempt < 100; attempt++) {
-		snprintf(tmp, len + 48, "%s.tmp-%ld-%u", path, (long)getpid(),
+		snprintf(tmp, len, "%s.tmp-%ld-%u", path, (long)getpid(),
 			 atomic_fetch_add(&counter, 1));
 		int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-		if (fd >= 0 || errno != EEXIST) {
-			if (fd >= 0)
-				*tmp_out = tmp;
-			else
-				free(tmp);
+		if (fd >= 0) {
+			*tmp_out = tmp;
 			return fd;
 		}
+		if (errno != EEXIST)
+			break;
 	}
+	int saved = errno;
 	free(tmp);
-	errno = EEXIST;
+	errno = saved;
 	return -1;
 }
 
-bool image_write_atomic(const struct srt_image *img, const char *path,
-			bool (*write)(const struct srt_image *, FILE *, const char *,
-				      struct srt_error *),
-			struct srt_error *err)
+/* Writes img with fn into a new temporary file beside path; its name in
+ * *tmp_out (to rename or unlink). */
+static bool write_temp(const struct srt_image *img, const char *path, write_fn fn,
+		       char **tmp_out, struct srt_error *err)
 {
 	char *tmp = NULL;
 	int fd = open_temp(path, &tmp);
@@ -53,75 +77,124 @@ bool image_write_atomic(const struct srt_image *img, const char *path,
 		return srt_fail(err, SRT_ERR_IO, "%s: cannot create output file: %s",
 				path, strerror(errno));
 	FILE *f = fdopen(fd, "wb");
+	bool ok;
 	if (!f) {
-		srt_fail(err, SRT_ERR_IO, "%s: cannot open output file: %s", path,
-			 strerror(errno));
+		ok = srt_fail(err, SRT_ERR_IO, "%s: cannot open output file: %s", path,
+			      strerror(errno));
 		close(fd);
-		goto fail;
+	} else {
+		ok = fn(img, f, path, err);
+		/* fflush and fclose report a full disk that fwrite buffered */
+		if (fflush(f) != 0 && ok)
+			ok = srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path,
+				      strerror(errno));
+		if (fclose(f) != 0 && ok)
+			ok = srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path,
+				      strerror(errno));
 	}
-	bool ok = write(img, f, path, err);
-	if (fflush(f) != 0 && ok)
-		ok = srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path, strerror(errno));
-	if (fclose(f) != 0 && ok)
-		ok = srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path, strerror(errno));
-	if (!ok)
-		goto fail;
-	if (rename(tmp, path) != 0) {
-		srt_fail(err, SRT_ERR_IO, "%s: cannot rename output into place: %s", path,
-			 strerror(errno));
-		goto fail;
+	if (!ok) {
+		unlink(tmp);
+		free(tmp);
+		return false;
 	}
-	free(tmp);
+	*tmp_out = tmp;
 	return true;
-fail:
-	unlink(tmp);
-	free(tmp);
-	return false;
 }
 
-bool srt_image_path_check(const char *path, struct srt_error *err)
+static bool same_file(const char *a, const char *b)
 {
-	const char *dot = strrchr(path, '.');
-	const char *slash = strrchr(path, '/');
-	bool known = false;
-	for (size_t k = 0; dot && (!slash || dot > slash) &&
-			   k < sizeof writers / sizeof writers[0]; k++)
-		known = known || !strcasecmp(dot, writers[k].extension);
-	if (!known)
-		return srt_fail(err, SRT_ERR_INVALID,
-				"%s: unknown image format (the name must end in .png)", path);
-	struct stat st;
-	if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
-		return srt_fail(err, SRT_ERR_IO, "%s: is a folder, not a file", path);
-	char *tmp = NULL;
-	int fd = open_temp(path, &tmp);
-	if (fd < 0)
-		return srt_fail(err, SRT_ERR_IO, "%s: cannot create output file: %s",
-				path, strerror(errno));
-	close(fd);
-	unlink(tmp);
-	free(tmp);
+	struct stat sa, sb;
+	if (!strcmp(a, b))
+		return true;
+	return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+	       sa.st_ino == sb.st_ino;
+}
+
+static bool outputs_valid(const struct srt_output *out, size_t n, struct srt_error *err)
+{
+	for (size_t k = 0; k < n; k++) {
+		if (!out[k].path || !out[k].path[0])
+			return srt_fail(err, SRT_ERR_INVALID, "output %zu: no file name", k);
+		if (!find_writer(out[k].kind, out[k].path))
+			return srt_fail(err, SRT_ERR_INVALID,
+					"%s: unknown image format (the name must end in .png)",
+					out[k].path);
+		for (size_t j = 0; j < k; j++)
+			if (same_file(out[j].path, out[k].path))
+				return srt_fail(err, SRT_ERR_INVALID,
+						"%s: named for two outputs", out[k].path);
+	}
 	return true;
+}
+
+bool srt_image_write_outputs(const struct srt_image *img, const struct srt_output *out,
+			     size_t n, struct srt_error *err)
+{
+	if (!outputs_valid(out, n, err))
+		return false;
+	char **tmp = calloc(n ? n : 1, sizeof *tmp);
+	if (!tmp)
+		return srt_fail(err, SRT_ERR_NOMEM, "out of memory writing images");
+	bool ok = true;
+	/* every file is written before any is renamed into place */
+	for (size_t k = 0; ok && k < n; k++)
+		ok = write_temp(img, out[k].path, find_writer(out[k].kind, out[k].path),
+				&tmp[k], err);
+	for (size_t k = 0; ok && k < n; k++) {
+		if (rename(tmp[k], out[k].path) != 0)
+			ok = srt_fail(err, SRT_ERR_IO, "%s: cannot rename output into place: %s",
+				      out[k].path, strerror(errno));
+		else {
+			free(tmp[k]);
+			tmp[k] = NULL;
+		}
+	}
+	for (size_t k = 0; k < n; k++) {
+		if (tmp[k])
+			unlink(tmp[k]);
+		free(tmp[k]);
+	}
+	free(tmp);
+	return ok;
 }
 
 bool srt_image_write(const struct srt_image *img, const char *path,
 		     struct srt_error *err)
 {
-	const char *dot = strrchr(path, '.');
-	for (size_t k = 0; dot && k < sizeof writers / sizeof writers[0]; k++)
-		if (!strcasecmp(dot, writers[k].extension))
-			return image_write_atomic(img, path, writers[k].write, err);
-	return srt_fail(err, SRT_ERR_INVALID,
-			"%s: unknown image format (the name must end in .png)", path);
+	struct srt_output o = {SRT_OUTPUT_COLOR, path};
+	return srt_image_write_outputs(img, &o, 1, err);
 }
 
 bool srt_image_write_mask(const struct srt_image *img, const char *path,
 			  struct srt_error *err)
 {
-	const char *dot = strrchr(path, '.');
-	if (!dot || strcasecmp(dot, ".png"))
-		return srt_fail(err, SRT_ERR_INVALID,
-				"%s: the mask is written as PNG (the name must end in .png)",
-				path);
-	return image_write_atomic(img, path, image_write_mask_png, err);
+	struct srt_output o = {SRT_OUTPUT_MASK, path};
+	return srt_image_write_outputs(img, &o, 1, err);
+}
+
+bool srt_image_check_outputs(const struct srt_output *out, size_t n, int width,
+			     int height, struct srt_error *err)
+{
+	if (!outputs_valid(out, n, err))
+		return false;
+	for (size_t k = 0; k < n; k++) {
+		if (!image_png_fits(width, height, out[k].kind == SRT_OUTPUT_MASK ? 1 : 3))
+			return srt_fail(err, SRT_ERR_INVALID,
+					"%s: %d x %d is too large for a PNG written in one "
+					"piece (over 4 GiB of pixels)", out[k].path, width,
+					height);
+		struct stat st;
+		if (stat(out[k].path, &st) == 0 && S_ISDIR(st.st_mode))
+			return srt_fail(err, SRT_ERR_IO, "%s: is a folder, not a file",
+					out[k].path);
+		char *tmp = NULL;
+		int fd = open_temp(out[k].path, &tmp);
+		if (fd < 0)
+			return srt_fail(err, SRT_ERR_IO, "%s: cannot create output file: %s",
+					out[k].path, strerror(errno));
+		close(fd);
+		unlink(tmp);
+		free(tmp);
+	}
+	return true;
 }

@@ -32,10 +32,14 @@
 #include <assimp/scene.h>
 
 #include "core/error.h"
+#include "scene/file_check.h"
 #include "scene/scene_impl.h"
 
 /* No aiProcess_GenNormals (see above), no aiProcess_FindDegenerates (its
  * absolute area threshold drops the small triangles of small models). */
+/* far beyond the largest scanned models (the dragon PLY is ~30 MB) */
+#define MAX_MESH_FILE_BYTES ((size_t)8 << 30)
+
 #define IMPORT_FLAGS (aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | \
 		      aiProcess_SortByPType | aiProcess_ValidateDataStructure)
 
@@ -387,21 +391,6 @@ static void copy_trimmed(char *dst, size_t size, const char *src)
 		dst[--n] = '\0';
 }
 
-static bool check_readable(const char *path, struct srt_error *err)
-{
-	FILE *f = fopen(path, "rb");
-	if (!f)
-		return srt_fail(err, SRT_ERR_IO, "%s: cannot open mesh file: %s",
-				path, strerror(errno));
-	struct stat st;
-	bool dir = fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode);
-	fclose(f);
-	if (dir)
-		return srt_fail(err, SRT_ERR_IO, "%s: cannot open mesh file: %s",
-				path, strerror(EISDIR));
-	return true;
-}
-
 struct mesh *mesh_import_file(struct srt_scene *scene, const char *path,
 			      bool use_file_materials, struct srt_error *err)
 {
@@ -409,7 +398,11 @@ struct mesh *mesh_import_file(struct srt_scene *scene, const char *path,
 		srt_fail(err, SRT_ERR_INVALID, "mesh: no file name");
 		return NULL;
 	}
-	if (!check_readable(path, err))
+	/* no FIFOs or devices; no header that makes assimp allocate more
+	 * than the file could fill */
+	size_t size;
+	if (!file_check_regular(path, "mesh file", MAX_MESH_FILE_BYTES, &size, err) ||
+	    !mesh_header_plausible(path, size, err))
 		return NULL;
 
 	struct aiPropertyStore *props = aiCreatePropertyStore();

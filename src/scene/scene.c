@@ -95,6 +95,12 @@ static bool grow(void **arr, size_t *cap, size_t n, size_t elem)
 	return true;
 }
 
+/* Squares of coordinates (in dot products) must stay finite. */
+static bool coord_ok(struct vec3 p)
+{
+	return v3_finite(p) && v3_maxabs(p) <= SRT_MAX_COORD;
+}
+
 static bool finite_rgb(struct srt_color c)
 {
 	return isfinite(c.r) && isfinite(c.g) && isfinite(c.b);
@@ -127,13 +133,17 @@ bool pivot_valid(const struct srt_pivot *p, struct srt_error *err)
 {
 	struct vec3 t = {p->translate.x, p->translate.y, p->translate.z};
 	struct vec3 r = {p->rotate_deg.x, p->rotate_deg.y, p->rotate_deg.z};
-	if (!v3_finite(t))
-		return srt_fail(err, SRT_ERR_INVALID, "translate: must be finite");
+	if (!coord_ok(t))
+		return srt_fail(err, SRT_ERR_INVALID,
+				"translate: must be finite, within +-%g", SRT_MAX_COORD);
 	if (!v3_finite(r))
 		return srt_fail(err, SRT_ERR_INVALID, "rotate: must be finite");
 	if (!isfinite(p->scale) || p->scale <= 0)
 		return srt_fail(err, SRT_ERR_INVALID,
 				"scale: must be a finite number > 0, got %g", p->scale);
+	if (p->scale > SRT_MAX_COORD)
+		return srt_fail(err, SRT_ERR_INVALID, "scale: %g is over the limit %g",
+				p->scale, SRT_MAX_COORD);
 	return true;
 }
 
@@ -186,13 +196,19 @@ int srt_scene_add_sphere(struct srt_scene *s, struct srt_vec3 center,
 			 struct srt_error *err)
 {
 	struct vec3 c = {center.x, center.y, center.z};
-	if (!v3_finite(c)) {
-		srt_fail(err, SRT_ERR_INVALID, "center: must be finite");
+	if (!coord_ok(c)) {
+		srt_fail(err, SRT_ERR_INVALID, "center: must be finite, within +-%g",
+			 SRT_MAX_COORD);
 		return -1;
 	}
 	if (!isfinite(radius) || radius <= 0) {
 		srt_fail(err, SRT_ERR_INVALID,
 			 "radius: must be a finite number > 0, got %g", radius);
+		return -1;
+	}
+	if (radius > SRT_MAX_COORD) {
+		srt_fail(err, SRT_ERR_INVALID, "radius: %g is over the limit %g", radius,
+			 SRT_MAX_COORD);
 		return -1;
 	}
 	struct object o = {.kind = SHAPE_SPHERE, .material = material,
@@ -210,6 +226,11 @@ int srt_scene_add_board(struct srt_scene *s, double width, double depth,
 		srt_fail(err, SRT_ERR_INVALID,
 			 "width/depth: must be finite numbers > 0, got %g x %g",
 			 width, depth);
+		return -1;
+	}
+	if (width > SRT_MAX_COORD || depth > SRT_MAX_COORD) {
+		srt_fail(err, SRT_ERR_INVALID, "width/depth: %g x %g is over the limit %g",
+			 width, depth, SRT_MAX_COORD);
 		return -1;
 	}
 	struct object o = {.kind = SHAPE_BOARD, .material = material,
@@ -252,8 +273,9 @@ int srt_scene_add_light(struct srt_scene *s, const struct srt_light *l,
 			struct srt_error *err)
 {
 	struct vec3 p = {l->position.x, l->position.y, l->position.z};
-	if (!v3_finite(p)) {
-		srt_fail(err, SRT_ERR_INVALID, "position: must be finite");
+	if (!coord_ok(p)) {
+		srt_fail(err, SRT_ERR_INVALID, "position: must be finite, within +-%g",
+			 SRT_MAX_COORD);
 		return -1;
 	}
 	if (!finite_rgb(l->color) || l->color.r < 0 || l->color.g < 0 || l->color.b < 0) {

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "scene/file_check.h"
 
 /* a scene file is text; far beyond this it is a mistake, not a scene */
 #define MAX_FILE_BYTES ((size_t)1 << 30)
@@ -14,6 +15,9 @@
 /* Reads a whole file into a new buffer (NUL-terminated for convenience). */
 static char *read_file(const char *path, size_t *len, struct srt_error *err)
 {
+	size_t size;
+	if (!file_check_regular(path, "the scene file", MAX_FILE_BYTES, &size, err))
+		return NULL;
 	FILE *f = fopen(path, "rb");
 	if (!f) {
 		srt_fail(err, SRT_ERR_IO, "%s: cannot open the scene file: %s", path,

@@ -1,0 +1,167 @@
+#include <ctype.h>
+#include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+
+#include "core/error.h"
+#include "scene/file_check.h"
+
+bool file_check_regular(const char *path, const char *what, size_t max_bytes,
+			size_t *size, struct srt_error *err)
+{
+	struct stat st;
+	if (stat(path, &st) != 0)
+		return srt_fail(err, SRT_ERR_IO, "%s: cannot open %s: %s", path, what,
+				strerror(errno));
+	if (S_ISDIR(st.st_mode))
+		return srt_fail(err, SRT_ERR_IO, "%s: cannot open %s: %s", path, what,
+				strerror(EISDIR));
+	if (!S_ISREG(st.st_mode))
+		return srt_fail(err, SRT_ERR_IO, "%s: cannot open %s: not a regular file",
+				path, what);
+	if ((unsigned long long)st.st_size > max_bytes)
+		return srt_fail(err, SRT_ERR_IO, "%s: cannot open %s: %lld bytes, over "
+				"the limit of %zu", path, what, (long long)st.st_size,
+				max_bytes);
+	*size = (size_t)st.st_size;
+	return true;
+}
+
+/* The bytes of a binary PLY scalar type, 0 if unknown. */
+static unsigned ply_type_size(const char *t)
+{
+	static const struct { const char *name; unsigned size; } types[] = {
+		{"char", 1}, {"uchar", 1}, {"int8", 1}, {"uint8", 1},
+		{"short", 2}, {"ushort", 2}, {"int16", 2}, {"uint16", 2},
+		{"int", 4}, {"uint", 4}, {"int32", 4}, {"uint32", 4},
+		{"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8},
+	};
+	for (size_t k = 0; k < sizeof types / sizeof types[0]; k++)
+		if (!strcmp(t, types[k].name))
+			return types[k].size;
+	return 0;
+}
+
+/* The least number of bytes the PLY body needs, from its header (text[0..n)
+ * holding at least the header). 0 when the header does not parse: assimp
+ * will say why. */
+static double ply_min_body(const char *text, size_t n, size_t *header_len)
+{
+	bool ascii = false;
+	double total = 0, count = 0, per = 0;
+	size_t i = 0;
+	char line[256];
+	while (i < n) {
+		size_t e = i;
+		while (e < n && text[e] != '\n')
+			e++;
+		size_t len = e - i < sizeof line - 1 ? e - i : sizeof line - 1;
+		memcpy(line, text + i, len);
+		line[len] = '\0';
+		i = e + 1;
+		char w1[64] = "", w2[64] = "", w3[64] = "";
+		if (sscanf(line, "%63s %63s %63s", w1, w2, w3) < 1)
+			continue;
+		if (!strcmp(w1, "format")) {
+			ascii = !strcmp(w2, "ascii");
+		} else if (!strcmp(w1, "element")) {
+			total += count * per;
+			count = strtod(w3, NULL);
+			per = 0;
+		} else if (!strcmp(w1, "property")) {
+			/* ascii: a digit and a separator at least; binary: the type's
+			 * bytes (for a list, its count's) */
+			unsigned sz = ply_type_size(!strcmp(w2, "list") ? w3 : w2);
+			per += ascii ? 2 : sz;
+		} else if (!strcmp(w1, "end_header")) {
+			*header_len = i;
+			return total + count * per;
+		}
+	}
+	return 0;
+}
+
+/* The least number of bytes an ASCII OFF body needs: "x y z\n" a vertex,
+ * "3 a b c\n" a face. */
+static double off_min_body(const char *text, size_t n)
+{
+	size_t i = 0;
+	while (i < n && isspace((unsigned char)text[i]))
+		i++;
+	size_t start = i;
+	while (i < n && isalpha((unsigned char)text[i]))
+		i++;
+	if (i - start < 3 || strncmp(text + i - 3, "OFF", 3) != 0)
+		return 0;
+	/* counts follow, after any comment lines */
+	double counts[2] = {0, 0};
+	for (int k = 0; k < 2 && i < n; k++) {
+		for (;;) {
+			while (i < n && isspace((unsigned char)text[i]))
+				i++;
+			if (i < n && text[i] == '#') {
+				while (i < n && text[i] != '\n')
+					i++;
+				continue;
+			}
+			break;
+		}
+		char *end;
+		char num[32];
+		size_t len = n - i < sizeof num - 1 ? n - i : sizeof num - 1;
+		memcpy(num, text + i, len);
+		num[len] = '\0';
+		counts[k] = strtod(num, &end);
+		if (end == num)
+			return 0;
+		i += (size_t)(end - num);
+	}
+	return counts[0] * 6 + counts[1] * 8;
+}
+
+static bool ends_with_stl(const char *path)
+{
+	size_t n = strlen(path);
+	return n >= 4 && !strcasecmp(path + n - 4, ".stl");
+}
+
+bool mesh_header_plausible(const char *path, size_t size, struct srt_error *err)
+{
+	FILE *f = fopen(path, "rb");
+	if (!f)
+		return srt_fail(err, SRT_ERR_IO, "%s: cannot open mesh file: %s", path,
+				strerror(errno));
+	char head[8192];
+	size_t n = fread(head, 1, sizeof head, f);
+	fclose(f);
+
+	double need = 0;
+	const char *kind = NULL;
+	size_t header_len = 0;
+	if (n >= 4 && !memcmp(head, "ply", 3) && (head[3] == '\n' || head[3] == '\r')) {
+		need = ply_min_body(head, n, &header_len);
+		kind = "PLY";
+	} else if (n >= 84 && memcmp(head, "solid", 5) != 0 && ends_with_stl(path)) {
+		/* binary STL: 80-byte header, a 32-bit count, 50 bytes a triangle */
+		uint32_t count = (uint32_t)(unsigned char)head[80] |
+				 (uint32_t)(unsigned char)head[81] << 8 |
+				 (uint32_t)(unsigned char)head[82] << 16 |
+				 (uint32_t)(unsigned char)head[83] << 24;
+		need = 50.0 * count;
+		header_len = 84;
+		kind = "binary STL";
+	} else {
+		need = off_min_body(head, n);
+		kind = "OFF";
+	}
+	if (need > (double)size - (double)header_len)
+		return srt_fail(err, SRT_ERR_PARSE,
+				"%s: cannot read mesh: its %s header promises at least "
+				"%.0f bytes of data, but the file has %zu",
+				path, kind, need, size);
+	return true;
+}
