@@ -85,7 +85,7 @@ static bool parse_double(const char *opt, const char *s, double *out)
 	errno = 0;
 	double v = strtod(s, &end);
 	if (errno || end == s || *end || !isfinite(v)) {
-		fprintf(stderr, "sewerrt: %s: '%s' is not a finite number\n", opt, s);
+		fprintf(stderr, "sewerrt: %s: '%s' is not a number in range\n", opt, s);
 		return false;
 	}
 	*out = v;
