@@ -6,6 +6,8 @@
 BUILD   ?= build
 SAN     ?=
 CC      ?= cc
+LD      ?= ld
+OBJCOPY ?= objcopy
 PKGS    := libcjson libpng assimp
 
 WARN    := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes
@@ -47,8 +49,8 @@ $(BUILD)/obj/%.o: %.c | deps
 # local, so only the srt_ API is visible to programs that link it. The
 # tests link the objects themselves, to reach the internals.
 $(BUILD)/sewerrt-lib.o: $(LIB_OBJ)
-	ld -r -o $@.tmp $^
-	objcopy --localize-hidden $@.tmp $@
+	$(LD) -r -o $@.tmp $^
+	$(OBJCOPY) --localize-hidden $@.tmp $@
 	@rm -f $@.tmp
 
 $(BUILD)/libsewerrt.a: $(BUILD)/sewerrt-lib.o

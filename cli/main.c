@@ -27,6 +27,7 @@ static const char usage[] =
 	"      --real-width W     projection rectangle width (plain, pinhole)\n"
 	"      --depth N          recursion depth limit (0 = primary rays only)\n"
 	"      --threads N        worker threads (default: all cores)\n"
+	"      --min-weight W     skip secondary rays lighter than W (0..1; 0 = none)\n"
 	"      --no-bounds        skip the bounding-sphere tests\n"
 	"  -h, --help             this text\n"
 	"      --version          the version\n";
@@ -34,6 +35,7 @@ static const char usage[] =
 enum {
 	OPT_MASK = 256, OPT_WIDTH, OPT_HEIGHT, OPT_CAMERA, OPT_POSITION, OPT_LOOK_AT,
 	OPT_UP, OPT_FOV, OPT_REAL_WIDTH, OPT_DEPTH, OPT_THREADS, OPT_NO_BOUNDS,
+	OPT_MIN_WEIGHT,
 	OPT_VERSION
 };
 
@@ -51,6 +53,7 @@ static const struct option long_options[] = {
 	{"depth", required_argument, NULL, OPT_DEPTH},
 	{"threads", required_argument, NULL, OPT_THREADS},
 	{"no-bounds", no_argument, NULL, OPT_NO_BOUNDS},
+	{"min-weight", required_argument, NULL, OPT_MIN_WEIGHT},
 	{"help", no_argument, NULL, 'h'},
 	{"version", no_argument, NULL, OPT_VERSION},
 	{NULL, 0, NULL, 0},
@@ -62,7 +65,7 @@ struct options {
 	int camera;                        /* -1: not given */
 	bool has_position, has_look_at, has_up, no_bounds;
 	struct srt_vec3 position, look_at, up;
-	double fov, real_width;            /* < 0: not given */
+	double fov, real_width, min_weight; /* < 0: not given */
 };
 
 static bool parse_int(const char *opt, const char *s, long lo, long hi, int *out)
@@ -131,7 +134,7 @@ static int parse_args(int argc, char **argv, struct options *o)
 {
 	*o = (struct options){.output = "sewerrt.png", .width = -1, .height = -1,
 			      .depth = -1, .threads = -1, .camera = -1, .fov = -1,
-			      .real_width = -1};
+			      .real_width = -1, .min_weight = -1};
 	int c;
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, ":o:h", long_options, NULL)) != -1) {
@@ -162,6 +165,13 @@ static int parse_args(int argc, char **argv, struct options *o)
 			}
 			break;
 		case OPT_NO_BOUNDS: o->no_bounds = true; break;
+		case OPT_MIN_WEIGHT:
+			ok = parse_double("--min-weight", optarg, &o->min_weight);
+			if (ok && !(o->min_weight >= 0 && o->min_weight <= 1)) {
+				fprintf(stderr, "sewerrt: --min-weight: %s is outside 0..1\n", optarg);
+				ok = false;
+			}
+			break;
 		case 'h': fputs(usage, stdout); return 1;
 		case OPT_VERSION: printf("sewerrt %s\n", SRT_VERSION_STRING); return 1;
 		case ':':
@@ -197,6 +207,8 @@ static bool apply_overrides(const struct options *o, struct srt_camera_desc *cam
 		st->threads = o->threads;
 	if (o->no_bounds)
 		st->bounding_spheres = false;
+	if (o->min_weight >= 0)
+		st->min_weight = o->min_weight;
 	enum srt_camera_kind from = cam->kind;
 	if (o->camera >= 0)
 		cam->kind = (enum srt_camera_kind)o->camera;
@@ -240,6 +252,9 @@ int main(int argc, char **argv)
 	if (rc)
 		return rc == 1 ? 0 : 2;
 
+	/* past a file-size limit, fail the write (EFBIG, temporaries removed)
+	 * rather than die with a temporary file left behind */
+	signal(SIGXFSZ, SIG_IGN);
 	struct srt_error err = {0};
 	struct srt_scene *scene = o.scene_path ? srt_scene_load_file(o.scene_path, &err)
 					       : srt_scene_create_default(&err);

@@ -511,6 +511,22 @@ static void init_rejects(void)
 	d.up = (struct srt_vec3){0, 0, 0};
 	expect_invalid(d, 200, 100, "up");
 
+	/* beyond SRT_MAX_COORD: refused, not an all-background image */
+	d = desc_z(SRT_CAMERA_PLAIN);
+	d.position.z = 1e200;
+	expect_invalid(d, 200, 100, "position");
+	d = desc_z(SRT_CAMERA_PLAIN);
+	d.look_at.x = -1e151;
+	expect_invalid(d, 200, 100, "look_at");
+	/* a view direction of 1e-310 (subnormal) still normalises */
+	d = desc_z(SRT_CAMERA_PLAIN);
+	d.position = (struct srt_vec3){0, 0, 1e-310};
+	d.look_at = (struct srt_vec3){0, 0, 0};
+	struct camera cam;
+	struct srt_error e = {0};
+	if (CHECK(camera_init(&cam, &d, 200, 100, &e)))
+		CHECK_VEC(cam.forward, 0, 0, -1, 0);
+
 	d = desc_z(SRT_CAMERA_PLAIN);
 	d.real_width = 0;
 	expect_invalid(d, 200, 100, "real_width");

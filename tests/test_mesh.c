@@ -375,11 +375,26 @@ static void header_counts_checked_before_import(void)
 {
 	/* assimp would allocate what these headers claim before reading:
 	 * 500e6 binary vertices of 3 floats = 6e9 bytes; 3e9 OFF vertices of
-	 * "x y z" (6 bytes at least) + 1 face (8) = 18000000008 bytes */
+	 * "x y z\n" (6 bytes at least) + 1 face ("0\n", 2) = 18000000002 */
 	check_rejected(DATA "huge_count.ply", SRT_ERR_PARSE,
 		       "promises at least 6000000000 bytes");
 	check_rejected(DATA "huge_count.off", SRT_ERR_PARSE,
-		       "promises at least 18000000008 bytes");
+		       "promises at least 18000000002 bytes");
+	/* "ply " with a trailing space, and a negative face count that must
+	 * not cancel the vertices; a comment before a COFF keyword with the
+	 * counts on its line */
+	check_rejected(DATA "huge_count_tricks.ply", SRT_ERR_PARSE,
+		       "promises at least 6000000000 bytes");
+	check_rejected(DATA "huge_count_comment.off", SRT_ERR_PARSE,
+		       "promises at least 18000000002 bytes");
+	/* and valid files the check must let through: an ASCII STL indented
+	 * before "solid" (not binary), an OFF with a 2-index (line) face */
+	struct srt_scene *s = scene_with_mesh(DATA "lead_space.STL", -1, NULL);
+	CHECK(s != NULL && s->objects[0].w_mesh->ntri == 1);
+	srt_scene_destroy(s);
+	s = scene_with_mesh(DATA "with_line.off", -1, NULL);
+	CHECK(s != NULL && s->objects[0].w_mesh->ntri == 1);
+	srt_scene_destroy(s);
 	/* a FIFO would block the reader; it is refused unread */
 	char fifo[256];
 	snprintf(fifo, sizeof fifo, "%s/mesh-fifo.obj", test_build_dir());

@@ -15,7 +15,7 @@ static const struct srt_color black = {0, 0, 0};
 
 static struct srt_render_settings settings(int w, int h)
 {
-	struct srt_render_settings st = {w, h, 5, black, black, true, 0};
+	struct srt_render_settings st = {w, h, 5, black, black, true, 0, 1.0 / 512};
 	return st;
 }
 
@@ -143,6 +143,27 @@ static void same_image_for_any_thread_count(void)
 	st.threads = 3;
 	struct srt_image *b = srt_render(s, &c, &st, NULL, NULL);
 	CHECK(!memcmp(a->rgb, b->rgb, sizeof(float) * 3 * 96 * 72));
+	srt_image_destroy(a);
+	srt_image_destroy(b);
+	srt_scene_destroy(s);
+}
+
+static void far_object_changes_nothing_it_does_not_touch(void)
+{
+	/* A speck far below the board is never seen; the offsets of the
+	 * secondary rays depend on the hit, not on the scene's extent, so the
+	 * image stays the same bit for bit. */
+	struct srt_scene *s = srt_scene_create_default(NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	struct srt_camera_desc c = srt_scene_camera(s);
+	struct srt_render_settings st = srt_scene_settings(s);
+	st.width = 80;
+	st.height = 60;
+	struct srt_image *a = srt_render(s, &c, &st, NULL, NULL);
+	CHECK(srt_scene_add_sphere(s, (struct srt_vec3){0, -1e8, 0}, 1e-6, -1, NULL, NULL) > 0);
+	CHECK(srt_scene_commit(s, NULL));
+	struct srt_image *b = srt_render(s, &c, &st, NULL, NULL);
+	CHECK(a && b && !memcmp(a->rgb, b->rgb, sizeof(float) * 3 * 80 * 60));
 	srt_image_destroy(a);
 	srt_image_destroy(b);
 	srt_scene_destroy(s);
@@ -287,6 +308,13 @@ static void outputs_are_all_or_nothing(void)
 	CHECK(!srt_image_write_outputs(img, outs, 2, &err));
 	CHECK(strstr(err.message, "named for two outputs") != NULL);
 	CHECK(!srt_image_check_outputs(outs, 2, 4, 4, &err));
+	/* "a.png" and "./a.png" in one folder are one file, existing or not */
+	char a[600], b[600];
+	snprintf(a, sizeof a, "%s/a.png", dir);
+	snprintf(b, sizeof b, "%s/./a.png", dir);
+	struct srt_output twins[2] = {{SRT_OUTPUT_COLOR, a}, {SRT_OUTPUT_MASK, b}};
+	CHECK(!srt_image_check_outputs(twins, 2, 4, 4, &err));
+	CHECK(strstr(err.message, "named for two outputs") != NULL);
 	/* both written: a PNG and a mask PNG */
 	snprintf(mask_path, sizeof mask_path, "%s/mask.png", dir);
 	outs[1].path = mask_path;
@@ -317,7 +345,9 @@ static void sizes_beyond_memory_or_png_are_refused(void)
 	}
 	/* PNG's one-piece writer takes at most 4 GiB of pixels: 40000^2 RGB
 	 * (4.8e9 bytes) is refused, its mask (1.6e9) is not */
-	struct srt_output color = {SRT_OUTPUT_COLOR, "x.png"};
+	char path[512];
+	snprintf(path, sizeof path, "%s/x.png", test_build_dir());
+	struct srt_output color = {SRT_OUTPUT_COLOR, path};
 	CHECK(!srt_image_check_outputs(&color, 1, 40000, 40000, &err));
 	CHECK(strstr(err.message, "too large for a PNG") != NULL);
 	CHECK(srt_image_check_outputs(&color, 1, 4, 4, &err));
@@ -330,6 +360,8 @@ const struct test_case tests_render[] = {
 	{"lit_board_exact_values", lit_board_exact_values},
 	{"fisheye_mask_is_inscribed_circle", fisheye_mask_is_inscribed_circle},
 	{"same_image_for_any_thread_count", same_image_for_any_thread_count},
+	{"far_object_changes_nothing_it_does_not_touch",
+	 far_object_changes_nothing_it_does_not_touch},
 	{"default_scene_matches_reference", default_scene_matches_reference},
 	{NULL, NULL},
 };

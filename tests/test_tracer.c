@@ -3,19 +3,21 @@
  * 1 x 1 plain camera, values worked by hand. */
 #include <stddef.h>
 
+#include "scene/scene_impl.h"
 #include "sewerrt/sewerrt.h"
 #include "test.h"
 
 static const struct srt_color black = {0, 0, 0};
 
 /* One pixel, the ray from pos along dir (plain camera, 1 x 1). */
-static struct srt_color one_ray(struct srt_scene *s, struct srt_vec3 pos,
-				struct srt_vec3 at, int depth, struct srt_render_stats *st)
+static struct srt_color one_ray_w(struct srt_scene *s, struct srt_vec3 pos,
+				  struct srt_vec3 at, int depth, double min_weight,
+				  struct srt_render_stats *st)
 {
 	struct srt_camera_desc c = {SRT_CAMERA_PLAIN, pos, at, {0, 1, 0}, 1e-6, 0, 0, 0};
 	if (pos.x == at.x && pos.z == at.z)
 		c.up = (struct srt_vec3){0, 0, -1};
-	struct srt_render_settings rs = {1, 1, depth, black, {1, 1, 1}, true, 1};
+	struct srt_render_settings rs = {1, 1, depth, black, {1, 1, 1}, true, 1, min_weight};
 	struct srt_color out = {-1, -1, -1};
 	if (!CHECK(srt_scene_commit(s, NULL)))
 		return out;
@@ -24,6 +26,13 @@ static struct srt_color one_ray(struct srt_scene *s, struct srt_vec3 pos,
 		out = srt_image_pixel(img, 0, 0);
 	srt_image_destroy(img);
 	return out;
+}
+
+/* The same with the default weight cut-off, 1/512. */
+static struct srt_color one_ray(struct srt_scene *s, struct srt_vec3 pos,
+				struct srt_vec3 at, int depth, struct srt_render_stats *st)
+{
+	return one_ray_w(s, pos, at, depth, 1.0 / 512, st);
 }
 
 static struct srt_material ambient_only(double a, double refl, double transp)
@@ -83,8 +92,8 @@ static void refraction_enters_and_leaves(void)
 	/* A ray through the centre of a glass sphere passes straight (normal
 	 * incidence both ways): entering, then leaving, then the background.
 	 * The glass is coloured (1, 0.5, 0.25), transparency 0.8, ambient 0:
-	 * it filters twice, so a white board behind it (ambient 1) shows
-	 * 0.8^2 * (1, 0.25, 0.0625). */
+	 * each surface passes 0.8, the colour filters once (on the way in), so
+	 * a white board behind it (ambient 1) shows 0.8^2 * (1, 0.5, 0.25). */
 	struct srt_scene *s = srt_scene_create(NULL);
 	struct srt_material g = {{1, 0.5, 0.25}, 0, 0, 0, 1, 0, 0.8, 1.5};
 	struct srt_material w = {{1, 1, 1}, 1, 0, 0, 1, 0, 0, 1};
@@ -97,8 +106,8 @@ static void refraction_enters_and_leaves(void)
 	struct srt_color c = one_ray(s, (struct srt_vec3){0, 0, 5},
 				     (struct srt_vec3){0, 0, 0}, 5, &st);
 	CHECK_NEAR(c.r, 0.64, 1e-6);
-	CHECK_NEAR(c.g, 0.16, 1e-6);
-	CHECK_NEAR(c.b, 0.04, 1e-6);
+	CHECK_NEAR(c.g, 0.32, 1e-6);
+	CHECK_NEAR(c.b, 0.16, 1e-6);
 	CHECK(st.secondary_rays == 2);
 	srt_scene_destroy(s);
 }
@@ -147,6 +156,45 @@ static void occluder_beyond_the_light_casts_no_shadow(void)
 	}
 }
 
+static void geometric_normal_guards_bent_normals(void)
+{
+	/* A mirror triangle in the plane z = 0 (geometric normal +z) whose
+	 * vertex normals all lean to n_s = norm(1, 0, 0.2). A ray from
+	 * (-5, 0, 1) to the origin, d = norm(5, 0, -1), has d.n_s > 0, so the
+	 * shading normal turned to the viewer is -n_s and the mirror
+	 * direction about it, about (-0.83, 0, -0.56), dives below the true
+	 * surface. The geometric normal decides instead: (0.98, 0, 0.196),
+	 * up to the white board above (ambient 1); the grey board below
+	 * (ambient 0.5) must not be what the mirror shows. */
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material mirror = {{1, 1, 1}, 0, 0, 0, 1, 1.0, 0, 1};
+	struct srt_material white = {{1, 1, 1}, 1, 0, 0, 1, 0, 0, 1};
+	struct srt_material grey = {{1, 1, 1}, 0.5, 0, 0, 1, 0, 0, 1};
+	int mi = srt_scene_add_material(s, &mirror, NULL);
+	int wi = srt_scene_add_material(s, &white, NULL);
+	int gi = srt_scene_add_material(s, &grey, NULL);
+	struct mesh *m = mesh_create(3, 1, true, false, false, false);
+	if (!CHECK(m != NULL))
+		return;
+	m->pos[0] = v3(-10, -10, 0);
+	m->pos[1] = v3(10, -10, 0);
+	m->pos[2] = v3(0, 10, 0);
+	for (int k = 0; k < 3; k++)
+		m->normal[k] = v3_norm(v3(1, 0, 0.2));
+	m->tri[0][0] = 0;
+	m->tri[0][1] = 1;
+	m->tri[0][2] = 2;
+	CHECK(scene_add_mesh(s, m, mi, NULL, NULL) == 0);
+	struct srt_pivot up = {{0, 0, 5}, {-90, 0, 0}, 1};   /* faces -z */
+	struct srt_pivot down = {{0, 0, -5}, {90, 0, 0}, 1}; /* faces +z */
+	srt_scene_add_board(s, 100, 100, wi, &up, NULL);
+	srt_scene_add_board(s, 100, 100, gi, &down, NULL);
+	struct srt_color c = one_ray(s, (struct srt_vec3){-5, 0, 1},
+				     (struct srt_vec3){0, 0, 0}, 1, NULL);
+	CHECK_NEAR(c.r, 1.0, 1e-6);
+	srt_scene_destroy(s);
+}
+
 static void weight_cut_off_bounds_the_ray_tree(void)
 {
 	/* A sphere that reflects and refracts half and half inside a mirror
@@ -160,11 +208,15 @@ static void weight_cut_off_bounds_the_ray_tree(void)
 	int mi = srt_scene_add_material(s, &mirror, NULL);
 	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1, hi, NULL, NULL);
 	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 3, mi, NULL, NULL);
-	struct srt_render_stats st;
-	one_ray(s, (struct srt_vec3){0.3, 0.2, 2}, (struct srt_vec3){0.3, 0.2, 0},
-		SRT_MAX_DEPTH, &st);
+	struct srt_render_stats st, st0;
+	struct srt_vec3 from = {0.3, 0.2, 2}, at = {0.3, 0.2, 0};
+	one_ray(s, from, at, SRT_MAX_DEPTH, &st);
 	CHECK(st.secondary_rays > 20);
 	CHECK(st.secondary_rays < 4096);
+	/* min_weight 0 traces them all: at depth 14 more than the cut-off
+	 * lets through at depth 64 */
+	one_ray_w(s, from, at, 14, 0.0, &st0);
+	CHECK(st0.secondary_rays > st.secondary_rays);
 	srt_scene_destroy(s);
 }
 
@@ -176,6 +228,7 @@ const struct test_case tests_tracer[] = {
 	{"board_glass_is_thin", board_glass_is_thin},
 	{"occluder_beyond_the_light_casts_no_shadow",
 	 occluder_beyond_the_light_casts_no_shadow},
+	{"geometric_normal_guards_bent_normals", geometric_normal_guards_bent_normals},
 	{"weight_cut_off_bounds_the_ray_tree", weight_cut_off_bounds_the_ray_tree},
 	{NULL, NULL},
 };

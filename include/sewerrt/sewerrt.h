@@ -128,6 +128,10 @@ struct srt_render_settings {
 	struct srt_color ambient; /* I_A of eq. 18 */
 	bool bounding_spheres;    /* test each object's bounding sphere first */
 	int threads;              /* worker threads; 0 = one per online core */
+	/* A secondary ray whose weight in the pixel (the product of the
+	 * reflection and transparency weights above it) is below this is not
+	 * traced; 0 traces every ray to max_depth. 0..1, default 1/512. */
+	double min_weight;
 };
 
 #define SRT_MAX_IMAGE_SIDE 65536

@@ -15,10 +15,12 @@ bool camera_init(struct camera *cam, const struct srt_camera_desc *d, int width,
 				"width/height: %d x %d is outside 1..%d", width,
 				height, SRT_MAX_IMAGE_SIDE);
 	struct vec3 p = to_vec(d->position), at = to_vec(d->look_at), up = to_vec(d->up);
-	if (!v3_finite(p))
-		return srt_fail(err, SRT_ERR_INVALID, "position: must be finite");
-	if (!v3_finite(at))
-		return srt_fail(err, SRT_ERR_INVALID, "look_at: must be finite");
+	if (!v3_finite(p) || v3_maxabs(p) > SRT_MAX_COORD)
+		return srt_fail(err, SRT_ERR_INVALID,
+				"position: must be finite, within +-%g", SRT_MAX_COORD);
+	if (!v3_finite(at) || v3_maxabs(at) > SRT_MAX_COORD)
+		return srt_fail(err, SRT_ERR_INVALID,
+				"look_at: must be finite, within +-%g", SRT_MAX_COORD);
 	if (!v3_finite(up))
 		return srt_fail(err, SRT_ERR_INVALID, "up: must be finite");
 	struct vec3 fwd = v3_sub(at, p);
@@ -28,10 +30,11 @@ bool camera_init(struct camera *cam, const struct srt_camera_desc *d, int width,
 	if (v3_maxabs(fwd) == 0.0)
 		return srt_fail(err, SRT_ERR_INVALID,
 				"look_at: equals position (zero-length view direction)");
-	/* divide by the largest component first: squares of 1e200 overflow */
-	fwd = v3_norm(v3_scale(fwd, 1.0 / v3_maxabs(fwd)));
+	/* divide by the largest component first, so that neither squares of
+	 * large values nor the reciprocal of a tiny one overflow */
+	fwd = v3_norm(v3_div(fwd, v3_maxabs(fwd)));
 	double up_max = v3_maxabs(up);
-	struct vec3 right = up_max > 0.0 ? v3_cross(fwd, v3_scale(up, 1.0 / up_max)) : up;
+	struct vec3 right = up_max > 0.0 ? v3_cross(fwd, v3_div(up, up_max)) : up;
 	/* |fwd x up| = sin(angle) for the scaled up: 1e-9 rad is parallel */
 	if (!(v3_len(right) > 1e-9))
 		return srt_fail(err, SRT_ERR_INVALID,

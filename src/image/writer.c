@@ -101,13 +101,32 @@ static bool write_temp(const struct srt_image *img, const char *path, write_fn f
 	return true;
 }
 
+/* The folder (device and inode) and the last name of path; false when
+ * the folder does not exist. */
+static bool file_identity(const char *path, struct stat *dir, const char **name)
+{
+	const char *slash = strrchr(path, '/');
+	*name = slash ? slash + 1 : path;
+	if (!slash)
+		return stat(".", dir) == 0;
+	size_t n = slash == path ? 1 : (size_t)(slash - path);
+	char *d = strndup(path, n);
+	bool ok = d && stat(d, dir) == 0;
+	free(d);
+	return ok;
+}
+
+/* Do a and b name one file, existing or not ("x.png" and "./x.png")? */
 static bool same_file(const char *a, const char *b)
 {
-	struct stat sa, sb;
+	struct stat sa, sb, da, db;
+	const char *na, *nb;
 	if (!strcmp(a, b))
 		return true;
-	return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
-	       sa.st_ino == sb.st_ino;
+	if (stat(a, &sa) == 0 && stat(b, &sb) == 0)
+		return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+	return file_identity(a, &da, &na) && file_identity(b, &db, &nb) &&
+	       da.st_dev == db.st_dev && da.st_ino == db.st_ino && !strcmp(na, nb);
 }
 
 static bool outputs_valid(const struct srt_output *out, size_t n, struct srt_error *err)

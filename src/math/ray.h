@@ -18,12 +18,12 @@ struct ray {
  * resolves (a 65536-pixel image resolves 1.5e-5 of its view). */
 #define SRT_OFFSET_REL 1e-9
 
-/* The offset at p in a scene whose objects reach extent from the origin:
- * the error scales with the larger of the two (the ray that found p may
- * have come from far away). */
-static inline double ray_offset_eps(struct vec3 p, double extent)
+/* The offset at the hit p of a ray from origin: the hit's error scales
+ * with the larger of the two (the ray that found p may have come from far
+ * away), not with anything else in the scene. */
+static inline double ray_offset_eps(struct vec3 p, struct vec3 origin)
 {
-	return SRT_OFFSET_REL * fmax(v3_maxabs(p), extent);
+	return SRT_OFFSET_REL * fmax(v3_maxabs(p), v3_maxabs(origin));
 }
 
 /* The origin p moved by eps off the surface with geometric normal ng, to

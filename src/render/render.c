@@ -73,6 +73,9 @@ static bool settings_valid(const struct srt_render_settings *st, struct srt_erro
 	if (st->threads < 0)
 		return srt_fail(err, SRT_ERR_INVALID, "threads: must be >= 0, got %d",
 				st->threads);
+	if (!(st->min_weight >= 0.0 && st->min_weight <= 1.0))
+		return srt_fail(err, SRT_ERR_INVALID, "min_weight: must be in 0..1, got %g",
+				st->min_weight);
 	if (st->max_depth < 0 || st->max_depth > SRT_MAX_DEPTH)
 		return srt_fail(err, SRT_ERR_INVALID, "max_depth: %d is outside 0..%d",
 				st->max_depth, SRT_MAX_DEPTH);

@@ -72,7 +72,7 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 	scene_surface(s, r, &h, &sf);
 	const struct srt_material *m = &s->materials[sf.material];
 	struct rgb surface = rgb_mul(to_rgb(m->color), sf.vcolor);
-	double eps = ray_offset_eps(sf.point, s->extent);
+	double eps = ray_offset_eps(sf.point, r->origin);
 
 	/* Shade with normals on the viewer's side; the side the ray came from
 	 * tells entering from leaving. */
@@ -91,18 +91,19 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 		struct vec3 dt;
 		if (!refracted_dir(r, &sf, m, entering, n, ng, &dt)) {
 			k_reflect += m->transparency; /* total internal reflection */
-		} else if (weight * m->transparency >= SRT_MIN_RAY_WEIGHT) {
+		} else if (weight * m->transparency >= t->settings->min_weight) {
 			struct ray rr = {ray_offset_origin(sf.point, ng, dt, eps), dt, 0.0,
 					 INFINITY};
 			t->secondary_rays++;
-			/* coloured glass filters what is seen through it, as it
-			 * filters the shadows it casts */
+			/* Coloured glass filters what is seen through it once a
+			 * passage (on the way in), as it filters a shadow once. */
 			struct rgb seen = trace_ray(t, &rr, depth + 1, weight * m->transparency);
-			color = rgb_add(color, rgb_scale(rgb_mul(seen, to_rgb(m->color)),
-							 m->transparency));
+			if (entering || sf.thin)
+				seen = rgb_mul(seen, to_rgb(m->color));
+			color = rgb_madd(color, seen, m->transparency);
 		}
 	}
-	if (k_reflect > 0.0 && weight * k_reflect >= SRT_MIN_RAY_WEIGHT) {
+	if (k_reflect > 0.0 && weight * k_reflect >= t->settings->min_weight) {
 		struct vec3 dr = optics_reflect(r->dir, n);
 		if (v3_dot(dr, ng) <= 0.0) /* below the true surface */
 			dr = optics_reflect(r->dir, ng);

@@ -7,13 +7,6 @@
 #include "math/ray.h"
 #include "scene/scene_impl.h"
 
-/* A secondary ray whose weight in the pixel (the product of the
- * reflection and transparency weights above it) falls below this is not
- * traced: with colours nominally in 0..1 it cannot move an 8-bit output
- * by half a level. Without it a surface that both reflects and refracts
- * doubles the rays at every level up to the depth limit. */
-#define SRT_MIN_RAY_WEIGHT (1.0 / 512.0)
-
 struct tracer {
 	const struct srt_scene *scene;
 	const struct srt_render_settings *settings;

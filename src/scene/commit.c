@@ -97,12 +97,6 @@ bool srt_scene_commit(struct srt_scene *s, struct srt_error *err)
 			return false;
 		}
 	}
-	/* how far the scene reaches: the floor of the self-intersection offset */
-	s->extent = 0.0;
-	for (size_t i = 0; i < s->nobjects; i++) {
-		const struct bsphere *b = &s->objects[i].bound;
-		s->extent = fmax(s->extent, v3_maxabs(b->center) + b->radius);
-	}
 	s->committed = true;
 	return true;
 }

@@ -10,7 +10,7 @@
 #include "core/error.h"
 #include "scene/file_check.h"
 
-bool file_check_regular(const char *path, const char *what, size_t max_bytes,
+bool file_check_regular(const char *path, const char *what, unsigned long long max_bytes,
 			size_t *size, struct srt_error *err)
 {
 	struct stat st;
@@ -25,7 +25,7 @@ bool file_check_regular(const char *path, const char *what, size_t max_bytes,
 				path, what);
 	if ((unsigned long long)st.st_size > max_bytes)
 		return srt_fail(err, SRT_ERR_IO, "%s: cannot open %s: %lld bytes, over "
-				"the limit of %zu", path, what, (long long)st.st_size,
+				"the limit of %llu", path, what, (long long)st.st_size,
 				max_bytes);
 	*size = (size_t)st.st_size;
 	return true;
@@ -46,15 +46,25 @@ static unsigned ply_type_size(const char *t)
 	return 0;
 }
 
+/* a PLY header longer than this is not a mesh header */
+#define HEADER_CAP ((size_t)1 << 20)
+
+static double count_at_least_0(const char *text)
+{
+	double c = strtod(text, NULL);
+	return c > 0 ? c : 0; /* a negative count must not cancel others */
+}
+
 /* The least number of bytes the PLY body needs, from its header (text[0..n)
- * holding at least the header). 0 when the header does not parse: assimp
- * will say why. */
+ * holding at least the header). *header_len = 0 when end_header is not
+ * there. */
 static double ply_min_body(const char *text, size_t n, size_t *header_len)
 {
 	bool ascii = false;
 	double total = 0, count = 0, per = 0;
 	size_t i = 0;
 	char line[256];
+	*header_len = 0;
 	while (i < n) {
 		size_t e = i;
 		while (e < n && text[e] != '\n')
@@ -70,7 +80,7 @@ static double ply_min_body(const char *text, size_t n, size_t *header_len)
 			ascii = !strcmp(w2, "ascii");
 		} else if (!strcmp(w1, "element")) {
 			total += count * per;
-			count = strtod(w3, NULL);
+			count = count_at_least_0(w3);
 			per = 0;
 		} else if (!strcmp(w1, "property")) {
 			/* ascii: a digit and a separator at least; binary: the type's
@@ -85,42 +95,45 @@ static double ply_min_body(const char *text, size_t n, size_t *header_len)
 	return 0;
 }
 
-/* The least number of bytes an ASCII OFF body needs: "x y z\n" a vertex,
- * "3 a b c\n" a face. */
+static size_t skip_blank_and_comments(const char *t, size_t n, size_t i)
+{
+	for (;;) {
+		while (i < n && isspace((unsigned char)t[i]))
+			i++;
+		if (i >= n || t[i] != '#')
+			return i;
+		while (i < n && t[i] != '\n')
+			i++;
+	}
+}
+
+/* The least number of bytes an ASCII OFF body needs ("x y z\n" a vertex,
+ * "0\n" a face, the shortest forms), or 0 when text is not OFF. Variants
+ * (COFF, NOFF, 4OFF, ...) end their keyword in OFF; the counts may share
+ * its line. */
 static double off_min_body(const char *text, size_t n)
 {
-	size_t i = 0;
-	while (i < n && isspace((unsigned char)text[i]))
-		i++;
+	size_t i = skip_blank_and_comments(text, n, 0);
 	size_t start = i;
-	while (i < n && isalpha((unsigned char)text[i]))
+	while (i < n && isalnum((unsigned char)text[i]))
 		i++;
 	if (i - start < 3 || strncmp(text + i - 3, "OFF", 3) != 0)
 		return 0;
-	/* counts follow, after any comment lines */
 	double counts[2] = {0, 0};
-	for (int k = 0; k < 2 && i < n; k++) {
-		for (;;) {
-			while (i < n && isspace((unsigned char)text[i]))
-				i++;
-			if (i < n && text[i] == '#') {
-				while (i < n && text[i] != '\n')
-					i++;
-				continue;
-			}
-			break;
-		}
-		char *end;
+	for (int k = 0; k < 2; k++) {
+		i = skip_blank_and_comments(text, n, i);
 		char num[32];
 		size_t len = n - i < sizeof num - 1 ? n - i : sizeof num - 1;
 		memcpy(num, text + i, len);
 		num[len] = '\0';
-		counts[k] = strtod(num, &end);
+		char *end;
+		strtod(num, &end);
 		if (end == num)
 			return 0;
+		counts[k] = count_at_least_0(num);
 		i += (size_t)(end - num);
 	}
-	return counts[0] * 6 + counts[1] * 8;
+	return counts[0] * 6 + counts[1] * 2;
 }
 
 static bool ends_with_stl(const char *path)
@@ -129,39 +142,59 @@ static bool ends_with_stl(const char *path)
 	return n >= 4 && !strcasecmp(path + n - 4, ".stl");
 }
 
+static bool starts_with_word(const char *t, size_t n, const char *word)
+{
+	size_t i = 0, w = strlen(word);
+	while (i < n && isspace((unsigned char)t[i]))
+		i++;
+	return n - i > w && !memcmp(t + i, word, w) && isspace((unsigned char)t[i + w]);
+}
+
 bool mesh_header_plausible(const char *path, size_t size, struct srt_error *err)
 {
 	FILE *f = fopen(path, "rb");
 	if (!f)
 		return srt_fail(err, SRT_ERR_IO, "%s: cannot open mesh file: %s", path,
 				strerror(errno));
-	char head[8192];
-	size_t n = fread(head, 1, sizeof head, f);
+	size_t cap = size < HEADER_CAP ? size : HEADER_CAP;
+	char *head = malloc(cap + 1);
+	if (!head) {
+		fclose(f);
+		return srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory", path);
+	}
+	size_t n = fread(head, 1, cap, f);
 	fclose(f);
 
 	double need = 0;
 	const char *kind = NULL;
 	size_t header_len = 0;
-	if (n >= 4 && !memcmp(head, "ply", 3) && (head[3] == '\n' || head[3] == '\r')) {
-		need = ply_min_body(head, n, &header_len);
+	bool ok = true;
+	if (starts_with_word(head, n, "ply")) {
 		kind = "PLY";
-	} else if (n >= 84 && memcmp(head, "solid", 5) != 0 && ends_with_stl(path)) {
+		need = ply_min_body(head, n, &header_len);
+		if (header_len == 0 && size > HEADER_CAP)
+			ok = srt_fail(err, SRT_ERR_PARSE, "%s: cannot read mesh: no PLY "
+				      "end_header in its first %zu bytes", path, HEADER_CAP);
+	} else if (ends_with_stl(path) && !starts_with_word(head, n, "solid")) {
 		/* binary STL: 80-byte header, a 32-bit count, 50 bytes a triangle */
-		uint32_t count = (uint32_t)(unsigned char)head[80] |
-				 (uint32_t)(unsigned char)head[81] << 8 |
-				 (uint32_t)(unsigned char)head[82] << 16 |
-				 (uint32_t)(unsigned char)head[83] << 24;
-		need = 50.0 * count;
-		header_len = 84;
 		kind = "binary STL";
+		if (n >= 84) {
+			uint32_t count = (uint32_t)(unsigned char)head[80] |
+					 (uint32_t)(unsigned char)head[81] << 8 |
+					 (uint32_t)(unsigned char)head[82] << 16 |
+					 (uint32_t)(unsigned char)head[83] << 24;
+			need = 50.0 * count;
+			header_len = 84;
+		}
 	} else {
-		need = off_min_body(head, n);
 		kind = "OFF";
+		need = off_min_body(head, n);
 	}
-	if (need > (double)size - (double)header_len)
-		return srt_fail(err, SRT_ERR_PARSE,
-				"%s: cannot read mesh: its %s header promises at least "
-				"%.0f bytes of data, but the file has %zu",
-				path, kind, need, size);
-	return true;
+	free(head);
+	if (ok && need > (double)size - (double)header_len)
+		ok = srt_fail(err, SRT_ERR_PARSE,
+			      "%s: cannot read mesh: its %s header promises at least "
+			      "%.0f bytes of data, but the file has %zu",
+			      path, kind, need, size);
+	return ok;
 }

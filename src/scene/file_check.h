@@ -11,7 +11,7 @@
 
 /* path must be an existing regular file of at most max_bytes; *size gets
  * its size. Messages read "PATH: cannot open WHAT: REASON". */
-bool file_check_regular(const char *path, const char *what, size_t max_bytes,
+bool file_check_regular(const char *path, const char *what, unsigned long long max_bytes,
 			size_t *size, struct srt_error *err);
 
 /* For PLY, OFF and binary STL: the element counts in the header fit in

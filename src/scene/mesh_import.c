@@ -38,7 +38,7 @@
 /* No aiProcess_GenNormals (see above), no aiProcess_FindDegenerates (its
  * absolute area threshold drops the small triangles of small models). */
 /* far beyond the largest scanned models (the dragon PLY is ~30 MB) */
-#define MAX_MESH_FILE_BYTES ((size_t)8 << 30)
+#define MAX_MESH_FILE_BYTES (8ull << 30)
 
 #define IMPORT_FLAGS (aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | \
 		      aiProcess_SortByPType | aiProcess_ValidateDataStructure)

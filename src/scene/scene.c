@@ -46,6 +46,7 @@ struct srt_render_settings scene_default_settings(void)
 		.background = {0.05, 0.05, 0.08},
 		.ambient = {1.0, 1.0, 1.0},
 		.bounding_spheres = true,
+		.min_weight = 1.0 / 512.0,
 	};
 }
 

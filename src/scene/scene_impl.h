@@ -41,7 +41,6 @@ struct srt_scene {
 	size_t nlights, cap_lights;
 	struct srt_camera_desc camera;
 	struct srt_render_settings settings;
-	double extent;  /* max |coordinate| any object reaches, set by commit */
 	bool committed;
 };
 

@@ -226,8 +226,9 @@ static bool read_render(struct loader *ld, const cJSON *node,
 			struct srt_render_settings *st)
 {
 	static const char *const keys[] = {"width", "height", "max_depth",
-					   "background", "ambient", "bounding_spheres"};
-	enum { WIDTH, HEIGHT, DEPTH, BACKGROUND, AMBIENT, BOUNDS, NKEYS };
+					   "background", "ambient", "bounding_spheres",
+					   "min_weight"};
+	enum { WIDTH, HEIGHT, DEPTH, BACKGROUND, AMBIENT, BOUNDS, MIN_WEIGHT, NKEYS };
 	struct member m[NKEYS];
 	return loader_read_members(ld, node, "render settings", keys, NKEYS, m) &&
 	       get_int(ld, &m[WIDTH], 1, SRT_MAX_IMAGE_SIDE, &st->width) &&
@@ -235,7 +236,8 @@ static bool read_render(struct loader *ld, const cJSON *node,
 	       get_int(ld, &m[DEPTH], 0, SRT_MAX_DEPTH, &st->max_depth) &&
 	       get_color(ld, &m[BACKGROUND], &st->background) &&
 	       get_color(ld, &m[AMBIENT], &st->ambient) &&
-	       get_bool(ld, &m[BOUNDS], &st->bounding_spheres);
+	       get_bool(ld, &m[BOUNDS], &st->bounding_spheres) &&
+	       get_range(ld, &m[MIN_WEIGHT], 0, false, 1, false, &st->min_weight);
 }
 
 static const char *const camera_types[] = {
