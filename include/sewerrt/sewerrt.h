@@ -218,9 +218,11 @@ struct srt_output {
 };
 
 /* Writes n outputs of img. Each goes to a temporary file beside its path;
- * only when all are written are they renamed into place, so a failure
- * leaves no partial file and replaces no existing one. Two outputs may
- * not name the same file. */
+ * only when all are written are they renamed into place, so a failed write
+ * leaves no partial file and replaces no existing one. (A rename that
+ * fails after an earlier one succeeded, which takes a change to the
+ * folders during the call, leaves the earlier outputs in place.) Two
+ * outputs may not name the same file. */
 SRT_API bool srt_image_write_outputs(const struct srt_image *img,
 				     const struct srt_output *outputs, size_t n,
 				     struct srt_error *err);
