@@ -22,6 +22,7 @@ static const char usage[] =
 	"      --camera MODEL     plain | pinhole | fisheye180 | fisheye360\n"
 	"      --position X,Y,Z   camera position P_k\n"
 	"      --look-at X,Y,Z    point the camera looks at\n"
+	"      --direction X,Y,Z  view direction instead (kept when --position moves)\n"
 	"      --up X,Y,Z         camera up vector\n"
 	"      --fov DEG          pinhole horizontal field of view, (0, 180)\n"
 	"      --real-width W     projection rectangle width (plain, pinhole)\n"
@@ -35,7 +36,7 @@ static const char usage[] =
 enum {
 	OPT_MASK = 256, OPT_WIDTH, OPT_HEIGHT, OPT_CAMERA, OPT_POSITION, OPT_LOOK_AT,
 	OPT_UP, OPT_FOV, OPT_REAL_WIDTH, OPT_DEPTH, OPT_THREADS, OPT_NO_BOUNDS,
-	OPT_MIN_WEIGHT,
+	OPT_MIN_WEIGHT, OPT_DIRECTION,
 	OPT_VERSION
 };
 
@@ -47,6 +48,7 @@ static const struct option long_options[] = {
 	{"camera", required_argument, NULL, OPT_CAMERA},
 	{"position", required_argument, NULL, OPT_POSITION},
 	{"look-at", required_argument, NULL, OPT_LOOK_AT},
+	{"direction", required_argument, NULL, OPT_DIRECTION},
 	{"up", required_argument, NULL, OPT_UP},
 	{"fov", required_argument, NULL, OPT_FOV},
 	{"real-width", required_argument, NULL, OPT_REAL_WIDTH},
@@ -63,8 +65,8 @@ struct options {
 	const char *scene_path, *output, *mask;
 	int width, height, depth, threads; /* -1: not given */
 	int camera;                        /* -1: not given */
-	bool has_position, has_look_at, has_up, no_bounds;
-	struct srt_vec3 position, look_at, up;
+	bool has_position, has_look_at, has_direction, has_up, no_bounds;
+	struct srt_vec3 position, look_at, direction, up;
 	double fov, real_width, min_weight; /* < 0: not given */
 };
 
@@ -150,6 +152,13 @@ static int parse_args(int argc, char **argv, struct options *o)
 		case OPT_POSITION: ok = o->has_position = parse_vec3("--position", optarg, &o->position); break;
 		case OPT_LOOK_AT: ok = o->has_look_at = parse_vec3("--look-at", optarg, &o->look_at); break;
 		case OPT_UP: ok = o->has_up = parse_vec3("--up", optarg, &o->up); break;
+		case OPT_DIRECTION:
+			ok = o->has_direction = parse_vec3("--direction", optarg, &o->direction);
+			if (ok && !o->direction.x && !o->direction.y && !o->direction.z) {
+				fprintf(stderr, "sewerrt: --direction: must not be the zero vector\n");
+				ok = false;
+			}
+			break;
 		case OPT_FOV:
 			ok = parse_double("--fov", optarg, &o->fov);
 			if (ok && !(o->fov > 0 && o->fov < 180)) {
@@ -184,6 +193,10 @@ static int parse_args(int argc, char **argv, struct options *o)
 		if (!ok)
 			return 2;
 	}
+	if (o->has_look_at && o->has_direction) {
+		fprintf(stderr, "sewerrt: give either --look-at or --direction, not both\n");
+		return 2;
+	}
 	if (optind < argc)
 		o->scene_path = argv[optind++];
 	if (optind < argc) {
@@ -216,6 +229,13 @@ static bool apply_overrides(const struct options *o, struct srt_camera_desc *cam
 		cam->position = o->position;
 	if (o->has_look_at)
 		cam->look_at = o->look_at;
+	if (o->has_direction) {
+		const struct srt_vec3 d = o->direction;
+		double big = fmax(fabs(d.x), fmax(fabs(d.y), fabs(d.z)));
+		cam->look_at = (struct srt_vec3){cam->position.x + d.x / big,
+						 cam->position.y + d.y / big,
+						 cam->position.z + d.z / big};
+	}
 	if (o->has_up)
 		cam->up = o->up;
 	if (o->fov > 0) {

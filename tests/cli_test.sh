@@ -262,6 +262,9 @@ bad_usage two_scenes "one scene file" "$THESIS"
 
 # ---- outputs that cannot be written ---------------------------------------
 
+bad_usage zero_direction_option "zero vector" --direction 0,0,0
+bad_usage look_at_and_direction "not both" --look-at 0,0,0 --direction 0,0,-1
+
 begin unwritable_output
 run 1 "$THESIS" --width 64 --height 48 -o "$out/no-such-dir/img.png"
 one_error_line
@@ -333,6 +336,7 @@ ok_render camera_pinhole "$THESIS" --camera pinhole --fov 45
 ok_render camera_fisheye180 "$THESIS" --camera fisheye180
 ok_render camera_fisheye360 "$THESIS" --camera fisheye360
 ok_render built_in_scene --depth 2 --position 0,6,14 --look-at 0,0,0
+ok_render view_direction --camera plain --real-width 14 --position -3,6,14 --direction 0,-0.4,-1
 ok_render mesh_scene "$DATA/mesh_ok.json"
 ok_render example_meshes "$ROOT/scenes/meshes.json"
 

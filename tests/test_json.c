@@ -449,6 +449,25 @@ static void required_members(void)
 		    "lights[0]", "missing \"position\", which a light needs");
 }
 
+static void camera_direction_instead_of_look_at(void)
+{
+	/* look_at = position + direction / max|component|: (1,2,3) + (0,0,-1) */
+	struct srt_error err;
+	struct srt_scene *s = load("{\"camera\": {\"position\": [1, 2, 3], "
+				   "\"direction\": [0, 0, -4]}}", &err);
+	if (CHECK(s != NULL)) {
+		struct srt_camera_desc c = srt_scene_camera(s);
+		CHECK(c.look_at.x == 1 && c.look_at.y == 2 && c.look_at.z == 2);
+	}
+	srt_scene_destroy(s);
+	expect_fail("{\"camera\": {\n"
+		    "  \"direction\": [0, 0, 0]\n"
+		    "}}", SRT_ERR_INVALID, 2, 16, "camera.direction", "zero vector");
+	expect_fail("{\"camera\": {\"look_at\": [0, 0, 0],\n"
+		    "  \"direction\": [0, 0, 1]}}", SRT_ERR_INVALID, 2, 16,
+		    "camera.direction", "either look_at or direction");
+}
+
 static void camera_geometry(void)
 {
 	expect_fail("{\"camera\": {\n"
@@ -742,6 +761,7 @@ const struct test_case tests_json[] = {
 	{"radius_must_be_positive", radius_must_be_positive},
 	{"required_members", required_members},
 	{"camera_geometry", camera_geometry},
+	{"camera_direction_instead_of_look_at", camera_direction_instead_of_look_at},
 	{"image_size_limits", image_size_limits},
 	{"materials_and_lights", materials_and_lights},
 	{"objects_and_pivots", objects_and_pivots},

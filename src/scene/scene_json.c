@@ -253,9 +253,11 @@ static bool read_camera(struct loader *ld, const cJSON *node,
 {
 	static const char *const keys[] = {"type", "position", "look_at", "up",
 					   "real_width", "real_height",
-					   "pinhole_distance", "fov"};
-	enum { TYPE, POSITION, LOOK_AT, UP, REAL_W, REAL_H, PINHOLE_D, FOV, NKEYS };
+					   "pinhole_distance", "fov", "direction"};
+	enum { TYPE, POSITION, LOOK_AT, UP, REAL_W, REAL_H, PINHOLE_D, FOV, DIRECTION,
+	       NKEYS };
 	struct member m[NKEYS];
+	struct srt_vec3 dir = {0, 0, 0};
 	int kind = (int)cam->kind;
 	if (!loader_read_members(ld, node, "the camera", keys, NKEYS, m) ||
 	    !get_choice(ld, &m[TYPE], "camera type", camera_types, 4, &kind) ||
@@ -267,9 +269,26 @@ static bool read_camera(struct loader *ld, const cJSON *node,
 	    !get_range(ld, &m[REAL_W], 0, true, INFINITY, false, &cam->real_width) ||
 	    !get_range(ld, &m[REAL_H], 0, false, INFINITY, false, &cam->real_height) ||
 	    !get_range(ld, &m[PINHOLE_D], 0, true, INFINITY, false, &cam->pinhole_distance) ||
-	    !get_range(ld, &m[FOV], 0, true, 180, true, &cam->fov_deg))
+	    !get_range(ld, &m[FOV], 0, true, 180, true, &cam->fov_deg) ||
+	    !get_vec3(ld, &m[DIRECTION], &dir))
 		return false;
 	cam->kind = (enum srt_camera_kind)kind;
+	if (m[DIRECTION].node) {
+		/* the view direction s_k itself, instead of a point to look at */
+		loader_push_member(ld, &m[DIRECTION]);
+		if (m[LOOK_AT].node)
+			return loader_fail(ld, false, SRT_ERR_INVALID,
+					   "give either look_at or direction, not both");
+		if (dir.x == 0 && dir.y == 0 && dir.z == 0)
+			return loader_fail(ld, false, SRT_ERR_INVALID,
+					   "must not be the zero vector");
+		/* scaled to unit length so that position + direction stays finite */
+		double big = fmax(fabs(dir.x), fmax(fabs(dir.y), fabs(dir.z)));
+		cam->look_at = (struct srt_vec3){cam->position.x + dir.x / big,
+						 cam->position.y + dir.y / big,
+						 cam->position.z + dir.z / big};
+		loader_pop(ld);
+	}
 	if (m[PINHOLE_D].node) {
 		if (m[FOV].node) {
 			loader_push_member(ld, &m[PINHOLE_D]);
