@@ -229,13 +229,8 @@ static bool apply_overrides(const struct options *o, struct srt_camera_desc *cam
 		cam->position = o->position;
 	if (o->has_look_at)
 		cam->look_at = o->look_at;
-	if (o->has_direction) {
-		const struct srt_vec3 d = o->direction;
-		double big = fmax(fabs(d.x), fmax(fabs(d.y), fabs(d.z)));
-		cam->look_at = (struct srt_vec3){cam->position.x + d.x / big,
-						 cam->position.y + d.y / big,
-						 cam->position.z + d.z / big};
-	}
+	if (o->has_direction)
+		srt_camera_set_direction(cam, o->direction); /* non-zero: parsed so */
 	if (o->has_up)
 		cam->up = o->up;
 	if (o->fov > 0) {

@@ -121,6 +121,11 @@ struct srt_camera_desc {
 	double fov_deg;
 };
 
+/* Points cam along dir (the view direction s_k) from its position:
+ * look_at = position + dir / max|component|. false for a zero or
+ * non-finite dir, cam unchanged. */
+SRT_API bool srt_camera_set_direction(struct srt_camera_desc *cam, struct srt_vec3 dir);
+
 struct srt_render_settings {
 	int width, height;        /* pixels */
 	int max_depth;            /* recursion limit; 0 = primary rays only */

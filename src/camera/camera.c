@@ -111,3 +111,16 @@ bool camera_ray(const struct camera *cam, double i, double j, struct ray *out)
 	}
 	return false;
 }
+
+bool srt_camera_set_direction(struct srt_camera_desc *cam, struct srt_vec3 dir)
+{
+	struct vec3 d = to_vec(dir);
+	double big = v3_maxabs(d);
+	if (!v3_finite(d) || big == 0.0)
+		return false;
+	/* unit max-norm, so that position + direction stays finite */
+	d = v3_div(d, big);
+	cam->look_at = (struct srt_vec3){cam->position.x + d.x, cam->position.y + d.y,
+					 cam->position.z + d.z};
+	return true;
+}

@@ -279,14 +279,9 @@ static bool read_camera(struct loader *ld, const cJSON *node,
 		if (m[LOOK_AT].node)
 			return loader_fail(ld, false, SRT_ERR_INVALID,
 					   "give either look_at or direction, not both");
-		if (dir.x == 0 && dir.y == 0 && dir.z == 0)
+		if (!srt_camera_set_direction(cam, dir))
 			return loader_fail(ld, false, SRT_ERR_INVALID,
 					   "must not be the zero vector");
-		/* scaled to unit length so that position + direction stays finite */
-		double big = fmax(fabs(dir.x), fmax(fabs(dir.y), fabs(dir.z)));
-		cam->look_at = (struct srt_vec3){cam->position.x + dir.x / big,
-						 cam->position.y + dir.y / big,
-						 cam->position.z + dir.z / big};
 		loader_pop(ld);
 	}
 	if (m[PINHOLE_D].node) {
