@@ -89,4 +89,8 @@ test: test-fast test-san test-tsan
 clean:
 	rm -rf build
 
+# Targets kept beside their tools: make bench (mk/bench.mk), make figures
+# (mk/figures.mk).
+include $(wildcard mk/*.mk)
+
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_OBJ:.o=.d)

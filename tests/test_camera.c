@@ -13,7 +13,8 @@
 static struct srt_camera_desc desc(enum srt_camera_kind kind, struct srt_vec3 pos,
 				   struct srt_vec3 look, struct srt_vec3 up)
 {
-	struct srt_camera_desc d = {kind, pos, look, up, 4.0, 0.0, 2.0, 0.0};
+	struct srt_camera_desc d = {.kind = kind, .position = pos, .look_at = look, .up = up,
+				    .real_width = 4.0, .pinhole_distance = 2.0};
 	return d;
 }
 

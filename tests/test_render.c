@@ -15,14 +15,17 @@ static const struct srt_color black = {0, 0, 0};
 
 static struct srt_render_settings settings(int w, int h)
 {
-	struct srt_render_settings st = {w, h, 5, black, black, true, 0, 1.0 / 512};
+	struct srt_render_settings st = {.width = w, .height = h, .max_depth = 5,
+					 .background = black, .ambient = black,
+					 .bounding_spheres = true, .min_weight = 1.0 / 512};
 	return st;
 }
 
 static struct srt_camera_desc camera(enum srt_camera_kind kind, struct srt_vec3 pos,
 				     struct srt_vec3 at, struct srt_vec3 up, double rw)
 {
-	struct srt_camera_desc c = {kind, pos, at, up, rw, 0, 0, 0};
+	struct srt_camera_desc c = {.kind = kind, .position = pos, .look_at = at, .up = up,
+				    .real_width = rw};
 	return c;
 }
 

@@ -14,10 +14,14 @@ static struct srt_color one_ray_w(struct srt_scene *s, struct srt_vec3 pos,
 				  struct srt_vec3 at, int depth, double min_weight,
 				  struct srt_render_stats *st)
 {
-	struct srt_camera_desc c = {SRT_CAMERA_PLAIN, pos, at, {0, 1, 0}, 1e-6, 0, 0, 0};
+	struct srt_camera_desc c = {.kind = SRT_CAMERA_PLAIN, .position = pos, .look_at = at,
+				    .up = {0, 1, 0}, .real_width = 1e-6};
 	if (pos.x == at.x && pos.z == at.z)
 		c.up = (struct srt_vec3){0, 0, -1};
-	struct srt_render_settings rs = {1, 1, depth, black, {1, 1, 1}, true, 1, min_weight};
+	struct srt_render_settings rs = {.width = 1, .height = 1, .max_depth = depth,
+					 .background = black, .ambient = {1, 1, 1},
+					 .bounding_spheres = true, .threads = 1,
+					 .min_weight = min_weight};
 	struct srt_color out = {-1, -1, -1};
 	if (!CHECK(srt_scene_commit(s, NULL)))
 		return out;

@@ -99,17 +99,60 @@ struct srt_light {
 };
 
 enum srt_camera_kind {
-	SRT_CAMERA_PLAIN = 0,
-	SRT_CAMERA_PINHOLE,
-	SRT_CAMERA_FISHEYE180,
-	SRT_CAMERA_FISHEYE360
+	SRT_CAMERA_PLAIN = 0,       /* parallel projection (thesis 4.2.1) */
+	SRT_CAMERA_PINHOLE,         /* perspective (4.2.2); OpenCV distortion; thin lens */
+	SRT_CAMERA_FISHEYE,         /* a fisheye law over fov_deg (default: the
+				       thesis's orthographic 180, eq. 30) */
+	SRT_CAMERA_FISHEYE360,      /* the thesis's two-hemisphere 360 (4.2.3) */
+	SRT_CAMERA_KANNALA_BRANDT,  /* OpenCV's fisheye model, k1..k4 */
+	SRT_CAMERA_DOUBLE_SPHERE,   /* Usenko et al. 2018: xi, alpha */
+	SRT_CAMERA_UCM,             /* unified camera model: alpha */
+	SRT_CAMERA_EUCM,            /* extended unified camera model: alpha, beta */
+	SRT_CAMERA_EQUIRECTANGULAR, /* longitude x latitude panorama */
+	SRT_CAMERA_CYLINDRICAL      /* longitude x perspective height panorama */
+};
+/* The thesis's spherical camera is the default fisheye. */
+#define SRT_CAMERA_FISHEYE180 SRT_CAMERA_FISHEYE
+#define SRT_CAMERA_KIND_COUNT 10
+
+/* Fisheye projection laws: image radius r of a ray at angle theta from
+ * the view axis. */
+enum srt_fisheye_law {
+	SRT_FISHEYE_ORTHOGRAPHIC = 0, /* r = f sin(theta), the thesis's */
+	SRT_FISHEYE_EQUIDISTANT,      /* r = f theta */
+	SRT_FISHEYE_EQUISOLID,        /* r = 2 f sin(theta / 2) */
+	SRT_FISHEYE_STEREOGRAPHIC     /* r = 2 f tan(theta / 2) */
+};
+
+/* Where a fisheye's image circle (the edge of its field of view) lies. */
+enum srt_image_circle {
+	SRT_CIRCLE_INSCRIBED = 0, /* touches the shorter sides */
+	SRT_CIRCLE_FILL_WIDTH,    /* touches the left and right sides */
+	SRT_CIRCLE_DIAGONAL       /* through the corners: full frame */
 };
 
 /* Camera description. position is P_k, the centre of the projection
  * rectangle; look_at fixes the view direction s_k; up need only be
  * non-parallel to s_k. real_height <= 0 means "real_width * height / width"
  * (square pixels). For the pinhole, fov_deg > 0 sets pinhole_distance from
- * tan(fov/2) = (real_width/2) / pinhole_distance (thesis 4.2.2). */
+ * tan(fov/2) = (real_width/2) / pinhole_distance (thesis 4.2.2).
+ *
+ * Every field after fov_deg is 0 by default, and 0 means "the model's
+ * default" (docs/cameras.md gives each model's formula):
+ * - fov_deg for the fisheyes, Kannala-Brandt, Double Sphere, (E)UCM: the
+ *   full field of view across the image circle (default 180); for the
+ *   panoramas the horizontal field (default 360).
+ * - fx, fy, cx, cy: intrinsics in pixels, the vision models' convention;
+ *   (cx, cy) in continuous image coordinates, (0, 0) the top-left corner
+ *   of the image, so the centre of a W x H image is (W/2, H/2). When fx is
+ *   0 they are derived from fov_deg and the image circle.
+ * - k1, k2, k3, p1, p2: OpenCV radial-tangential distortion of the pinhole;
+ *   k1..k4: Kannala-Brandt's theta polynomial.
+ * - xi, alpha, beta: Double Sphere (xi, alpha), UCM (alpha), EUCM (alpha, beta).
+ * - aperture (lens diameter, scene units) and focus_distance (along the
+ *   view axis): the pinhole's thin lens; aperture 0 is a pinhole.
+ * - vfov_deg: the panoramas' vertical field (equirectangular default 180;
+ *   cylindrical default: square pixels). */
 struct srt_camera_desc {
 	enum srt_camera_kind kind;
 	struct srt_vec3 position;
@@ -119,12 +162,69 @@ struct srt_camera_desc {
 	double real_height;
 	double pinhole_distance;
 	double fov_deg;
+	enum srt_fisheye_law law;
+	enum srt_image_circle circle;
+	double fx, fy, cx, cy;
+	double k1, k2, k3, k4, p1, p2;
+	double xi, alpha, beta;
+	double aperture, focus_distance;
+	double vfov_deg;
 };
+
+/* A camera made ready for use: both directions of its model. */
+struct srt_camera;
+
+/* Validates desc for a width x height image. */
+SRT_API struct srt_camera *srt_camera_create(const struct srt_camera_desc *desc,
+					     int width, int height,
+					     struct srt_error *err);
+SRT_API void srt_camera_destroy(struct srt_camera *cam);
+/* The ray through image point (px, py) (continuous coordinates, pixel
+ * (x, y) spans [x, x+1) x [y, y+1)), dir of unit length; lens_u, lens_v in
+ * [0, 1) pick the point on a thin lens (ignored without one). false: the
+ * model gives that point no ray. */
+SRT_API bool srt_camera_ray(const struct srt_camera *cam, double px, double py,
+			    double lens_u, double lens_v, struct srt_vec3 *origin,
+			    struct srt_vec3 *dir);
+/* Where a world point appears: false when the camera does not see it
+ * (behind it, outside its field of view or its image). A thin lens
+ * projects through its centre. */
+SRT_API bool srt_camera_project(const struct srt_camera *cam, struct srt_vec3 point,
+				double *px, double *py);
+/* Writes the camera, every intrinsic and extrinsic in the conventions of
+ * its model's origin (OpenCV's for its models), as JSON (docs/cameras.md). */
+SRT_API bool srt_camera_write_json(const struct srt_camera *cam, const char *path,
+				   struct srt_error *err);
 
 /* Points cam along dir (the view direction s_k) from its position:
  * look_at = position + dir / max|component|. false for a zero or
  * non-finite dir, cam unchanged. */
 SRT_API bool srt_camera_set_direction(struct srt_camera_desc *cam, struct srt_vec3 dir);
+
+/* Pixel reconstruction filters for samples > 1. */
+enum srt_filter {
+	SRT_FILTER_BOX = 0, /* equal weights over the pixel */
+	SRT_FILTER_TENT     /* 1 - |d| per axis over two pixels' width */
+};
+
+/* How rays find objects. */
+enum srt_accel {
+	SRT_ACCEL_BVH = 0, /* a bounding volume hierarchy over every primitive,
+			      watertight triangle test */
+	SRT_ACCEL_LINEAR   /* the thesis's walk over the objects (each behind
+			      its bounding sphere when bounding_spheres), its
+			      two-phase triangle test */
+};
+
+/* Ground-truth buffers a render keeps beside the colour (bit mask). */
+enum srt_aov {
+	SRT_AOV_DISTANCE = 1,  /* along the primary ray, to the first hit */
+	SRT_AOV_DEPTH = 2,     /* z-depth: along the view axis */
+	SRT_AOV_NORMAL = 4,    /* world-space shading normal, facing the ray */
+	SRT_AOV_OBJECT_ID = 8, /* the object's id, -1 for none */
+	SRT_AOV_POSITION = 16  /* world-space hit point */
+};
+#define SRT_AOV_ALL 31
 
 struct srt_render_settings {
 	int width, height;        /* pixels */
@@ -137,6 +237,15 @@ struct srt_render_settings {
 	 * reflection and transparency weights above it) is below this is not
 	 * traced; 0 traces every ray to max_depth. 0..1, default 1/512. */
 	double min_weight;
+	/* Fields below: 0 is the default. */
+	int samples;              /* per pixel, stratified and jittered; 0 or 1: the centre */
+	enum srt_filter filter;
+	uint64_t seed;            /* of the jitter; the image depends on it, not on threads */
+	/* Adaptive subsampling (thesis 3.4.1): > 0 turns it on with this
+	 * colour threshold (max channel difference); 0 off. One sample a pixel. */
+	double adaptive;
+	enum srt_accel accel;
+	unsigned aovs;            /* SRT_AOV_* to keep */
 };
 
 #define SRT_MAX_IMAGE_SIDE 65536
@@ -211,15 +320,35 @@ SRT_API void srt_image_set_pixel(struct srt_image *img, int x, int y, struct srt
 /* 1 where the camera produced a ray, 0 where it produced none. */
 SRT_API uint8_t srt_image_mask(const struct srt_image *img, int x, int y);
 
+/* Ground truth of one pixel's centre ray, for the AOVs the render kept
+ * (the others read NaN / -1). */
+struct srt_ground_truth {
+	double distance, depth;
+	struct srt_vec3 normal, position;
+	int object_id;
+};
+SRT_API struct srt_ground_truth srt_image_ground_truth(const struct srt_image *img,
+						       int x, int y);
+SRT_API unsigned srt_image_aovs(const struct srt_image *img);
+
 /* What an output file holds. */
 enum srt_output_kind {
 	SRT_OUTPUT_COLOR = 0, /* the image; PNG stores sRGB-encoded 8-bit values */
-	SRT_OUTPUT_MASK       /* the validity mask, 8-bit grey: 255 ray, 0 none */
+	SRT_OUTPUT_MASK,      /* the validity mask, 8-bit grey: 255 ray, 0 none */
+	/* Ground truth (needs the matching SRT_AOV_ in the render). PFM holds
+	 * the values as 32-bit floats; pixels with no ray hold NaN, rays that
+	 * hit nothing +inf (distance, depth, position) or -1 (object id).
+	 * PNG holds a preview for people. */
+	SRT_OUTPUT_DISTANCE,
+	SRT_OUTPUT_DEPTH,
+	SRT_OUTPUT_NORMAL,
+	SRT_OUTPUT_OBJECT_ID,
+	SRT_OUTPUT_POSITION
 };
 
 struct srt_output {
 	enum srt_output_kind kind;
-	const char *path; /* the format follows the extension (.png) */
+	const char *path; /* the format follows the extension: .png or .pfm */
 };
 
 /* Writes n outputs of img. Each goes to a temporary file beside its path;
@@ -247,6 +376,7 @@ struct srt_render_stats {
 	uint64_t primary_rays;
 	uint64_t secondary_rays; /* reflected + refracted */
 	uint64_t shadow_rays;
+	uint64_t pixels_traced;  /* pixels whose colour was traced, not interpolated */
 	double seconds;          /* wall time of srt_render */
 };
 

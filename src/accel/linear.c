@@ -45,8 +45,9 @@ static bool object_intersect(const struct object *o, struct ray *r, struct hit *
 }
 
 bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
-		     bool use_bounds)
+		     enum query_mode mode)
 {
+	bool use_bounds = mode != QUERY_LINEAR; /* no BVH yet: bounded walk */
 	bool any = false;
 	for (size_t i = 0; i < s->nobjects; i++) {
 		const struct object *o = &s->objects[i];
@@ -61,8 +62,9 @@ bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
 }
 
 struct rgb scene_transmittance(const struct srt_scene *s, const struct ray *r,
-			       bool use_bounds)
+			       enum query_mode mode)
 {
+	bool use_bounds = mode != QUERY_LINEAR;
 	struct rgb through = rgb(1, 1, 1);
 	for (size_t i = 0; i < s->nobjects; i++) {
 		const struct object *o = &s->objects[i];

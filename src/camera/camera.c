@@ -124,3 +124,22 @@ bool srt_camera_set_direction(struct srt_camera_desc *cam, struct srt_vec3 dir)
 					 cam->position.z + d.z};
 	return true;
 }
+
+/* Interim: the thesis's models through (i, j); the full set replaces it. */
+bool camera_generate(const struct camera *cam, double px, double py, double lens_u,
+		     double lens_v, struct ray *out)
+{
+	(void)lens_u;
+	(void)lens_v;
+	double i, j;
+	camera_pixel_ij(cam, px, py, &i, &j);
+	return camera_ray(cam, i, j, out);
+}
+
+double camera_z_depth(const struct camera *cam, struct vec3 p)
+{
+	struct vec3 o = cam->position;
+	if (cam->kind == SRT_CAMERA_PINHOLE)
+		o = v3_madd(o, cam->forward, cam->pinhole_distance);
+	return v3_dot(v3_sub(p, o), cam->forward);
+}

@@ -35,6 +35,17 @@ bool camera_init(struct camera *cam, const struct srt_camera_desc *desc,
  * fisheye's image circle). */
 bool camera_ray(const struct camera *cam, double i, double j, struct ray *out);
 
+/* The interface the renderer uses (continuous image coordinates px, py
+ * as in the public srt_camera_ray; lens_u, lens_v in [0, 1) for a thin
+ * lens). */
+bool camera_generate(const struct camera *cam, double px, double py, double lens_u,
+		     double lens_v, struct ray *out);
+/* World point -> image point; false when not visible. */
+bool camera_project(const struct camera *cam, struct vec3 p, double *px, double *py);
+/* z-depth of a world point: its distance along the view axis from the
+ * camera's centre of projection (the plain camera: from its rectangle). */
+double camera_z_depth(const struct camera *cam, struct vec3 p);
+
 static inline void camera_pixel_ij(const struct camera *cam, double px, double py,
 				   double *i, double *j)
 {

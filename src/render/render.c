@@ -31,17 +31,15 @@ static void *render_rows(void *arg)
 	struct worker *w = arg;
 	struct job *job = w->job;
 	const struct camera *cam = job->cam;
-	struct tracer t = {job->scene, job->settings, 0, 0};
+	struct tracer t = {job->scene, job->settings, query_mode_of(job->settings), 0, 0};
 	const struct srt_color bg = job->settings->background;
 	int y;
 	while ((y = atomic_fetch_add(&job->next_row, 1)) < cam->height) {
 		for (int x = 0; x < cam->width; x++) {
-			double i, j;
 			struct ray r;
-			camera_pixel_ij(cam, x + 0.5, y + 0.5, &i, &j);
 			size_t k = (size_t)y * cam->width + x;
 			float *px = job->img->rgb + 3 * k;
-			if (!camera_ray(cam, i, j, &r)) {
+			if (!camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &r)) {
 				px[0] = (float)bg.r;
 				px[1] = (float)bg.g;
 				px[2] = (float)bg.b;

@@ -30,7 +30,7 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 		/* the segment ends at the light: occluders beyond it do not count */
 		struct ray sr = {ray_offset_origin(sf->point, ng, l, eps), l, 0.0, dist};
 		t->shadow_rays++;
-		struct rgb pass = scene_transmittance(s, &sr, t->settings->bounding_spheres);
+		struct rgb pass = scene_transmittance(s, &sr, t->mode);
 		if (pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0)
 			continue;
 		double k_int = L->intensity;
@@ -65,7 +65,7 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 {
 	const struct srt_scene *s = t->scene;
 	struct hit h;
-	if (!scene_intersect(s, r, &h, t->settings->bounding_spheres))
+	if (!scene_intersect(s, r, &h, t->mode))
 		return to_rgb(t->settings->background); /* step 2 */
 
 	struct surface sf;

@@ -4,12 +4,14 @@
 
 #include <stdint.h>
 
+#include "accel/query.h"
 #include "math/ray.h"
 #include "scene/scene_impl.h"
 
 struct tracer {
 	const struct srt_scene *scene;
 	const struct srt_render_settings *settings;
+	enum query_mode mode;
 	/* counters of this tracer (one per thread) */
 	uint64_t secondary_rays, shadow_rays;
 };

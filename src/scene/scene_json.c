@@ -243,7 +243,7 @@ static bool read_render(struct loader *ld, const cJSON *node,
 static const char *const camera_types[] = {
 	[SRT_CAMERA_PLAIN] = "plain",
 	[SRT_CAMERA_PINHOLE] = "pinhole",
-	[SRT_CAMERA_FISHEYE180] = "fisheye180",
+	[SRT_CAMERA_FISHEYE] = "fisheye180",
 	[SRT_CAMERA_FISHEYE360] = "fisheye360",
 };
 
