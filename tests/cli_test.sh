@@ -255,8 +255,30 @@ bad_usage unknown_option "--frobnicate" --frobnicate
 bad_usage missing_value "-o" -o
 bad_usage bad_position "--position" --position 1,2
 bad_usage bad_position_nan "--position" --position 1,nan,3
-bad_usage bad_camera "--camera" --camera fisheye
-bad_usage bad_fov "--fov" --fov 180
+bad_usage bad_camera "--camera" --camera fish
+bad_usage bad_fov "--fov" --fov 0
+bad_usage bad_law "--law" --camera fisheye --law fisheye
+bad_usage bad_aov "--aov" --aov depth
+bad_usage bad_aov_kind "--aov" --aov colour:x.pfm
+bad_usage bad_intrinsics "--intrinsics" --intrinsics 1,2,3
+bad_usage bad_adaptive "--adaptive" --adaptive=-1
+bad_usage bad_samples "--samples" --samples 0
+bad_usage bad_accel "--accel" --accel kd
+
+# a value the camera model refuses: exit 1, the field named
+begin pinhole_fov_180
+run 1 "$THESIS" --width 64 --height 48 -o "$out/img.png" --camera pinhole --fov 180
+one_error_line
+says "camera: fov:"
+nothing_written
+end
+
+begin adaptive_with_samples
+run 1 "$THESIS" --width 64 --height 48 -o "$out/img.png" --adaptive --samples 4
+one_error_line
+says "adaptive"
+nothing_written
+end
 bad_usage bad_depth "--depth" --depth -1
 bad_usage two_scenes "one scene file" "$THESIS"
 
@@ -346,6 +368,31 @@ run 0 --width 64 --height 48 -o "$out/built-in.png"
 "$BIN" "$THESIS" --width 64 --height 48 -o "$out/file.png" >/dev/null 2>&1 ||
 	bad "rendering $THESIS failed"
 cmp -s "$out/built-in.png" "$out/file.png" || bad "the two images differ"
+end
+
+ok_render samples_tent --samples 4 --filter tent --seed 3
+ok_render accel_linear --accel linear
+ok_render accel_linear_no_bounds --accel linear --no-bounds
+
+# ground truth beside the image: PFM headers, PNG previews, sizes
+begin ground_truth_outputs
+run 0 --width 40 --height 30 -o "$out/img.pfm" --aov depth:"$out/d.pfm" \
+	--aov normal:"$out/n.pfm" --aov id:"$out/id.png" --aov distance:"$out/t.pfm" \
+	--aov position:"$out/p.png" --mask "$out/m.pfm"
+[ "$(head -n 1 "$out/img.pfm")" = PF ] || bad "img.pfm is not a colour PFM"
+[ "$(head -n 1 "$out/d.pfm")" = Pf ] || bad "d.pfm is not a grey PFM"
+# header "Pf\n40 30\n-1.0\n" (14 bytes) + 40*30 floats
+[ "$(wc -c <"$out/d.pfm" | tr -d ' ')" -eq $((14 + 40 * 30 * 4)) ] || bad "d.pfm size"
+[ "$(wc -c <"$out/n.pfm" | tr -d ' ')" -eq $((14 + 40 * 30 * 12)) ] || bad "n.pfm size"
+is_png "$out/id.png"
+is_png "$out/p.png"
+[ "$(ls -A "$out" | wc -l | tr -d ' ')" -eq 7 ] || bad "output folder holds: $(ls -A "$out")"
+end
+
+begin adaptive_reports_share
+run 0 --width 64 --height 48 -o "$out/img.png" --adaptive=0.05
+grep -q 'adaptive subsampling (threshold 0.05): [0-9.]*% of pixels traced' "$stdout" ||
+	bad "no share of traced pixels on stdout"
 end
 
 begin help

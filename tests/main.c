@@ -16,7 +16,9 @@
 	X(mesh)       \
 	X(json)       \
 	X(tracer)     \
-	X(render)
+	X(render)     \
+	X(sampling)   \
+	X(truth)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];
 SUITES(DECLARE)

@@ -46,6 +46,11 @@ void srt_image_destroy(struct srt_image *img)
 		return;
 	free(img->rgb);
 	free(img->mask);
+	free(img->distance);
+	free(img->depth);
+	free(img->normal);
+	free(img->object_id);
+	free(img->position);
 	free(img);
 }
 

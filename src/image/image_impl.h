@@ -7,21 +7,45 @@
 #include "sewerrt/sewerrt.h"
 
 /* Linear RGB, 3 floats a pixel, rows top to bottom; mask 1 where the
- * camera gave the pixel a ray. */
+ * camera gave the pixel a ray. The ground-truth buffers (NULL unless the
+ * render kept them) hold the pixel centre's primary hit: distance and
+ * position in double, so that re-projecting a hit stays exact to well
+ * under a thousandth of a pixel; NaN where there is no ray, +inf (id -1)
+ * where the ray hits nothing. */
 struct srt_image {
 	int width, height;
 	float *rgb;
 	uint8_t *mask;
+	unsigned aovs;
+	double *distance, *depth; /* 1 a pixel */
+	float *normal;            /* 3 a pixel */
+	int32_t *object_id;       /* 1 a pixel */
+	double *position;         /* 3 a pixel */
 };
+
+/* Bytes a pixel the buffers of aovs take. */
+size_t image_aov_bytes(unsigned aovs);
+/* Allocates the buffers of aovs, filled with "no ray". */
+bool image_alloc_aovs(struct srt_image *img, unsigned aovs, struct srt_error *err);
+/* The values an output of kind holds at pixel index k (1 or 3 used). */
+void image_output_values(const struct srt_image *img, enum srt_output_kind kind,
+			 size_t k, double v[3]);
+/* Does img hold what an output of kind needs? */
+bool image_has_output(const struct srt_image *img, enum srt_output_kind kind);
+
+/* Encodes 8-bit rows (channels 1 or 3, already sRGB or linear as meant)
+ * as PNG to f. */
+bool image_png_encode(FILE *f, const char *path, int width, int height, int channels,
+		      const uint8_t *buf, struct srt_error *err);
 
 /* sRGB transfer function (IEC 61966-2-1) of a linear value, to 0..255. */
 uint8_t image_srgb8(double linear);
 
-/* An image writer: encodes img to the open file f. */
+/* An image writer: encodes the output kind of img to the open file f. */
 struct image_writer {
 	const char *extension; /* ".png" */
-	bool (*write)(const struct srt_image *img, FILE *f, const char *path,
-		      struct srt_error *err);
+	bool (*write)(const struct srt_image *img, enum srt_output_kind kind, FILE *f,
+		      const char *path, struct srt_error *err);
 };
 
 bool image_write_png(const struct srt_image *img, FILE *f, const char *path,
@@ -33,5 +57,13 @@ bool image_write_mask_png(const struct srt_image *img, FILE *f, const char *path
 /* Does a width x height image of channels bytes a pixel fit libpng's
  * one-piece writer (at most 4 GiB of pixel data)? */
 bool image_png_fits(int width, int height, int channels);
+/* Channels of an output kind (1 or 3). */
+int image_output_channels(enum srt_output_kind kind);
+
+/* Writers of the ground truth and the HDR colour. */
+bool image_write_pfm(const struct srt_image *img, enum srt_output_kind kind, FILE *f,
+		     const char *path, struct srt_error *err);
+bool image_write_preview_png(const struct srt_image *img, enum srt_output_kind kind,
+			     FILE *f, const char *path, struct srt_error *err);
 
 #endif

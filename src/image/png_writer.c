@@ -11,6 +11,27 @@ bool image_png_fits(int width, int height, int channels)
 	return (double)width * height * channels <= (double)0xFFFFFFFFu;
 }
 
+bool image_png_encode(FILE *f, const char *path, int width, int height, int channels,
+		      const uint8_t *buf, struct srt_error *err)
+{
+	if (!image_png_fits(width, height, channels))
+		return srt_fail(err, SRT_ERR_INVALID, "%s: %d x %d is too large for a PNG",
+				path, width, height);
+	png_image pi;
+	memset(&pi, 0, sizeof pi);
+	pi.version = PNG_IMAGE_VERSION;
+	pi.width = (png_uint_32)width;
+	pi.height = (png_uint_32)height;
+	pi.format = channels == 1 ? PNG_FORMAT_GRAY : PNG_FORMAT_RGB;
+	/* the 8-bit values are already encoded; libpng tags the file sRGB */
+	if (!png_image_write_to_stdio(&pi, f, 0, buf, 0, NULL)) {
+		srt_fail(err, SRT_ERR_IO, "%s: cannot write PNG: %s", path, pi.message);
+		png_image_free(&pi);
+		return false;
+	}
+	return true;
+}
+
 static bool write_gray_or_rgb(const struct srt_image *img, FILE *f, const char *path,
 			      bool mask, struct srt_error *err)
 {
@@ -29,21 +50,9 @@ static bool write_gray_or_rgb(const struct srt_image *img, FILE *f, const char *
 			for (int c = 0; c < 3; c++)
 				buf[3 * k + c] = image_srgb8(img->rgb[3 * k + c]);
 	}
-	png_image pi;
-	memset(&pi, 0, sizeof pi);
-	pi.version = PNG_IMAGE_VERSION;
-	pi.width = (png_uint_32)img->width;
-	pi.height = (png_uint_32)img->height;
-	pi.format = mask ? PNG_FORMAT_GRAY : PNG_FORMAT_RGB;
-	/* the 8-bit values are already sRGB-encoded; libpng tags the file sRGB */
-	int ok = png_image_write_to_stdio(&pi, f, 0, buf, 0, NULL);
+	bool ok = image_png_encode(f, path, img->width, img->height, channels, buf, err);
 	free(buf);
-	if (!ok) {
-		srt_fail(err, SRT_ERR_IO, "%s: cannot write PNG: %s", path, pi.message);
-		png_image_free(&pi);
-		return false;
-	}
-	return true;
+	return ok;
 }
 
 bool image_write_png(const struct srt_image *img, FILE *f, const char *path,

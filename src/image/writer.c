@@ -14,30 +14,48 @@
 #include "core/error.h"
 #include "image/image_impl.h"
 
-typedef bool (*write_fn)(const struct srt_image *, FILE *, const char *,
-			 struct srt_error *);
+typedef bool (*write_fn)(const struct srt_image *, enum srt_output_kind, FILE *,
+			 const char *, struct srt_error *);
 
-/* What each kind of output can be written as. */
-static const struct image_writer color_writers[] = {
-	{".png", image_write_png},
+static bool write_png(const struct srt_image *img, enum srt_output_kind kind, FILE *f,
+		      const char *path, struct srt_error *err)
+{
+	if (kind == SRT_OUTPUT_COLOR)
+		return image_write_png(img, f, path, err);
+	if (kind == SRT_OUTPUT_MASK)
+		return image_write_mask_png(img, f, path, err);
+	return image_write_preview_png(img, kind, f, path, err);
+}
+
+/* The formats, by extension: every kind can be written as either. */
+static const struct image_writer writers[] = {
+	{".png", write_png},
+	{".pfm", image_write_pfm},
 };
-static const struct image_writer mask_writers[] = {
-	{".png", image_write_mask_png},
+
+static const char *const kind_names[] = {
+	[SRT_OUTPUT_COLOR] = "colour", [SRT_OUTPUT_MASK] = "mask",
+	[SRT_OUTPUT_DISTANCE] = "distance", [SRT_OUTPUT_DEPTH] = "depth",
+	[SRT_OUTPUT_NORMAL] = "normal", [SRT_OUTPUT_OBJECT_ID] = "object id",
+	[SRT_OUTPUT_POSITION] = "position",
 };
 
 static write_fn find_writer(enum srt_output_kind kind, const char *path)
 {
-	const struct image_writer *w = kind == SRT_OUTPUT_MASK ? mask_writers : color_writers;
-	size_t n = kind == SRT_OUTPUT_MASK ? sizeof mask_writers / sizeof mask_writers[0]
-					   : sizeof color_writers / sizeof color_writers[0];
 	const char *dot = strrchr(path, '.');
 	const char *slash = strrchr(path, '/');
-	if (!dot || (slash && dot < slash))
+	if ((unsigned)kind > SRT_OUTPUT_POSITION || !dot || (slash && dot < slash))
 		return NULL;
-	for (size_t k = 0; k < n; k++)
-		if (!strcasecmp(dot, w[k].extension))
-			return w[k].write;
+	for (size_t k = 0; k < sizeof writers / sizeof writers[0]; k++)
+		if (!strcasecmp(dot, writers[k].extension))
+			return writers[k].write;
 	return NULL;
+}
+
+static bool is_pfm(const char *path)
+{
+	const char *dot = strrchr(path, '.');
+	return dot && !strcasecmp(dot, ".pfm");
 }
 
 /* Opens a new temporary file beside path. O_EXCL keeps it ours; mode
@@ -68,8 +86,9 @@ static int open_temp(const char *path, char **tmp_out)
 
 /* Writes img with fn into a new temporary file beside path; its name in
  * *tmp_out (to rename or unlink). */
-static bool write_temp(const struct srt_image *img, const char *path, write_fn fn,
-		       char **tmp_out, struct srt_error *err)
+static bool write_temp(const struct srt_image *img, enum srt_output_kind kind,
+		       const char *path, write_fn fn, char **tmp_out,
+		       struct srt_error *err)
 {
 	char *tmp = NULL;
 	int fd = open_temp(path, &tmp);
@@ -83,7 +102,7 @@ static bool write_temp(const struct srt_image *img, const char *path, write_fn f
 			      strerror(errno));
 		close(fd);
 	} else {
-		ok = fn(img, f, path, err);
+		ok = fn(img, kind, f, path, err);
 		/* fflush and fclose report a full disk that fwrite buffered */
 		if (fflush(f) != 0 && ok)
 			ok = srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path,
@@ -134,10 +153,13 @@ static bool outputs_valid(const struct srt_output *out, size_t n, struct srt_err
 	for (size_t k = 0; k < n; k++) {
 		if (!out[k].path || !out[k].path[0])
 			return srt_fail(err, SRT_ERR_INVALID, "output %zu: no file name", k);
+		if ((unsigned)out[k].kind > SRT_OUTPUT_POSITION)
+			return srt_fail(err, SRT_ERR_INVALID, "output %zu: unknown kind %d", k,
+					(int)out[k].kind);
 		if (!find_writer(out[k].kind, out[k].path))
 			return srt_fail(err, SRT_ERR_INVALID,
-					"%s: unknown image format (the name must end in .png)",
-					out[k].path);
+					"%s: unknown image format (the name must end in .png "
+					"or .pfm)", out[k].path);
 		for (size_t j = 0; j < k; j++)
 			if (same_file(out[j].path, out[k].path))
 				return srt_fail(err, SRT_ERR_INVALID,
@@ -151,14 +173,19 @@ bool srt_image_write_outputs(const struct srt_image *img, const struct srt_outpu
 {
 	if (!outputs_valid(out, n, err))
 		return false;
+	for (size_t k = 0; k < n; k++)
+		if (!image_has_output(img, out[k].kind))
+			return srt_fail(err, SRT_ERR_STATE,
+					"%s: the render kept no %s (ask for it in the "
+					"settings' aovs)", out[k].path, kind_names[out[k].kind]);
 	char **tmp = calloc(n ? n : 1, sizeof *tmp);
 	if (!tmp)
 		return srt_fail(err, SRT_ERR_NOMEM, "out of memory writing images");
 	bool ok = true;
 	/* every file is written before any is renamed into place */
 	for (size_t k = 0; ok && k < n; k++)
-		ok = write_temp(img, out[k].path, find_writer(out[k].kind, out[k].path),
-				&tmp[k], err);
+		ok = write_temp(img, out[k].kind, out[k].path,
+				find_writer(out[k].kind, out[k].path), &tmp[k], err);
 	for (size_t k = 0; ok && k < n; k++) {
 		if (rename(tmp[k], out[k].path) != 0)
 			ok = srt_fail(err, SRT_ERR_IO, "%s: cannot rename output into place: %s",
@@ -197,7 +224,8 @@ bool srt_image_check_outputs(const struct srt_output *out, size_t n, int width,
 	if (!outputs_valid(out, n, err))
 		return false;
 	for (size_t k = 0; k < n; k++) {
-		if (!image_png_fits(width, height, out[k].kind == SRT_OUTPUT_MASK ? 1 : 3))
+		if (!is_pfm(out[k].path) &&
+		    !image_png_fits(width, height, out[k].kind == SRT_OUTPUT_MASK ? 1 : 3))
 			return srt_fail(err, SRT_ERR_INVALID,
 					"%s: %d x %d is too large for a PNG written in one "
 					"piece (over 4 GiB of pixels)", out[k].path, width,

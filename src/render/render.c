@@ -1,6 +1,7 @@
-/* The render loop: rows handed out from an atomic counter to one worker a
- * core. Each pixel depends only on its own rays, so the image is the same
- * for any thread count. */
+/* The render loop: 64 x 64 tiles handed out from an atomic counter to one
+ * worker a core. Each pixel depends only on its own samples (seeded from
+ * the pixel) and adaptive blocks lie on a grid fixed to the image, so the
+ * image is the same bit for bit for any thread count. */
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -10,52 +11,124 @@
 #include "camera/camera.h"
 #include "core/error.h"
 #include "image/image_impl.h"
+#include "render/adaptive.h"
+#include "render/ground_truth.h"
+#include "render/sampler.h"
 #include "render/tracer.h"
+
+#define TILE ADAPTIVE_TILE
 
 struct job {
 	const struct srt_scene *scene;
 	const struct srt_render_settings *settings;
 	const struct camera *cam;
 	struct srt_image *img;
-	atomic_int next_row;
+	int tiles_x, tiles;
+	atomic_int next_tile;
 };
 
 struct worker {
 	struct job *job;
 	pthread_t thread;
-	uint64_t primary, secondary, shadow;
+	struct tracer tracer;
+	struct pixel_samples *samples;
+	struct adaptive_tile *adaptive;
+	uint64_t primary, traced;
+	bool failed; /* out of memory for its scratch space */
 };
 
-static void *render_rows(void *arg)
+static struct rgb background(const struct job *job)
+{
+	struct srt_color b = job->settings->background;
+	return rgb(b.r, b.g, b.b);
+}
+
+/* One pixel from settings.samples samples, averaged (the tent's weights
+ * are in where the samples fall). A sample that the camera gives no ray
+ * sees the background; the mask tells whether the centre has a ray. */
+static void render_pixel(struct worker *w, int x, int y)
+{
+	const struct job *job = w->job;
+	const struct camera *cam = job->cam;
+	const struct srt_render_settings *st = job->settings;
+	struct pixel_rng rng = pixel_rng_make(st->seed, x, y);
+	struct pixel_samples *ps = w->samples;
+	sampler_pixel(st->samples, st->filter, &rng, ps);
+	struct rgb sum = rgb(0, 0, 0);
+	for (int k = 0; k < ps->n; k++) {
+		struct ray r;
+		if (!camera_generate(cam, x + 0.5 + ps->dx[k], y + 0.5 + ps->dy[k], ps->lu[k],
+				     ps->lv[k], &r)) {
+			sum = rgb_add(sum, background(job));
+			continue;
+		}
+		w->primary++;
+		sum = rgb_add(sum, trace_ray(&w->tracer, &r, 0, 1.0));
+	}
+	struct rgb c = rgb_scale(sum, 1.0 / ps->n);
+	size_t k = (size_t)y * cam->width + x;
+	float *px = job->img->rgb + 3 * k;
+	px[0] = (float)c.r;
+	px[1] = (float)c.g;
+	px[2] = (float)c.b;
+	struct ray centre;
+	job->img->mask[k] = camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre);
+	w->traced++;
+}
+
+static struct adaptive_sample adaptive_trace(void *ctx, int x, int y)
+{
+	struct worker *w = ctx;
+	struct adaptive_sample s = {background(w->job), -1, 0, false};
+	struct ray r;
+	if (!camera_generate(w->job->cam, x + 0.5, y + 0.5, 0.5, 0.5, &r))
+		return s;
+	w->primary++;
+	s.color = trace_ray(&w->tracer, &r, 0, 1.0);
+	s.object = w->tracer.first_object;
+	s.lights = w->tracer.first_lights;
+	s.valid = true;
+	return s;
+}
+
+static bool adaptive_has_ray(void *ctx, int x, int y)
+{
+	struct worker *w = ctx;
+	struct ray r;
+	return camera_generate(w->job->cam, x + 0.5, y + 0.5, 0.5, 0.5, &r);
+}
+
+static void render_tile(struct worker *w, int tile)
+{
+	struct job *job = w->job;
+	const struct camera *cam = job->cam;
+	int x0 = tile % job->tiles_x * TILE, y0 = tile / job->tiles_x * TILE;
+	int x1 = x0 + TILE < cam->width ? x0 + TILE : cam->width;
+	int y1 = y0 + TILE < cam->height ? y0 + TILE : cam->height;
+	if (job->settings->adaptive > 0.0) {
+		struct adaptive_source src = {w, adaptive_trace, adaptive_has_ray,
+					      cam->width, cam->height,
+					      job->settings->adaptive};
+		w->traced += adaptive_render(w->adaptive, &src, x0, y0, TILE, job->img->rgb,
+					     job->img->mask);
+	} else {
+		for (int y = y0; y < y1; y++)
+			for (int x = x0; x < x1; x++)
+				render_pixel(w, x, y);
+	}
+	if (job->img->aovs)
+		for (int y = y0; y < y1; y++)
+			for (int x = x0; x < x1; x++)
+				ground_truth_pixel(job->scene, cam, w->tracer.mode, job->img, x, y);
+}
+
+static void *render_tiles(void *arg)
 {
 	struct worker *w = arg;
 	struct job *job = w->job;
-	const struct camera *cam = job->cam;
-	struct tracer t = {job->scene, job->settings, query_mode_of(job->settings), 0, 0};
-	const struct srt_color bg = job->settings->background;
-	int y;
-	while ((y = atomic_fetch_add(&job->next_row, 1)) < cam->height) {
-		for (int x = 0; x < cam->width; x++) {
-			struct ray r;
-			size_t k = (size_t)y * cam->width + x;
-			float *px = job->img->rgb + 3 * k;
-			if (!camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &r)) {
-				px[0] = (float)bg.r;
-				px[1] = (float)bg.g;
-				px[2] = (float)bg.b;
-				job->img->mask[k] = 0;
-				continue;
-			}
-			w->primary++;
-			struct rgb c = trace_ray(&t, &r, 0, 1.0);
-			px[0] = (float)c.r;
-			px[1] = (float)c.g;
-			px[2] = (float)c.b;
-			job->img->mask[k] = 1;
-		}
-	}
-	w->secondary = t.secondary_rays;
-	w->shadow = t.shadow_rays;
+	int tile;
+	while ((tile = atomic_fetch_add(&job->next_tile, 1)) < job->tiles)
+		render_tile(w, tile);
 	return NULL;
 }
 
@@ -77,6 +150,26 @@ static bool settings_valid(const struct srt_render_settings *st, struct srt_erro
 	if (st->max_depth < 0 || st->max_depth > SRT_MAX_DEPTH)
 		return srt_fail(err, SRT_ERR_INVALID, "max_depth: %d is outside 0..%d",
 				st->max_depth, SRT_MAX_DEPTH);
+	if (st->samples < 0 || st->samples > SAMPLER_MAX)
+		return srt_fail(err, SRT_ERR_INVALID, "samples: %d is outside 0..%d",
+				st->samples, SAMPLER_MAX);
+	if (st->filter != SRT_FILTER_BOX && st->filter != SRT_FILTER_TENT)
+		return srt_fail(err, SRT_ERR_INVALID, "filter: unknown filter %d",
+				(int)st->filter);
+	if (st->accel != SRT_ACCEL_BVH && st->accel != SRT_ACCEL_LINEAR)
+		return srt_fail(err, SRT_ERR_INVALID, "accel: unknown method %d",
+				(int)st->accel);
+	if (!(st->adaptive >= 0.0 && st->adaptive <= 1e300))
+		return srt_fail(err, SRT_ERR_INVALID,
+				"adaptive: the threshold must be a finite number >= 0 "
+				"(0: off), got %g", st->adaptive);
+	if (st->adaptive > 0.0 && st->samples > 1)
+		return srt_fail(err, SRT_ERR_INVALID,
+				"adaptive: subsampling traces one sample a pixel; it cannot "
+				"be combined with samples = %d", st->samples);
+	if (st->aovs & ~(unsigned)SRT_AOV_ALL)
+		return srt_fail(err, SRT_ERR_INVALID, "aovs: unknown bits 0x%x",
+				st->aovs & ~(unsigned)SRT_AOV_ALL);
 	const struct srt_color c[2] = {st->background, st->ambient};
 	for (int k = 0; k < 2; k++)
 		if (!isfinite(c[k].r) || !isfinite(c[k].g) || !isfinite(c[k].b) ||
@@ -94,6 +187,22 @@ static int thread_count(const struct srt_render_settings *st)
 	if (n > 1024)
 		n = 1024;
 	return (int)n;
+}
+
+static bool worker_init(struct worker *w, struct job *job)
+{
+	w->job = job;
+	w->tracer = (struct tracer){job->scene, job->settings, query_mode_of(job->settings),
+				    0, 0, -1, 0};
+	w->samples = malloc(sizeof *w->samples);
+	w->adaptive = job->settings->adaptive > 0.0 ? adaptive_tile_create() : NULL;
+	return w->samples && (w->adaptive || !(job->settings->adaptive > 0.0));
+}
+
+static void worker_free(struct worker *w)
+{
+	free(w->samples);
+	adaptive_tile_destroy(w->adaptive);
 }
 
 struct srt_image *srt_render(const struct srt_scene *scene,
@@ -115,26 +224,37 @@ struct srt_image *srt_render(const struct srt_scene *scene,
 	struct srt_image *img = srt_image_create(st->width, st->height, err);
 	if (!img)
 		return NULL;
+	if (st->aovs && !image_alloc_aovs(img, st->aovs, err)) {
+		srt_image_destroy(img);
+		return NULL;
+	}
 
 	double t0 = now_seconds();
-	struct job job = {scene, st, &cam, img, 0};
+	struct job job = {scene, st, &cam, img, 0, 0, 0};
+	job.tiles_x = (st->width + TILE - 1) / TILE;
+	job.tiles = job.tiles_x * ((st->height + TILE - 1) / TILE);
 	int n = thread_count(st);
-	if (n > st->height)
-		n = st->height;
+	if (n > job.tiles)
+		n = job.tiles;
 	struct worker *w = calloc((size_t)n, sizeof *w);
-	if (!w) {
+	bool ok = w != NULL;
+	for (int k = 0; ok && k < n; k++)
+		ok = worker_init(&w[k], &job);
+	if (!ok) {
+		for (int k = 0; w && k < n; k++)
+			worker_free(&w[k]);
+		free(w);
 		srt_image_destroy(img);
 		srt_fail(err, SRT_ERR_NOMEM, "render: out of memory");
 		return NULL;
 	}
-	int started = 0;
-	for (int k = 0; k < n; k++) {
-		w[k].job = &job;
-		if (k > 0 && pthread_create(&w[k].thread, NULL, render_rows, &w[k]) != 0)
-			break; /* fewer threads: the others take up the rows */
+	int started = 1;
+	for (int k = 1; k < n; k++) {
+		if (pthread_create(&w[k].thread, NULL, render_tiles, &w[k]) != 0)
+			break; /* fewer threads: the others take up the tiles */
 		started++;
 	}
-	render_rows(&w[0]);
+	render_tiles(&w[0]);
 	for (int k = 1; k < started; k++)
 		pthread_join(w[k].thread, NULL);
 
@@ -142,11 +262,14 @@ struct srt_image *srt_render(const struct srt_scene *scene,
 		*stats = (struct srt_render_stats){0};
 		for (int k = 0; k < started; k++) {
 			stats->primary_rays += w[k].primary;
-			stats->secondary_rays += w[k].secondary;
-			stats->shadow_rays += w[k].shadow;
+			stats->secondary_rays += w[k].tracer.secondary_rays;
+			stats->shadow_rays += w[k].tracer.shadow_rays;
+			stats->pixels_traced += w[k].traced;
 		}
 		stats->seconds = now_seconds() - t0;
 	}
+	for (int k = 0; k < n; k++)
+		worker_free(&w[k]);
 	free(w);
 	return img;
 }

@@ -13,7 +13,8 @@ static struct rgb to_rgb(struct srt_color c)
 /* Steps 3-4: one shadow ray per light, Phong from the unoccluded ones. */
 static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 			       const struct srt_material *m, struct rgb surface,
-			       struct vec3 n, struct vec3 ng, struct vec3 v, double eps)
+			       struct vec3 n, struct vec3 ng, struct vec3 v, double eps,
+			       uint64_t *lit)
 {
 	const struct srt_scene *s = t->scene;
 	struct rgb sum = rgb(0, 0, 0);
@@ -33,6 +34,7 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 		struct rgb pass = scene_transmittance(s, &sr, t->mode);
 		if (pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0)
 			continue;
+		*lit |= (uint64_t)1 << (k < 63 ? k : 63);
 		double k_int = L->intensity;
 		if (L->falloff == SRT_FALLOFF_INVERSE_SQUARE)
 			k_int /= dist * dist; /* eq. 2 */
@@ -65,8 +67,14 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 {
 	const struct srt_scene *s = t->scene;
 	struct hit h;
+	if (depth == 0) {
+		t->first_object = -1;
+		t->first_lights = 0;
+	}
 	if (!scene_intersect(s, r, &h, t->mode))
 		return to_rgb(t->settings->background); /* step 2 */
+	if (depth == 0)
+		t->first_object = h.object;
 
 	struct surface sf;
 	scene_surface(s, r, &h, &sf);
@@ -82,7 +90,10 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 	struct vec3 v = v3_neg(r->dir);
 
 	struct rgb color = phong_ambient(m, surface, to_rgb(t->settings->ambient));
-	color = rgb_add(color, shade_lights(t, &sf, m, surface, n, ng, v, eps));
+	uint64_t lit = 0;
+	color = rgb_add(color, shade_lights(t, &sf, m, surface, n, ng, v, eps, &lit));
+	if (depth == 0)
+		t->first_lights = lit;
 
 	if (depth >= t->settings->max_depth) /* step 5 */
 		return color;

@@ -14,6 +14,11 @@ struct tracer {
 	enum query_mode mode;
 	/* counters of this tracer (one per thread) */
 	uint64_t secondary_rays, shadow_rays;
+	/* What the last primary ray (depth 0) met, for adaptive subsampling's
+	 * "same object, same lights" test: the object id (-1: none) and a
+	 * bit per light that lit the hit (lights past 64 share bit 63). */
+	int first_object;
+	uint64_t first_lights;
 };
 
 /* The colour seen along r (unit direction) at recursion depth depth, for

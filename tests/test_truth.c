@@ -1,0 +1,236 @@
+/* Ground truth beside the colour: each pixel centre's first hit, exact
+ * whatever sampling did, "no ray" and "no hit" told apart; PFM files. */
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "image/image_impl.h"
+#include "sewerrt/sewerrt.h"
+#include "test.h"
+
+/* A unit sphere at the origin; the pinhole 10 away sees it in the middle. */
+static struct srt_scene *sphere_scene(int *id)
+{
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material m = srt_material_default();
+	int mi = srt_scene_add_material(s, &m, NULL);
+	srt_scene_add_sphere(s, (struct srt_vec3){5, 5, -40}, 0.5, mi, NULL, NULL);
+	*id = srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1.0, mi, NULL, NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	return s;
+}
+
+static struct srt_camera_desc pinhole(void)
+{
+	/* real_width 1, fov 40: d_s = 0.5 / tan 20 deg = 1.37373871; the
+	 * pinhole is at z = 10 - d_s */
+	return (struct srt_camera_desc){.kind = SRT_CAMERA_PINHOLE, .position = {0, 0, 10},
+					.look_at = {0, 0, 0}, .up = {0, 1, 0},
+					.real_width = 1.0, .fov_deg = 40};
+}
+
+static struct srt_render_settings settings(int w, int h)
+{
+	return (struct srt_render_settings){.width = w, .height = h, .max_depth = 2,
+					    .threads = 2, .aovs = SRT_AOV_ALL};
+}
+
+static void centre_pixel_hits_the_sphere_front(void)
+{
+	int id;
+	struct srt_scene *s = sphere_scene(&id);
+	struct srt_camera_desc c = pinhole();
+	struct srt_render_settings st = settings(101, 101);
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	if (!CHECK(img != NULL))
+		return;
+	CHECK(srt_image_aovs(img) == SRT_AOV_ALL);
+	/* pixel 50's centre is the image centre: the ray down the axis */
+	struct srt_ground_truth g = srt_image_ground_truth(img, 50, 50);
+	double ds = 0.5 / tan(20 * PI / 180);
+	CHECK_NEAR(g.distance, 10 - ds - 1, 1e-12);
+	CHECK_NEAR(g.depth, 10 - ds - 1, 1e-12);
+	CHECK_NEAR(g.position.x, 0, 1e-12);
+	CHECK_NEAR(g.position.z, 1, 1e-12);
+	CHECK_NEAR(g.normal.z, 1, 1e-6);
+	CHECK(g.object_id == id);
+	/* a corner looks past the sphere: a ray, no hit */
+	g = srt_image_ground_truth(img, 0, 0);
+	CHECK(srt_image_mask(img, 0, 0) == 1);
+	CHECK(isinf(g.distance) && g.distance > 0 && isinf(g.depth));
+	CHECK(g.object_id == -1);
+	CHECK(g.normal.x == 0 && g.normal.y == 0 && g.normal.z == 0);
+	srt_image_destroy(img);
+	srt_scene_destroy(s);
+}
+
+static void depth_is_along_the_axis_distance_along_the_ray(void)
+{
+	/* Off-centre: distance = depth / cos(angle to the axis), the angle
+	 * of the ray through the pixel centre. */
+	int id;
+	struct srt_scene *s = sphere_scene(&id);
+	struct srt_camera_desc c = pinhole();
+	struct srt_render_settings st = settings(101, 101);
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	if (!CHECK(img != NULL))
+		return;
+	double ds = 0.5 / tan(20 * PI / 180);
+	int checked = 0;
+	for (int y = 0; y < 101; y += 2)
+		for (int x = 0; x < 101; x += 2) {
+			struct srt_ground_truth g = srt_image_ground_truth(img, x, y);
+			if (g.object_id != id)
+				continue;
+			/* the rectangle point of this pixel and the ray to it */
+			double px = ((x + 0.5) / 101 * 2 - 1) * 0.5;
+			double py = (1 - (y + 0.5) / 101 * 2) * 0.5;
+			double cosang = ds / sqrt(ds * ds + px * px + py * py);
+			CHECK_NEAR(g.depth, g.distance * cosang, 1e-9);
+			/* the hit lies on the unit sphere, the normal is its radius */
+			double r = sqrt(g.position.x * g.position.x + g.position.y * g.position.y +
+					g.position.z * g.position.z);
+			CHECK_NEAR(r, 1.0, 1e-9);
+			CHECK_NEAR(g.normal.x, g.position.x, 1e-6);
+			checked++;
+		}
+	CHECK(checked > 150); /* about pi 15.4^2 / 4 = 186 */
+	srt_image_destroy(img);
+	srt_scene_destroy(s);
+}
+
+static void no_ray_is_nan_not_a_fake_depth(void)
+{
+	int id;
+	struct srt_scene *s = sphere_scene(&id);
+	struct srt_camera_desc c = pinhole();
+	c.kind = SRT_CAMERA_FISHEYE;
+	c.fov_deg = 0;
+	struct srt_render_settings st = settings(64, 48);
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	if (!CHECK(img != NULL))
+		return;
+	struct srt_ground_truth g = srt_image_ground_truth(img, 0, 0);
+	CHECK(srt_image_mask(img, 0, 0) == 0);
+	CHECK(isnan(g.distance) && isnan(g.depth) && isnan(g.position.x) && isnan(g.normal.x));
+	CHECK(g.object_id == -1);
+	g = srt_image_ground_truth(img, 32, 24); /* the centre sees the sphere */
+	CHECK(g.object_id == id && g.distance > 0);
+	srt_image_destroy(img);
+	srt_scene_destroy(s);
+}
+
+static void truth_ignores_samples_and_adaptive(void)
+{
+	struct srt_scene *s = srt_scene_create_default(NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	struct srt_camera_desc c = srt_scene_camera(s);
+	struct srt_render_settings st = srt_scene_settings(s);
+	st.width = 80;
+	st.height = 60;
+	st.aovs = SRT_AOV_DEPTH | SRT_AOV_OBJECT_ID;
+	struct srt_image *a = srt_render(s, &c, &st, NULL, NULL);
+	st.samples = 9;
+	struct srt_image *b = srt_render(s, &c, &st, NULL, NULL);
+	st.samples = 1;
+	st.adaptive = 0.5;
+	struct srt_image *d = srt_render(s, &c, &st, NULL, NULL);
+	size_t n = 80 * 60;
+	CHECK(a && b && d);
+	if (a && b && d) {
+		CHECK(!memcmp(a->depth, b->depth, n * sizeof(double)));
+		CHECK(!memcmp(a->depth, d->depth, n * sizeof(double)));
+		CHECK(!memcmp(a->object_id, d->object_id, n * sizeof(int32_t)));
+		CHECK(a->normal == NULL && a->position == NULL);
+	}
+	srt_image_destroy(a);
+	srt_image_destroy(b);
+	srt_image_destroy(d);
+	srt_scene_destroy(s);
+}
+
+static void pfm_holds_the_values_bottom_row_first(void)
+{
+	int id;
+	struct srt_scene *s = sphere_scene(&id);
+	struct srt_camera_desc c = pinhole();
+	struct srt_render_settings st = settings(101, 101);
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	srt_scene_destroy(s);
+	if (!CHECK(img != NULL))
+		return;
+	char dpath[512], npath[512];
+	snprintf(dpath, sizeof dpath, "%s/truth-depth.pfm", test_build_dir());
+	snprintf(npath, sizeof npath, "%s/truth-normal.pfm", test_build_dir());
+	struct srt_output out[2] = {{SRT_OUTPUT_DEPTH, dpath}, {SRT_OUTPUT_NORMAL, npath}};
+	CHECK(srt_image_write_outputs(img, out, 2, NULL));
+	FILE *f = fopen(dpath, "rb");
+	if (CHECK(f != NULL)) {
+		char magic[3] = "";
+		int w = 0, h = 0;
+		double scale = 0;
+		CHECK(fscanf(f, "%2s %d %d %lf", magic, &w, &h, &scale) == 4);
+		fgetc(f); /* the one whitespace after the scale */
+		CHECK(!strcmp(magic, "Pf") && w == 101 && h == 101 && scale == -1.0);
+		float *v = malloc(101 * 101 * sizeof *v);
+		CHECK(fread(v, sizeof *v, 101 * 101, f) == 101 * 101);
+		/* file row 0 is image row 100; the centre is the centre */
+		struct srt_ground_truth g = srt_image_ground_truth(img, 50, 50);
+		CHECK(v[50 * 101 + 50] == (float)g.depth);
+		g = srt_image_ground_truth(img, 50, 93);
+		CHECK(v[(100 - 93) * 101 + 50] == (float)g.depth);
+		CHECK(isinf(v[0])); /* corner: no hit */
+		free(v);
+		fclose(f);
+	}
+	f = fopen(npath, "rb");
+	if (CHECK(f != NULL)) {
+		char magic[3] = "";
+		CHECK(fscanf(f, "%2s", magic) == 1 && !strcmp(magic, "PF"));
+		fseek(f, 0, SEEK_END);
+		CHECK(ftell(f) == (long)strlen("PF\n101 101\n-1.0\n") + 101 * 101 * 12);
+		fclose(f);
+	}
+	unlink(dpath);
+	unlink(npath);
+	srt_image_destroy(img);
+}
+
+static void truth_not_kept_is_not_written(void)
+{
+	int id;
+	struct srt_scene *s = sphere_scene(&id);
+	struct srt_camera_desc c = pinhole();
+	struct srt_render_settings st = settings(16, 16);
+	st.aovs = SRT_AOV_DEPTH;
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	srt_scene_destroy(s);
+	if (!CHECK(img != NULL))
+		return;
+	char cpath[512], ipath[512];
+	snprintf(cpath, sizeof cpath, "%s/truth-colour.png", test_build_dir());
+	snprintf(ipath, sizeof ipath, "%s/truth-id.pfm", test_build_dir());
+	unlink(cpath);
+	struct srt_output out[2] = {{SRT_OUTPUT_COLOR, cpath}, {SRT_OUTPUT_OBJECT_ID, ipath}};
+	struct srt_error e;
+	CHECK(!srt_image_write_outputs(img, out, 2, &e));
+	CHECK(e.code == SRT_ERR_STATE && strstr(e.message, "truth-id.pfm") &&
+	      strstr(e.message, "object id"));
+	CHECK(access(cpath, F_OK) != 0 && access(ipath, F_OK) != 0);
+	st.aovs = 64; /* no such buffer */
+	s = sphere_scene(&id);
+	CHECK(!srt_render(s, &c, &st, NULL, &e) && strstr(e.message, "aovs"));
+	srt_scene_destroy(s);
+	srt_image_destroy(img);
+}
+
+const struct test_case tests_truth[] = {
+	{"centre_pixel_hits_the_sphere_front", centre_pixel_hits_the_sphere_front},
+	{"depth_is_along_the_axis_distance_along_the_ray",
+	 depth_is_along_the_axis_distance_along_the_ray},
+	{"no_ray_is_nan_not_a_fake_depth", no_ray_is_nan_not_a_fake_depth},
+	{"truth_ignores_samples_and_adaptive", truth_ignores_samples_and_adaptive},
+	{"pfm_holds_the_values_bottom_row_first", pfm_holds_the_values_bottom_row_first},
+	{"truth_not_kept_is_not_written", truth_not_kept_is_not_written},
+	{NULL, NULL},
+};
