@@ -55,10 +55,13 @@ static void render_pixel(struct worker *w, int x, int y)
 	struct pixel_samples *ps = w->samples;
 	sampler_pixel(st->samples, st->filter, &rng, ps);
 	struct rgb sum = rgb(0, 0, 0);
+	bool centre_valid = false;
 	for (int k = 0; k < ps->n; k++) {
 		struct ray r;
-		if (!camera_generate(cam, x + 0.5 + ps->dx[k], y + 0.5 + ps->dy[k], ps->lu[k],
-				     ps->lv[k], &r)) {
+		bool valid = camera_generate(cam, x + 0.5 + ps->dx[k], y + 0.5 + ps->dy[k],
+					     ps->lu[k], ps->lv[k], &r);
+		centre_valid |= valid; /* one sample is the centre */
+		if (!valid) {
 			sum = rgb_add(sum, background(job));
 			continue;
 		}
@@ -72,7 +75,9 @@ static void render_pixel(struct worker *w, int x, int y)
 	px[1] = (float)c.g;
 	px[2] = (float)c.b;
 	struct ray centre;
-	job->img->mask[k] = camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre);
+	if (ps->n > 1)
+		centre_valid = camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre);
+	job->img->mask[k] = centre_valid;
 	w->traced++;
 }
 
