@@ -16,7 +16,9 @@
 	X(mesh)       \
 	X(json)       \
 	X(tracer)     \
-	X(render)
+	X(render)     \
+	X(findings)   \
+	X(povray)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];
 SUITES(DECLARE)
@@ -32,6 +34,12 @@ static const struct {
 };
 
 static int failures_in_test;
+static const char *skip_reason;
+
+void test_skip(const char *why)
+{
+	skip_reason = why;
+}
 
 bool test_check(bool ok, const char *expr, const char *file, int line)
 {
@@ -87,22 +95,30 @@ static bool selected(int argc, char **argv, const char *suite, const char *test)
 
 int main(int argc, char **argv)
 {
-	int passed = 0, failed = 0;
+	int passed = 0, failed = 0, skipped = 0;
 	for (size_t s = 0; s < sizeof suites / sizeof suites[0]; s++) {
 		for (const struct test_case *t = suites[s].cases; t->name; t++) {
 			if (!selected(argc, argv, suites[s].name, t->name))
 				continue;
 			failures_in_test = 0;
+			skip_reason = NULL;
 			t->fn();
 			if (failures_in_test) {
 				failed++;
 				fprintf(stderr, "FAIL %s/%s\n", suites[s].name, t->name);
+			} else if (skip_reason) {
+				skipped++;
+				printf("skip %s/%s: skipped: %s\n", suites[s].name, t->name,
+				       skip_reason);
 			} else {
 				passed++;
 				printf("ok   %s/%s\n", suites[s].name, t->name);
 			}
 		}
 	}
-	printf("%d passed, %d failed\n", passed, failed);
+	if (skipped)
+		printf("%d passed, %d failed, %d skipped\n", passed, failed, skipped);
+	else
+		printf("%d passed, %d failed\n", passed, failed);
 	return failed ? 1 : 0;
 }

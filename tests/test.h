@@ -15,6 +15,9 @@ struct test_case {
 bool test_check(bool ok, const char *expr, const char *file, int line);
 bool test_check_near(double got, double want, double tol, const char *expr,
 		     const char *file, int line);
+/* Marks the running test as skipped (not passed), with the reason printed;
+ * the test should return after it. Checks that failed before still fail it. */
+void test_skip(const char *why);
 
 #define CHECK(cond) test_check((cond), #cond, __FILE__, __LINE__)
 /* |got - want| <= tol; NaN always fails. */
