@@ -1,6 +1,7 @@
 /* The unit, property and image test runner: `run_tests [SUITE|TEST ...]`
  * runs the named suites or tests (all by default) and ends with the line
- * "N passed, N failed". */
+ * "N passed, N failed" (", N skipped" when a test skipped itself: a
+ * skipped test is neither passed nor failed). */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>

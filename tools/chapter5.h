@@ -150,7 +150,7 @@ static inline struct srt_camera_desc ch5_fisheye(enum srt_camera_kind kind)
 static inline struct srt_camera_desc ch5_outside(void)
 {
 	struct srt_camera_desc c = ch5_pinhole();
-	c.position = ch5_vec(10, 13, 11);
+	c.position = ch5_vec(6, 15, 12);
 	c.look_at = ch5_vec(0, 0.5, 0.5);
 	c.fov_deg = 50;
 	return c;

@@ -89,7 +89,7 @@ static struct srt_scene *scene_with_camera_ball(const struct srt_camera_desc *fi
 	blue.diffuse = 0.6;
 	int m = srt_scene_add_material(s, &blue, &err);
 	struct srt_vec3 f = ch5_forward(fish);
-	bool ok = m >= 0 && srt_scene_add_sphere(s, fish->position, 0.3, m, NULL, &err) >= 0;
+	bool ok = m >= 0 && srt_scene_add_sphere(s, fish->position, 0.35, m, NULL, &err) >= 0;
 	for (int k = 1; k <= 3 && ok; k++)
 		ok = srt_scene_add_sphere(s, ch5_add(fish->position, f, 0.3 + 0.35 * k), 0.08, m,
 					  NULL, &err) >= 0;
