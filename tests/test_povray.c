@@ -11,7 +11,8 @@
  * agree, not mirrored). POV-Ray's perspective `angle` is the horizontal field
  * over the `right` vector, as our fov over real_width; its rays start at
  * `location`, ours at the pinhole P_s = P_k + d_s s_k, so POV-Ray's location
- * is our pinhole. Its orthographic camera spans |right| x |up| = our
+ * is our pinhole; its `sky` is our up (each camera is tried level and
+ * rolled). Its orthographic camera spans |right| x |up| = our
  * real_width x real_height. Its fisheye is the equidistant law with `angle`
  * the full field, and scales the image by |right| and |up|: right = W/min(W,H),
  * up = H/min(W,H) inscribe the circle as ours. POV-Ray 3.7 samples pixel
@@ -195,30 +196,61 @@ static struct srt_vec3 vsub(struct srt_vec3 a, struct srt_vec3 b)
 	return (struct srt_vec3){a.x - b.x, a.y - b.y, a.z - b.z};
 }
 
+/* Our pinhole at position looking at look_at with up, fov_deg over a
+ * 2-unit rectangle, against POV-Ray's perspective camera at our pinhole
+ * with sky = up (z mirrored). */
+static void perspective_case(const char *name, struct srt_vec3 position, struct srt_vec3 up,
+			     double fov_deg)
+{
+	const int w = 240, h = 180;
+	struct srt_camera_desc cam = {.kind = SRT_CAMERA_PINHOLE, .position = position,
+				      .look_at = {0, 0, 0}, .up = up,
+				      .real_width = 2, .fov_deg = fov_deg};
+	/* the pinhole: P_k + d_s s_k, d_s = (real_width/2) / tan(fov/2) */
+	struct srt_vec3 s = vsub(cam.look_at, cam.position);
+	double len = sqrt(s.x * s.x + s.y * s.y + s.z * s.z);
+	double ds = 1.0 / tan(fov_deg * 3.14159265358979323846 / 360.0);
+	struct srt_vec3 ps = {position.x + ds * s.x / len, position.y + ds * s.y / len,
+			      position.z + ds * s.z / len};
+	char pov[512];
+	snprintf(pov, sizeof pov,
+		 "camera { perspective location <%.17g, %.17g, %.17g> sky <%.17g, %.17g, %.17g> "
+		 "right x*%d/%d up y angle %.17g look_at <0, 0, 0> }",
+		 ps.x, ps.y, -ps.z, up.x, up.y, -up.z, w, h, fov_deg);
+	struct labels a = {0}, b = {0};
+	if (our_labels(front_balls, &cam, w, h, &a) && povray_labels(front_balls, pov, w, h, &b))
+		compare(name, &a, &b);
+	labels_free(&a);
+	labels_free(&b);
+}
+
 static void perspective_matches_pinhole(void)
 {
 	if (!have_povray()) {
 		test_skip("povray not installed");
 		return;
 	}
+	perspective_case("perspective", (struct srt_vec3){0.7, 1.5, 10},
+			 (struct srt_vec3){0, 1, 0}, 55);
+	/* rolled (up tilted towards +x), from the side, wide */
+	perspective_case("perspective rolled", (struct srt_vec3){-4, 2, 7},
+			 (struct srt_vec3){0.4, 1, 0.2}, 80);
+}
+
+static void orthographic_case(const char *name, struct srt_vec3 position, struct srt_vec3 up)
+{
 	const int w = 240, h = 180;
-	struct srt_camera_desc cam = {.kind = SRT_CAMERA_PINHOLE, .position = {0.7, 1.5, 10},
-				      .look_at = {0, 0, 0}, .up = {0, 1, 0},
-				      .real_width = 2, .fov_deg = 55};
-	/* the pinhole: P_k + d_s s_k, d_s = (real_width/2) / tan(fov/2) */
-	struct srt_vec3 s = vsub(cam.look_at, cam.position);
-	double len = sqrt(s.x * s.x + s.y * s.y + s.z * s.z);
-	double ds = 1.0 / tan(55.0 * 3.14159265358979323846 / 360.0);
-	struct srt_vec3 ps = {cam.position.x + ds * s.x / len, cam.position.y + ds * s.y / len,
-			      cam.position.z + ds * s.z / len};
+	struct srt_camera_desc cam = {.kind = SRT_CAMERA_PLAIN, .position = position,
+				      .look_at = {0, 0, 0}, .up = up,
+				      .real_width = 9, .real_height = 6.75};
 	char pov[512];
 	snprintf(pov, sizeof pov,
-		 "camera { perspective location <%.17g, %.17g, %.17g> "
-		 "right x*%d/%d up y angle 55 look_at <0, 0, 0> }",
-		 ps.x, ps.y, -ps.z, w, h);
+		 "camera { orthographic location <%.17g, %.17g, %.17g> sky <%.17g, %.17g, %.17g> "
+		 "right x*9 up y*6.75 look_at <0, 0, 0> }",
+		 position.x, position.y, -position.z, up.x, up.y, -up.z);
 	struct labels a = {0}, b = {0};
 	if (our_labels(front_balls, &cam, w, h, &a) && povray_labels(front_balls, pov, w, h, &b))
-		compare("perspective", &a, &b);
+		compare(name, &a, &b);
 	labels_free(&a);
 	labels_free(&b);
 }
@@ -229,19 +261,9 @@ static void orthographic_matches_plain(void)
 		test_skip("povray not installed");
 		return;
 	}
-	const int w = 240, h = 180;
-	struct srt_camera_desc cam = {.kind = SRT_CAMERA_PLAIN, .position = {1, 3, 10},
-				      .look_at = {0, 0, 0}, .up = {0, 1, 0},
-				      .real_width = 9, .real_height = 6.75};
-	char pov[512];
-	snprintf(pov, sizeof pov,
-		 "camera { orthographic location <1, 3, -10> right x*9 up y*6.75 "
-		 "look_at <0, 0, 0> }");
-	struct labels a = {0}, b = {0};
-	if (our_labels(front_balls, &cam, w, h, &a) && povray_labels(front_balls, pov, w, h, &b))
-		compare("orthographic", &a, &b);
-	labels_free(&a);
-	labels_free(&b);
+	orthographic_case("orthographic", (struct srt_vec3){1, 3, 10}, (struct srt_vec3){0, 1, 0});
+	orthographic_case("orthographic rolled", (struct srt_vec3){6, -2, 8},
+			  (struct srt_vec3){-0.3, 1, 0.1});
 }
 
 /* Does this build's fisheye follow desc.law? A ball 60 degrees off axis
@@ -268,6 +290,45 @@ static bool equidistant_law_implemented(void)
 	return differ;
 }
 
+#define FISH_W 240
+#define FISH_H 180
+#define FISH_POV "camera { fisheye location <0, 0, 0> right x*240/180 up y angle 180 " \
+		 "look_at <0, 0, 1> }"
+
+/* The POV-Ray side of the fisheye check on its own, so that a failure
+ * after the equidistant law is merged points at our code: POV-Ray's image
+ * must put each ball where the equidistant law r = theta / 90 degrees puts
+ * its centre (radius 90 pixels, the circle inscribed in 240 x 180). The
+ * centroid of a ball's image is not its centre's image; for these small
+ * balls the two are within a third of a pixel. */
+static void povray_fisheye_is_equidistant(void)
+{
+	if (!have_povray()) {
+		test_skip("povray not installed");
+		return;
+	}
+	struct labels b = {0};
+	if (povray_labels(fish_balls, FISH_POV, FISH_W, FISH_H, &b)) {
+		struct silhouette sl[NBALLS];
+		silhouettes(&b, NBALLS, sl);
+		double worst = 0;
+		for (int k = 0; k < NBALLS; k++) {
+			struct srt_vec3 c = fish_balls[k].c;
+			double len = sqrt(c.x * c.x + c.y * c.y + c.z * c.z);
+			double lat = hypot(c.x, c.y);
+			double r = acos(-c.z / len) / (3.14159265358979323846 / 2) * (FISH_H / 2);
+			double ex = FISH_W / 2.0 + (lat > 0 ? r * c.x / lat : 0);
+			double ey = FISH_H / 2.0 - (lat > 0 ? r * c.y / lat : 0);
+			double d = hypot(sl[k].cx - ex, sl[k].cy - ey);
+			CHECK(d < 0.35);
+			worst = fmax(worst, d);
+		}
+		printf("     povray fisheye: every ball within %.3f px of the equidistant law\n",
+		       worst);
+	}
+	labels_free(&b);
+}
+
 static void fisheye_matches_equidistant(void)
 {
 	if (!have_povray()) {
@@ -278,17 +339,13 @@ static void fisheye_matches_equidistant(void)
 		test_skip("equidistant fisheye law not implemented (this build ignores desc.law)");
 		return;
 	}
-	const int w = 240, h = 180;
 	struct srt_camera_desc cam = {.kind = SRT_CAMERA_FISHEYE, .position = {0, 0, 0},
 				      .look_at = {0, 0, -1}, .up = {0, 1, 0},
 				      .real_width = 2, .fov_deg = 180,
 				      .law = SRT_FISHEYE_EQUIDISTANT};
-	char pov[512];
-	snprintf(pov, sizeof pov,
-		 "camera { fisheye location <0, 0, 0> right x*%d/%d up y angle 180 "
-		 "look_at <0, 0, 1> }", w, h);
 	struct labels a = {0}, b = {0};
-	if (our_labels(fish_balls, &cam, w, h, &a) && povray_labels(fish_balls, pov, w, h, &b))
+	if (our_labels(fish_balls, &cam, FISH_W, FISH_H, &a) &&
+	    povray_labels(fish_balls, FISH_POV, FISH_W, FISH_H, &b))
 		compare("fisheye", &a, &b);
 	labels_free(&a);
 	labels_free(&b);
@@ -297,6 +354,7 @@ static void fisheye_matches_equidistant(void)
 const struct test_case tests_povray[] = {
 	{"perspective_matches_pinhole", perspective_matches_pinhole},
 	{"orthographic_matches_plain", orthographic_matches_plain},
+	{"povray_fisheye_is_equidistant", povray_fisheye_is_equidistant},
 	{"fisheye_matches_equidistant", fisheye_matches_equidistant},
 	{NULL, NULL},
 };
