@@ -44,11 +44,19 @@ static bool init(struct camera *cam, struct srt_camera_desc d, int w, int h)
 	return ok;
 }
 
+/* The thesis's parametric (i, j) as an image point: px = (i + 1) W / 2,
+ * py = (1 - j) H / 2, through the renderer's camera_generate. */
+static bool ray_at_ij(const struct camera *cam, double i, double j, struct ray *out)
+{
+	return camera_generate(cam, (i + 1) * cam->width / 2, (1 - j) * cam->height / 2,
+			       0.5, 0.5, out);
+}
+
 /* The ray for (i, j) must exist, be unit, span [0, inf). */
 static struct ray ray_ok(const struct camera *cam, double i, double j)
 {
 	struct ray r = {{NAN, NAN, NAN}, {NAN, NAN, NAN}, NAN, NAN};
-	CHECK(camera_ray(cam, i, j, &r));
+	CHECK(ray_at_ij(cam, i, j, &r));
 	CHECK_NEAR(v3_len(r.dir), 1.0, TOL);
 	CHECK(r.tmin == 0.0);
 	CHECK(r.tmax == INFINITY);
@@ -300,11 +308,11 @@ static void fisheye180_rays(void)
 	CHECK_VEC(r.dir, 0.51, 0.49, -sqrt(0.4998), TOL);
 	/* outside the inscribed circle: no ray */
 	struct ray none;
-	CHECK(!camera_ray(&c, 0.6, 0, &none));       /* x = 1.2 */
-	CHECK(!camera_ray(&c, 1, 1, &none));         /* image corner */
+	CHECK(!ray_at_ij(&c, 0.6, 0, &none));       /* x = 1.2 */
+	CHECK(!ray_at_ij(&c, 1, 1, &none));         /* image corner */
 	camera_pixel_ij(&c, 0.5, 0.5, &i, &j);      /* pixel (0,0) */
-	CHECK(!camera_ray(&c, i, j, &none));
-	CHECK(!camera_ray(&c, 0.4, 0.7, &none));     /* x = 0.8, y = 0.7: v^2 = 1.13 */
+	CHECK(!ray_at_ij(&c, i, j, &none));
+	CHECK(!ray_at_ij(&c, 0.4, 0.7, &none));     /* x = 0.8, y = 0.7: v^2 = 1.13 */
 }
 
 static void fisheye180_portrait_and_rotated(void)
@@ -317,7 +325,7 @@ static void fisheye180_portrait_and_rotated(void)
 		CHECK_VEC(ray_ok(&c, 0, 0.25).dir, 0, 0.5, -sqrt(0.75), TOL);
 		CHECK_VEC(ray_ok(&c, 0.6, 0).dir, 0.6, 0, -0.8, TOL);
 		struct ray none;
-		CHECK(!camera_ray(&c, 0, 0.6, &none)); /* y = 1.2 */
+		CHECK(!ray_at_ij(&c, 0, 0.6, &none)); /* y = 1.2 */
 	}
 	/* looking along +x, right = -y: i = 0.25 -> 0.5 right + sqrt.75 f */
 	if (init(&c, desc_x(SRT_CAMERA_FISHEYE180), 200, 100)) {
@@ -344,7 +352,7 @@ static void fisheye180_theta_law(void)
 		double v = k / 1000.0, phi = k * 0.7;
 		double i = v * cos(phi), j = v * sin(phi);
 		struct ray r;
-		if (!camera_ray(&c, i, j, &r)) {
+		if (!ray_at_ij(&c, i, j, &r)) {
 			bad++; /* v < 1 here: the ray must exist */
 			continue;
 		}
@@ -433,10 +441,10 @@ static void fisheye360_rays(void)
 	CHECK_VEC(ray_ok(&c, i, j).dir, 0.42220942057486316, 0.4056521883954568,
 		  0.8106697892655277, 1e-12);
 	struct ray none;
-	CHECK(!camera_ray(&c, 0.6, 0, &none)); /* x = 1.2 */
-	CHECK(!camera_ray(&c, -1, 1, &none));  /* corner */
+	CHECK(!ray_at_ij(&c, 0.6, 0, &none)); /* x = 1.2 */
+	CHECK(!ray_at_ij(&c, -1, 1, &none));  /* corner */
 	camera_pixel_ij(&c, 199.5, 99.5, &i, &j);
-	CHECK(!camera_ray(&c, i, j, &none));
+	CHECK(!ray_at_ij(&c, i, j, &none));
 }
 
 static void fisheye360_rotated(void)
@@ -466,7 +474,7 @@ static void fisheye360_angle_matches_law(void)
 	for (int k = 1; k < 1000; k++) {
 		double v = k / 1000.0, phi = k * 1.3;
 		struct ray r;
-		if (!camera_ray(&c, v * cos(phi), v * sin(phi), &r)) {
+		if (!ray_at_ij(&c, v * cos(phi), v * sin(phi), &r)) {
 			bad++;
 			continue;
 		}

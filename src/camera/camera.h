@@ -1,11 +1,17 @@
-/* Cameras: one "pixel -> ray" interface over a closed set of models
- * (thesis chapter 4), dispatched by kind.
+/* Cameras: one "image point -> ray" interface and its inverse "world point
+ * -> image point" over a closed set of models (thesis chapter 4 and the
+ * vision models of docs/cameras.md), dispatched by kind.
  *
- * Parametric pixel coordinates (i, j) lie in [-1, 1]: i grows to the right,
- * j upwards, (0, 0) is the image centre. Image coordinates (px, py) are
- * continuous, py = 0 the top edge: pixel (x, y) spans [x, x + 1) x [y, y + 1)
- * and its centre (x + 0.5, y + 0.5) has i = 2 (x + 0.5) / W - 1,
- * j = 1 - 2 (y + 0.5) / H. */
+ * Image coordinates (px, py) are continuous, (0, 0) the top-left corner of
+ * the image: pixel (x, y) spans [x, x + 1) x [y, y + 1) and its centre is
+ * (x + 0.5, y + 0.5). The thesis's parametric coordinates (i, j) in
+ * [-1, 1], i to the right, j upwards, are i = 2 px / W - 1, j = 1 - 2 py / H.
+ *
+ * The vision models (pinhole with intrinsics, the fisheye laws,
+ * Kannala-Brandt, Double Sphere, (E)UCM) are written in OpenCV's camera
+ * frame: x along right, y along -up (down in the image), z along forward.
+ * Their intrinsics fx, fy, cx, cy are in pixels with (cx, cy) in the
+ * continuous coordinates above (OpenCV's cx is this cx - 0.5). */
 #ifndef SRT_CAMERA_CAMERA_H
 #define SRT_CAMERA_CAMERA_H
 
@@ -14,33 +20,56 @@
 
 struct camera {
 	enum srt_camera_kind kind;
-	struct vec3 position;          /* P_k */
+	struct vec3 position;           /* P_k */
 	struct vec3 right, up, forward; /* orthonormal; forward = s_k */
+	struct vec3 center;             /* centre of projection: P_s for the
+					   pinhole, P_k for the others */
 	double half_width, half_height; /* of the projection rectangle */
 	double pinhole_distance;        /* d_s */
-	/* Fisheye: the image circle is inscribed in the frame, so
-	 * (x, y) = (i * aspect_x, j * aspect_y) has |(x, y)| = 1 on the
-	 * circle, with aspect = side / shorter side. */
+	/* Shorter-side-relative aspect (side / shorter side), the thesis's
+	 * inscribed circle. */
 	double aspect_x, aspect_y;
 	int width, height;
+
+	enum srt_fisheye_law law;
+	enum srt_image_circle circle;
+	double fx, fy, cx, cy;          /* pixels; (cx, cy) continuous */
+	double k[4], p1, p2;            /* radial-tangential or KB */
+	double xi, alpha, beta;         /* DS (xi, alpha), UCM, EUCM */
+	/* DS, (E)UCM: the valid directions z > -w |d| (Usenko et al. 2018,
+	 * eq. 45; |d| is d1 for DS, sqrt(beta (x^2 + y^2) + z^2) for EUCM). */
+	double w_valid;
+	double aperture, focus_distance; /* thin lens; aperture 0: none */
+	/* The valid field: directions at most theta_max from the view axis
+	 * (radians, up to pi). */
+	double theta_max;
+	/* Largest normalised image radius that has a ray: a fisheye's
+	 * law(theta_max), KB's theta_d(theta_max); the distorted pinhole's
+	 * largest undistorted radius (where r (1 + k1 r^2 + ...) stops
+	 * growing); INFINITY when unbounded. */
+	double radius_max;
+	double hfov, vfov;              /* panoramas, radians */
+	double f_vertical;              /* cylindrical: py = cy - f_vertical tan(lat) */
+	bool thesis_pinhole;            /* the thesis's (i, j) formula, bit for bit */
+	bool distorted;                 /* the pinhole has k1..p2 */
 };
 
-/* Validates desc (finite values, non-zero direction, up not parallel to
- * it, positive sizes, fov in (0, 180)) and derives the camera. */
+/* Validates desc for a width x height image (finite values, a non-zero
+ * direction, up not parallel to it, every parameter in its model's range,
+ * a field of view the model allows) and derives the camera. Messages are
+ * "field: what". */
 bool camera_init(struct camera *cam, const struct srt_camera_desc *desc,
 		 int width, int height, struct srt_error *err);
 
-/* The primary ray for (i, j), with dir of unit length, tmin = 0 and
- * tmax = inf. false: the model gives this pixel no ray (outside a
- * fisheye's image circle). */
-bool camera_ray(const struct camera *cam, double i, double j, struct ray *out);
-
-/* The interface the renderer uses (continuous image coordinates px, py
- * as in the public srt_camera_ray; lens_u, lens_v in [0, 1) for a thin
- * lens). */
+/* The primary ray through image point (px, py) with dir of unit length,
+ * tmin = 0 and tmax = inf; lens_u, lens_v in [0, 1) pick the point on a
+ * thin lens ((0.5, 0.5) is its centre). false: the model gives this image
+ * point no ray (outside the image circle or the valid field). */
 bool camera_generate(const struct camera *cam, double px, double py, double lens_u,
 		     double lens_v, struct ray *out);
-/* World point -> image point; false when not visible. */
+/* World point -> image point in the closed image [0, W] x [0, H]; false
+ * when not visible (behind the camera, outside its valid field or the
+ * image). A thin lens projects through its centre. */
 bool camera_project(const struct camera *cam, struct vec3 p, double *px, double *py);
 /* z-depth of a world point: its distance along the view axis from the
  * camera's centre of projection (the plain camera: from its rectangle). */
@@ -53,14 +82,82 @@ static inline void camera_pixel_ij(const struct camera *cam, double px, double p
 	*j = 1.0 - 2.0 * py / cam->height;
 }
 
-/* Per-model functions, called by camera_ray's switch. */
-bool camera_plain_ray(const struct camera *cam, double i, double j, struct ray *out);
-bool camera_pinhole_ray(const struct camera *cam, double i, double j, struct ray *out);
-bool camera_fisheye180_ray(const struct camera *cam, double i, double j, struct ray *out);
-bool camera_fisheye360_ray(const struct camera *cam, double i, double j, struct ray *out);
+/* Camera frame (OpenCV: x right, y down, z forward) <-> world directions. */
+static inline struct vec3 camera_to_world_dir(const struct camera *cam, struct vec3 d)
+{
+	struct vec3 w = v3_scale(cam->right, d.x);
+	w = v3_madd(w, cam->up, -d.y);
+	return v3_madd(w, cam->forward, d.z);
+}
+static inline struct vec3 camera_to_local_dir(const struct camera *cam, struct vec3 d)
+{
+	return v3(v3_dot(d, cam->right), -v3_dot(d, cam->up), v3_dot(d, cam->forward));
+}
+
+/* Per-model maps in the camera frame, called by the switches in camera.c.
+ * unproject: image point -> direction (any length > 0), false for no ray;
+ * project: direction -> image point, false outside the valid field. */
+bool camera_pinhole_unproject(const struct camera *cam, double px, double py,
+			      struct vec3 *d);
+bool camera_pinhole_project(const struct camera *cam, struct vec3 d, double *px,
+			    double *py);
+bool camera_fisheye_unproject(const struct camera *cam, double px, double py,
+			      struct vec3 *d);
+bool camera_fisheye_project(const struct camera *cam, struct vec3 d, double *px,
+			    double *py);
+bool camera_fisheye360_unproject(const struct camera *cam, double px, double py,
+				 struct vec3 *d);
+bool camera_fisheye360_project(const struct camera *cam, struct vec3 d, double *px,
+			       double *py);
+bool camera_kb_unproject(const struct camera *cam, double px, double py, struct vec3 *d);
+bool camera_kb_project(const struct camera *cam, struct vec3 d, double *px, double *py);
+bool camera_ds_unproject(const struct camera *cam, double px, double py, struct vec3 *d);
+bool camera_ds_project(const struct camera *cam, struct vec3 d, double *px, double *py);
+bool camera_eucm_unproject(const struct camera *cam, double px, double py,
+			   struct vec3 *d);
+bool camera_eucm_project(const struct camera *cam, struct vec3 d, double *px, double *py);
+bool camera_equirect_unproject(const struct camera *cam, double px, double py,
+			       struct vec3 *d);
+bool camera_equirect_project(const struct camera *cam, struct vec3 d, double *px,
+			     double *py);
+bool camera_cylindrical_unproject(const struct camera *cam, double px, double py,
+				  struct vec3 *d);
+bool camera_cylindrical_project(const struct camera *cam, struct vec3 d, double *px,
+				double *py);
+
+/* The thesis pinhole's ray through (i, j) (eq. 27), bit for bit as before. */
+struct vec3 camera_pinhole_thesis_dir(const struct camera *cam, double i, double j);
+
+/* Helpers with their formulas, pure, exposed for tests and init. */
+
+/* Fisheye law r(theta) for f = 1, and its inverse (r within the law's
+ * range). */
+double camera_fisheye_law(enum srt_fisheye_law law, double theta);
+double camera_fisheye_law_inverse(enum srt_fisheye_law law, double r);
+/* The largest theta a law covers: pi/2 orthographic, pi for the others
+ * (stereographic: open, r -> inf). */
+double camera_fisheye_law_limit(enum srt_fisheye_law law);
 
 /* The fisheye 360 law: the angle from the view axis at radius v (0..1).
  * theta = asin(2v) on [0, 1/2], pi - asin(2 (1 - v)) on (1/2, 1]. */
 double camera_fisheye360_theta(double v);
+/* Its inverse: v = sin(theta) / 2 for theta <= pi/2, 1 - sin(theta) / 2 beyond. */
+double camera_fisheye360_radius(double theta);
+
+/* Kannala-Brandt theta_d = theta (1 + k1 theta^2 + k2 theta^4 + k3 theta^6
+ * + k4 theta^8) and its derivative. */
+double camera_kb_theta_d(const double k[4], double theta);
+double camera_kb_theta_d_deriv(const double k[4], double theta);
+
+/* OpenCV radial-tangential distortion of a normalised point (x, y). */
+void camera_radtan_distort(const struct camera *cam, double x, double y, double *xd,
+			   double *yd);
+/* Its inverse by Newton's method to 1e-12 (see pinhole.c); false when no
+ * undistorted point within radius_max maps to (xd, yd). */
+bool camera_radtan_undistort(const struct camera *cam, double xd, double yd, double *x,
+			     double *y);
+
+/* Shirley and Chiu's concentric map of [0,1)^2 onto the unit disc (1997). */
+void camera_concentric_disc(double u, double v, double *dx, double *dy);
 
 #endif

@@ -1,0 +1,304 @@
+/* The camera file: every intrinsic and extrinsic of a camera as JSON, in
+ * the conventions of the model's origin (OpenCV's for its models), so that
+ * a vision tool can read it. The layout is in docs/cameras.md, "Camera
+ * files". Written to a temporary file beside the path, then renamed. */
+#include <cJSON.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "camera/camera.h"
+#include "core/error.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+const struct camera *camera_of(const struct srt_camera *c, const struct srt_camera_desc **d);
+const char *camera_kind_name(enum srt_camera_kind k);
+const char *camera_law_name(enum srt_fisheye_law law);
+
+static cJSON *vec_json(struct vec3 v)
+{
+	const double a[3] = {v.x, v.y, v.z};
+	return cJSON_CreateDoubleArray(a, 3);
+}
+
+/* OpenCV's rotation vector of R (Rodrigues): angle theta about the unit
+ * axis, rvec = theta axis; acos((trace - 1) / 2) = theta. */
+static struct vec3 rodrigues(double r[3][3])
+{
+	double tr = r[0][0] + r[1][1] + r[2][2];
+	double c = fmax(-1.0, fmin(1.0, (tr - 1) / 2));
+	double theta = acos(c);
+	struct vec3 w = v3(r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]);
+	double s = sin(theta);
+	if (s > 1e-6)
+		return v3_scale(w, theta / (2 * s));
+	if (theta < 1.0)
+		return v3_scale(w, 0.5); /* sin theta ~ theta */
+	/* theta ~ pi: R ~ 2 a a^T - I, the axis from the diagonal, signs from
+	 * the largest component's row */
+	double a[3];
+	int big = 0;
+	for (int k = 0; k < 3; k++) {
+		a[k] = sqrt(fmax(0.0, (r[k][k] + 1) / 2));
+		if (a[k] > a[big])
+			big = k;
+	}
+	for (int k = 0; k < 3; k++)
+		if (k != big && r[big][k] + r[k][big] < 0)
+			a[k] = -a[k];
+	return v3_scale(v3_norm(v3(a[0], a[1], a[2])), theta);
+}
+
+static void add_extrinsics(cJSON *root, const struct camera *cam)
+{
+	/* OpenCV: X_cam = R X_world + t, the rows of R the camera axes
+	 * (x right, y down = -up, z forward) in world coordinates */
+	struct vec3 rows[3] = {cam->right, v3_neg(cam->up), cam->forward};
+	double r[3][3];
+	for (int k = 0; k < 3; k++) {
+		r[k][0] = rows[k].x;
+		r[k][1] = rows[k].y;
+		r[k][2] = rows[k].z;
+	}
+	struct vec3 t = v3_neg(v3(v3_dot(rows[0], cam->center), v3_dot(rows[1], cam->center),
+				  v3_dot(rows[2], cam->center)));
+	cJSON *e = cJSON_AddObjectToObject(root, "extrinsics");
+	cJSON *rm = cJSON_AddArrayToObject(e, "R");
+	for (int k = 0; k < 3; k++)
+		cJSON_AddItemToArray(rm, cJSON_CreateDoubleArray(r[k], 3));
+	cJSON_AddItemToObject(e, "t", vec_json(t));
+	cJSON_AddItemToObject(e, "rvec", vec_json(rodrigues(r)));
+	cJSON_AddItemToObject(e, "camera_center", vec_json(cam->center));
+}
+
+/* fx, fy, cx, cy in OpenCV's pixel convention (pixel centres at integers),
+ * the camera matrix K, and the principal point in sewerrt's. */
+static void add_intrinsics(cJSON *root, double fx, double fy, double cx, double cy)
+{
+	cJSON *in = cJSON_AddObjectToObject(root, "intrinsics");
+	cJSON_AddNumberToObject(in, "fx", fx);
+	cJSON_AddNumberToObject(in, "fy", fy);
+	cJSON_AddNumberToObject(in, "cx", cx - 0.5);
+	cJSON_AddNumberToObject(in, "cy", cy - 0.5);
+	const double k[3][3] = {{fx, 0, cx - 0.5}, {0, fy, cy - 0.5}, {0, 0, 1}};
+	cJSON *km = cJSON_AddArrayToObject(in, "camera_matrix");
+	for (int n = 0; n < 3; n++)
+		cJSON_AddItemToArray(km, cJSON_CreateDoubleArray(k[n], 3));
+	const double pp[2] = {cx, cy};
+	cJSON_AddItemToObject(in, "principal_point_sewerrt", cJSON_CreateDoubleArray(pp, 2));
+}
+
+static const char *circle_name(enum srt_image_circle c)
+{
+	switch (c) {
+	case SRT_CIRCLE_INSCRIBED: return "inscribed";
+	case SRT_CIRCLE_FILL_WIDTH: return "fill_width";
+	case SRT_CIRCLE_DIAGONAL: return "diagonal";
+	}
+	return "unknown";
+}
+
+static void add_circle(cJSON *root, const struct camera *cam, double radius_px)
+{
+	cJSON *c = cJSON_AddObjectToObject(root, "image_circle");
+	cJSON_AddStringToObject(c, "fit", circle_name(cam->circle));
+	cJSON_AddNumberToObject(c, "radius_px", radius_px);
+	const double ctr[2] = {cam->cx - 0.5, cam->cy - 0.5};
+	cJSON_AddItemToObject(c, "center", cJSON_CreateDoubleArray(ctr, 2));
+}
+
+static cJSON *camera_document(const struct camera *cam, const struct srt_camera_desc *d)
+{
+	cJSON *root = cJSON_CreateObject();
+	if (!root)
+		return NULL;
+	cJSON_AddStringToObject(root, "format", "sewerrt camera");
+	cJSON_AddNumberToObject(root, "version", 1);
+	cJSON_AddStringToObject(root, "model", camera_kind_name(cam->kind));
+	cJSON_AddNumberToObject(root, "image_width", cam->width);
+	cJSON_AddNumberToObject(root, "image_height", cam->height);
+	cJSON *conv = cJSON_AddObjectToObject(root, "conventions");
+	cJSON_AddStringToObject(conv, "world", "sewerrt's world frame (right-handed, scene units)");
+	cJSON_AddStringToObject(conv, "camera_frame", "OpenCV: x right, y down, z forward");
+	cJSON_AddStringToObject(conv, "extrinsics",
+				"X_cam = R X_world + t; camera_center = -R^T t; rvec is R's Rodrigues vector");
+	cJSON_AddStringToObject(conv, "pixels",
+				"OpenCV: the centre of the top-left pixel is (0, 0); sewerrt's "
+				"continuous coordinates put the top-left corner at (0, 0): "
+				"u_sewerrt = u_opencv + 0.5");
+	cJSON_AddStringToObject(conv, "angles", "degrees");
+	add_extrinsics(root, cam);
+	cJSON *s = cJSON_AddObjectToObject(root, "sewerrt");
+	cJSON_AddItemToObject(s, "position", vec_json(cam->position));
+	cJSON_AddItemToObject(s, "look_at", vec_json(v3(d->look_at.x, d->look_at.y, d->look_at.z)));
+	cJSON_AddItemToObject(s, "up", vec_json(v3(d->up.x, d->up.y, d->up.z)));
+	cJSON_AddItemToObject(s, "right_axis", vec_json(cam->right));
+	cJSON_AddItemToObject(s, "up_axis", vec_json(cam->up));
+	cJSON_AddItemToObject(s, "forward_axis", vec_json(cam->forward));
+	if (cam->kind != SRT_CAMERA_PLAIN)
+		cJSON_AddNumberToObject(root, "max_theta_deg", cam->theta_max / DEG);
+
+	switch (cam->kind) {
+	case SRT_CAMERA_PLAIN: {
+		/* orthographic: u = fx X_cam + cx, fx in pixels per scene unit */
+		add_intrinsics(root, cam->width / (2 * cam->half_width),
+			       cam->height / (2 * cam->half_height), cam->width / 2.0,
+			       cam->height / 2.0);
+		cJSON_AddStringToObject(root, "projection",
+					"orthographic: u = fx X_cam + cx, v = fy Y_cam + cy, Z_cam >= 0");
+		cJSON_AddNumberToObject(s, "real_width", 2 * cam->half_width);
+		cJSON_AddNumberToObject(s, "real_height", 2 * cam->half_height);
+		break;
+	}
+	case SRT_CAMERA_PINHOLE: {
+		add_intrinsics(root, cam->fx, cam->fy, cam->cx, cam->cy);
+		cJSON_AddStringToObject(root, "distortion_model", "radtan");
+		const double dc[5] = {cam->k[0], cam->k[1], cam->p1, cam->p2, cam->k[2]};
+		cJSON_AddItemToObject(root, "dist_coeffs", cJSON_CreateDoubleArray(dc, 5));
+		cJSON_AddStringToObject(root, "dist_coeffs_order", "k1, k2, p1, p2, k3 (OpenCV)");
+		if (isfinite(cam->radius_max))
+			cJSON_AddNumberToObject(root, "max_undistorted_radius", cam->radius_max);
+		else
+			cJSON_AddNullToObject(root, "max_undistorted_radius");
+		cJSON_AddNumberToObject(s, "real_width", 2 * cam->half_width);
+		cJSON_AddNumberToObject(s, "real_height", 2 * cam->half_height);
+		cJSON_AddNumberToObject(s, "pinhole_distance", cam->pinhole_distance);
+		if (cam->aperture > 0) {
+			cJSON *l = cJSON_AddObjectToObject(root, "thin_lens");
+			cJSON_AddNumberToObject(l, "aperture", cam->aperture);
+			cJSON_AddNumberToObject(l, "focus_distance", cam->focus_distance);
+		}
+		break;
+	}
+	case SRT_CAMERA_FISHEYE:
+		add_intrinsics(root, cam->fx, cam->fy, cam->cx, cam->cy);
+		cJSON_AddStringToObject(root, "law", camera_law_name(cam->law));
+		cJSON_AddNumberToObject(root, "fov_deg", 2 * cam->theta_max / DEG);
+		add_circle(root, cam, cam->fx * cam->radius_max);
+		if (cam->law == SRT_FISHEYE_EQUIDISTANT) {
+			/* OpenCV's fisheye model with k = 0 is this law */
+			cJSON_AddStringToObject(root, "distortion_model", "opencv_fisheye");
+			const double dc[4] = {0, 0, 0, 0};
+			cJSON_AddItemToObject(root, "dist_coeffs", cJSON_CreateDoubleArray(dc, 4));
+		}
+		break;
+	case SRT_CAMERA_FISHEYE360:
+		add_intrinsics(root, cam->fx, cam->fy, cam->cx, cam->cy);
+		cJSON_AddStringToObject(root, "law",
+					"theta = asin(2 v) for v <= 1/2, pi - asin(2 (1 - v)) beyond, "
+					"v = r / radius_px");
+		add_circle(root, cam, cam->fx);
+		break;
+	case SRT_CAMERA_KANNALA_BRANDT: {
+		add_intrinsics(root, cam->fx, cam->fy, cam->cx, cam->cy);
+		cJSON_AddStringToObject(root, "distortion_model", "opencv_fisheye");
+		cJSON_AddItemToObject(root, "dist_coeffs", cJSON_CreateDoubleArray(cam->k, 4));
+		cJSON_AddStringToObject(root, "dist_coeffs_order", "k1, k2, k3, k4 (OpenCV fisheye)");
+		cJSON_AddNumberToObject(root, "fov_deg", 2 * cam->theta_max / DEG);
+		add_circle(root, cam, cam->fx * cam->radius_max);
+		break;
+	}
+	case SRT_CAMERA_DOUBLE_SPHERE:
+	case SRT_CAMERA_UCM:
+	case SRT_CAMERA_EUCM:
+		add_intrinsics(root, cam->fx, cam->fy, cam->cx, cam->cy);
+		cJSON_AddStringToObject(root, "convention", "Usenko, Demmel, Cremers 2018 (basalt)");
+		if (cam->kind == SRT_CAMERA_DOUBLE_SPHERE)
+			cJSON_AddNumberToObject(root, "xi", cam->xi);
+		cJSON_AddNumberToObject(root, "alpha", cam->alpha);
+		if (cam->kind == SRT_CAMERA_EUCM)
+			cJSON_AddNumberToObject(root, "beta", cam->beta);
+		if (cam->kind == SRT_CAMERA_UCM && cam->alpha < 1) {
+			/* Mei and Rives's (OpenCV ccalib omnidir) parameters:
+			 * xi = alpha / (1 - alpha), gamma = f / (1 - alpha) */
+			cJSON *m = cJSON_AddObjectToObject(root, "mei");
+			double a = cam->alpha;
+			cJSON_AddNumberToObject(m, "xi", a / (1 - a));
+			cJSON_AddNumberToObject(m, "fx", cam->fx / (1 - a));
+			cJSON_AddNumberToObject(m, "fy", cam->fy / (1 - a));
+		}
+		cJSON_AddNumberToObject(root, "fov_deg", 2 * cam->theta_max / DEG);
+		break;
+	case SRT_CAMERA_EQUIRECTANGULAR:
+	case SRT_CAMERA_CYLINDRICAL:
+		cJSON_AddNumberToObject(root, "hfov_deg", cam->hfov / DEG);
+		cJSON_AddNumberToObject(root, "vfov_deg", cam->vfov / DEG);
+		cJSON_AddNumberToObject(root, "pixels_per_radian", cam->fx);
+		if (cam->kind == SRT_CAMERA_CYLINDRICAL)
+			cJSON_AddNumberToObject(root, "f_vertical", cam->f_vertical);
+		const double ctr[2] = {cam->cx - 0.5, cam->cy - 0.5};
+		cJSON_AddItemToObject(root, "center", cJSON_CreateDoubleArray(ctr, 2));
+		cJSON_AddStringToObject(root, "projection",
+					cam->kind == SRT_CAMERA_EQUIRECTANGULAR
+						? "u = cx + f lon, v = cy - fy lat; lon = atan2(X, Z), lat = atan2(-Y, hypot(X, Z))"
+						: "u = cx + f lon, v = cy + f_vertical Y / hypot(X, Z); lon = atan2(X, Z)");
+		break;
+	}
+	return root;
+}
+
+bool srt_camera_write_json(const struct srt_camera *c, const char *path,
+			   struct srt_error *err)
+{
+	if (!c || !path || !path[0])
+		return srt_fail(err, SRT_ERR_INVALID, "camera file: no camera or path given");
+	const struct srt_camera_desc *d;
+	const struct camera *cam = camera_of(c, &d);
+	cJSON *root = camera_document(cam, d);
+	char *text = root ? cJSON_Print(root) : NULL;
+	cJSON_Delete(root);
+	if (!text)
+		return srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory writing the camera", path);
+
+	size_t n = strlen(path) + 32;
+	char *tmp = malloc(n);
+	bool ok = false;
+	if (!tmp) {
+		srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory", path);
+		goto free_text;
+	}
+	snprintf(tmp, n, "%s.tmp-%ld", path, (long)getpid());
+	int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+	if (fd < 0) {
+		srt_fail(err, SRT_ERR_IO, "%s: cannot create the camera file: %s", path,
+			 strerror(errno));
+		goto free_tmp;
+	}
+	FILE *f = fdopen(fd, "w");
+	if (!f) {
+		srt_fail(err, SRT_ERR_IO, "%s: cannot open the camera file: %s", path,
+			 strerror(errno));
+		close(fd);
+		goto remove_tmp;
+	}
+	bool written = fputs(text, f) >= 0 && fputc('\n', f) != EOF;
+	written = fflush(f) == 0 && written;
+	int saved = errno;
+	if (fclose(f) != 0 && written) {
+		written = false;
+		saved = errno;
+	}
+	if (!written) {
+		srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path, strerror(saved));
+		goto remove_tmp;
+	}
+	if (rename(tmp, path) != 0) {
+		srt_fail(err, SRT_ERR_IO, "%s: cannot replace the camera file: %s", path,
+			 strerror(errno));
+		goto remove_tmp;
+	}
+	ok = true;
+	goto free_tmp;
+remove_tmp:
+	unlink(tmp);
+free_tmp:
+	free(tmp);
+free_text:
+	free(text);
+	return ok;
+}
