@@ -12,6 +12,7 @@
 	X(geometry)   \
 	X(optics)     \
 	X(camera)     \
+	X(camera_models) \
 	X(scene)      \
 	X(mesh)       \
 	X(json)       \

@@ -88,25 +88,38 @@ bool camera_radtan_undistort(const struct camera *cam, double xd, double yd, dou
 	double hi = fmin(cam->radius_max, 1e3);
 	double r = radial_inverse(cam, rd, hi);
 	double u = rd > 0 ? xd * (r / rd) : 0, v = rd > 0 ? yd * (r / rd) : 0;
-	double ex = 0, ey = 0;
-	for (int it = 0; it < 50; it++) {
-		double fx, fy, j[4];
-		camera_radtan_distort(cam, u, v, &fx, &fy);
-		ex = fx - xd;
-		ey = fy - yd;
+	/* Newton's method on distort(u, v) = (xd, yd), each step halved until
+	 * it stays within radius_max and lowers the residual, so that it cannot
+	 * wander to the fold beyond radius_max */
+	double fx, fy;
+	camera_radtan_distort(cam, u, v, &fx, &fy);
+	double res = hypot(fx - xd, fy - yd);
+	for (int it = 0; it < 60 && res > 0; it++) {
+		double j[4];
 		radtan_jacobian(cam, u, v, j);
 		double det = j[0] * j[3] - j[1] * j[2];
 		if (!(det > 0))
 			return false;
+		double ex = fx - xd, ey = fy - yd;
 		double du = (j[3] * ex - j[1] * ey) / det, dv = (j[0] * ey - j[2] * ex) / det;
-		u -= du;
-		v -= dv;
-		if (!isfinite(u) || !isfinite(v))
-			return false;
-		if (fabs(du) + fabs(dv) <= 1e-16 * (1 + fabs(u) + fabs(v)))
-			break;
+		double step = 1, nu, nv, nres = INFINITY;
+		for (int half = 0; half < 40; half++, step *= 0.5) {
+			nu = u - step * du;
+			nv = v - step * dv;
+			if (hypot(nu, nv) <= cam->radius_max) {
+				camera_radtan_distort(cam, nu, nv, &fx, &fy);
+				nres = hypot(fx - xd, fy - yd);
+				if (nres < res)
+					break;
+			}
+		}
+		if (!(nres < res))
+			break; /* no progress: converged as far as doubles go */
+		u = nu;
+		v = nv;
+		res = nres;
 	}
-	double fx, fy, j[4];
+	double j[4];
 	camera_radtan_distort(cam, u, v, &fx, &fy);
 	radtan_jacobian(cam, u, v, j);
 	/* converged to 1e-12, within the monotone radius, locally invertible */
