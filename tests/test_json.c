@@ -195,11 +195,19 @@ static void every_camera_type_reads(void)
 	} types[] = {
 		{"plain", SRT_CAMERA_PLAIN}, {"pinhole", SRT_CAMERA_PINHOLE},
 		{"fisheye180", SRT_CAMERA_FISHEYE180}, {"fisheye360", SRT_CAMERA_FISHEYE360},
+		{"fisheye", SRT_CAMERA_FISHEYE}, {"kannala_brandt", SRT_CAMERA_KANNALA_BRANDT},
+		{"double_sphere", SRT_CAMERA_DOUBLE_SPHERE}, {"ucm", SRT_CAMERA_UCM},
+		{"eucm", SRT_CAMERA_EUCM}, {"equirectangular", SRT_CAMERA_EQUIRECTANGULAR},
+		{"cylindrical", SRT_CAMERA_CYLINDRICAL},
 	};
-	for (size_t k = 0; k < 4; k++) {
+	for (size_t k = 0; k < sizeof types / sizeof types[0]; k++) {
 		char json[128];
 		struct srt_error err;
-		snprintf(json, sizeof json, "{\"camera\": {\"type\": \"%s\"}}", types[k].name);
+		/* the unified models need an alpha that sees 180 degrees */
+		bool unified = types[k].kind == SRT_CAMERA_DOUBLE_SPHERE ||
+			       types[k].kind == SRT_CAMERA_UCM || types[k].kind == SRT_CAMERA_EUCM;
+		snprintf(json, sizeof json, "{\"camera\": {\"type\": \"%s\"%s}}", types[k].name,
+			 unified ? ", \"alpha\": 0.6" : "");
 		struct srt_scene *s = load(json, &err);
 		CHECK(s != NULL);
 		if (s)
@@ -497,10 +505,189 @@ static void camera_geometry(void)
 		    "camera.real_width", "> 0, got 0");
 	expect_fail("{\"camera\": {\"real_height\": -1}}", SRT_ERR_INVALID, 1, 28,
 		    "camera.real_height", ">= 0, got -1");
-	expect_fail("{\"camera\": {\"type\": \"fisheye\"}}", SRT_ERR_INVALID, 1, 21,
-		    "camera.type", "unknown camera type \"fisheye\" (expected one of: plain, pinhole, fisheye180, fisheye360)");
+	expect_fail("{\"camera\": {\"type\": \"spherical\"}}", SRT_ERR_INVALID, 1, 21,
+		    "camera.type", "unknown camera type \"spherical\" (expected one of: plain, "
+		    "pinhole, fisheye, fisheye180, fisheye360, kannala_brandt, double_sphere, "
+		    "ucm, eucm, equirectangular, cylindrical)");
 	expect_fail("{\"camera\": {\"type\": \"pinhol\"}}", SRT_ERR_INVALID, 1, 21,
 		    "camera.type", "did you mean \"pinhole\"?");
+}
+
+/* Every model's fields, read into the description (docs/scene-format.md). */
+static void camera_model_fields_read(void)
+{
+	struct srt_error err;
+	struct srt_scene *s = load("{\"camera\": {\"type\": \"fisheye\", \"law\": \"equisolid\","
+				   " \"fov\": 270, \"circle\": \"diagonal\","
+				   " \"intrinsics\": {\"fx\": 120, \"fy\": 121, \"cx\": 400.5, \"cy\": 300}}}",
+				   &err);
+	if (CHECK(s != NULL)) {
+		struct srt_camera_desc c = srt_scene_camera(s);
+		CHECK(c.kind == SRT_CAMERA_FISHEYE && c.law == SRT_FISHEYE_EQUISOLID);
+		CHECK(c.fov_deg == 270 && c.circle == SRT_CIRCLE_DIAGONAL);
+		CHECK(c.fx == 120 && c.fy == 121 && c.cx == 400.5 && c.cy == 300);
+	} else {
+		fprintf(stderr, "  %s\n", err.message);
+	}
+	srt_scene_destroy(s);
+	/* a fisheye without fov: the model's default, not the pinhole's 60 */
+	s = load("{\"camera\": {\"type\": \"fisheye180\"}}", &err);
+	if (CHECK(s != NULL))
+		CHECK(srt_scene_camera(s).fov_deg == 0);
+	srt_scene_destroy(s);
+	s = load("{\"camera\": {\"type\": \"pinhole\", \"fov\": 50,"
+		 " \"intrinsics\": {\"fx\": 500},"
+		 " \"distortion\": {\"k1\": -0.2, \"k2\": 0.05, \"k3\": 0.01, \"p1\": 0.001, \"p2\": -0.002},"
+		 " \"aperture\": 0.1, \"focus_distance\": 7}}", &err);
+	if (CHECK(s != NULL)) {
+		struct srt_camera_desc c = srt_scene_camera(s);
+		CHECK(c.fx == 500 && c.fy == 0 && c.fov_deg == 50);
+		CHECK(c.k1 == -0.2 && c.k2 == 0.05 && c.k3 == 0.01 && c.p1 == 0.001 && c.p2 == -0.002);
+		CHECK(c.aperture == 0.1 && c.focus_distance == 7);
+	} else {
+		fprintf(stderr, "  %s\n", err.message);
+	}
+	srt_scene_destroy(s);
+	s = load("{\"camera\": {\"type\": \"kannala_brandt\", \"fov\": 200,"
+		 " \"distortion\": {\"k1\": 0.01, \"k4\": -0.001}}}", &err);
+	if (CHECK(s != NULL)) {
+		struct srt_camera_desc c = srt_scene_camera(s);
+		CHECK(c.kind == SRT_CAMERA_KANNALA_BRANDT && c.k1 == 0.01 && c.k4 == -0.001);
+	}
+	srt_scene_destroy(s);
+	s = load("{\"camera\": {\"type\": \"double_sphere\", \"xi\": -0.2, \"alpha\": 0.6, \"fov\": 195}}",
+		 &err);
+	if (CHECK(s != NULL)) {
+		struct srt_camera_desc c = srt_scene_camera(s);
+		CHECK(c.kind == SRT_CAMERA_DOUBLE_SPHERE && c.xi == -0.2 && c.alpha == 0.6);
+	}
+	srt_scene_destroy(s);
+	s = load("{\"camera\": {\"type\": \"eucm\", \"alpha\": 0.6, \"beta\": 1.1,"
+		 " \"circle\": \"fill_width\"}}", &err);
+	if (CHECK(s != NULL)) {
+		struct srt_camera_desc c = srt_scene_camera(s);
+		CHECK(c.kind == SRT_CAMERA_EUCM && c.beta == 1.1 && c.circle == SRT_CIRCLE_FILL_WIDTH);
+	}
+	srt_scene_destroy(s);
+	s = load("{\"camera\": {\"type\": \"equirectangular\", \"fov\": 200, \"vfov\": 90}}", &err);
+	if (CHECK(s != NULL)) {
+		struct srt_camera_desc c = srt_scene_camera(s);
+		CHECK(c.fov_deg == 200 && c.vfov_deg == 90);
+	}
+	srt_scene_destroy(s);
+}
+
+static void render_sampling_fields_read(void)
+{
+	struct srt_error err;
+	struct srt_scene *s = load("{\"render\": {\"samples\": 16, \"filter\": \"tent\","
+				   " \"seed\": 9007199254740992, \"adaptive\": 0.1,"
+				   " \"accel\": \"linear\"}}", &err);
+	if (CHECK(s != NULL)) {
+		struct srt_render_settings st = srt_scene_settings(s);
+		CHECK(st.samples == 16 && st.filter == SRT_FILTER_TENT);
+		CHECK(st.seed == 9007199254740992ull && st.adaptive == 0.1);
+		CHECK(st.accel == SRT_ACCEL_LINEAR);
+	}
+	srt_scene_destroy(s);
+	s = load("{}", &err);
+	if (CHECK(s != NULL)) {
+		struct srt_render_settings st = srt_scene_settings(s);
+		CHECK(st.samples == 0 && st.filter == SRT_FILTER_BOX && st.seed == 0 &&
+		      st.adaptive == 0 && st.accel == SRT_ACCEL_BVH);
+	}
+	srt_scene_destroy(s);
+}
+
+static void camera_model_errors(void)
+{
+	expect_fail("{\"camera\": {\"type\": \"fisheye\", \"law\": \"equidistnt\"}}",
+		    SRT_ERR_INVALID, 1, 39, "camera.law",
+		    "unknown fisheye law \"equidistnt\" (did you mean \"equidistant\"?)");
+	expect_fail("{\"camera\": {\"type\": \"fisheye\", \"circle\": \"full\"}}",
+		    SRT_ERR_INVALID, 1, 42, "camera.circle",
+		    "unknown image circle \"full\" (expected one of: inscribed, fill_width, diagonal)");
+	expect_fail("{\"camera\": {\"type\": \"pinhole\", \"xi\": 0.5}}",
+		    SRT_ERR_INVALID, 1, 32, "camera.xi",
+		    "the pinhole camera has no \"xi\"");
+	expect_fail("{\"camera\": {\"type\": \"fisheye180\", \"aperture\": 0.5}}",
+		    SRT_ERR_INVALID, 1, 35, "camera.aperture",
+		    "the fisheye180 camera has no \"aperture\"");
+	expect_fail("{\"camera\": {\"distortion\": {\"k1\": 0.1, \"k4\": 0.2}}}",
+		    SRT_ERR_INVALID, 1, 39, "camera.distortion.k4",
+		    "unknown key in the pinhole's distortion, which takes k1, k2, k3, p1, p2 (did you mean \"k1\"?)");
+	expect_fail("{\"camera\": {\"type\": \"kannala_brandt\", \"distortion\": {\"p1\": 0.2}}}",
+		    SRT_ERR_INVALID, 1, 54, "camera.distortion.p1",
+		    "unknown key in the Kannala-Brandt distortion");
+	expect_fail("{\"camera\": {\"type\": \"fisheye\", \"fov\": 200}}",
+		    SRT_ERR_INVALID, 1, 39, "camera.fov",
+		    "200 degrees is beyond the orthographic fisheye's field (at most 180 degrees)");
+	expect_fail("{\"camera\": {\"type\": \"fisheye\", \"law\": \"stereographic\", \"fov\": 360}}",
+		    SRT_ERR_INVALID, 1, 63, "camera.fov",
+		    "less than 360");
+	expect_fail("{\"camera\": {\"type\": \"fisheye\", \"fov\": 361}}",
+		    SRT_ERR_INVALID, 1, 39, "camera.fov",
+		    "must be a finite number > 0 and <= 360, got 361");
+	expect_fail("{\"camera\": {\"type\": \"ucm\", \"alpha\": 1.5}}",
+		    SRT_ERR_INVALID, 1, 37, "camera.alpha",
+		    "must be in [0, 1], got 1.5");
+	expect_fail("{\"camera\": {\"type\": \"ucm\"}}",
+		    SRT_ERR_INVALID, 1, 12, "camera.fov",
+		    "180 degrees (the default) is beyond the unified camera model's field");
+	expect_fail("{\"camera\": {\"type\": \"double_sphere\", \"xi\": -1, \"alpha\": 0.5}}",
+		    SRT_ERR_INVALID, 1, 44, "camera.xi",
+		    "must be in (-1, 1], got -1");
+	expect_fail("{\"camera\": {\"type\": \"eucm\", \"alpha\": 0.5, \"beta\": 0}}",
+		    SRT_ERR_INVALID, 1, 51, "camera.beta",
+		    "must be a finite number > 0, got 0");
+	expect_fail("{\"camera\": {\"type\": \"fisheye\", \"intrinsics\": {\"fy\": 100}}}",
+		    SRT_ERR_INVALID, 1, 53, "camera.intrinsics.fy",
+		    "needs fx as well");
+	expect_fail("{\"camera\": {\"type\": \"fisheye\", \"intrinsics\": {\"fx\": 100, \"cx\": 0}}}",
+		    SRT_ERR_INVALID, 1, 64, "camera.intrinsics.cx",
+		    "0 means the image centre");
+	expect_fail("{\"camera\": {\"type\": \"fisheye\", \"intrinsics\": {\"fx\": -1}}}",
+		    SRT_ERR_INVALID, 1, 53, "camera.intrinsics.fx",
+		    "> 0, got -1");
+	expect_fail("{\"camera\": {\"type\": \"fisheye\", \"intrinsics\": {\"f\": 1}}}",
+		    SRT_ERR_INVALID, 1, 47, "camera.intrinsics.f",
+		    "unknown key in the intrinsics (did you mean \"fx\"?)");
+	expect_fail("{\"camera\": {\"type\": \"cylindrical\", \"vfov\": 180}}",
+		    SRT_ERR_INVALID, 1, 44, "camera.vfov",
+		    "less than 180 degrees");
+	expect_fail("{\"camera\": {\"type\": \"equirectangular\", \"vfov\": 190}}",
+		    SRT_ERR_INVALID, 1, 48, "camera.vfov",
+		    "<= 180, got 190");
+	expect_fail("{\"camera\": {\"aperture\": -1}}",
+		    SRT_ERR_INVALID, 1, 25, "camera.aperture",
+		    ">= 0, got -1");
+	expect_fail("{\"camera\": {\"aperture\": 0.5, \"focus_distance\": 0}}",
+		    SRT_ERR_INVALID, 1, 48, "camera.focus_distance",
+		    "> 0, got 0");
+	expect_fail("{\"camera\": {\"position\": [0, 0, 10], \"aperture\": 0.5, \"pinhole_distance\": 20}}",
+		    SRT_ERR_INVALID, 1, 12, "camera.focus_distance",
+		    "0 focuses on look_at");
+	expect_fail("{\"render\": {\"samples\": 5000}}",
+		    SRT_ERR_INVALID, 1, 24, "render.samples",
+		    "from 0 to 4096, got 5000");
+	expect_fail("{\"render\": {\"filter\": \"gauss\"}}",
+		    SRT_ERR_INVALID, 1, 23, "render.filter",
+		    "unknown filter \"gauss\" (expected one of: box, tent)");
+	expect_fail("{\"render\": {\"seed\": -1}}",
+		    SRT_ERR_INVALID, 1, 21, "render.seed",
+		    "integer from 0 to 2^53, got -1");
+	expect_fail("{\"render\": {\"seed\": 1.5}}",
+		    SRT_ERR_INVALID, 1, 21, "render.seed",
+		    "got 1.5");
+	expect_fail("{\"render\": {\"adaptive\": -0.5}}",
+		    SRT_ERR_INVALID, 1, 25, "render.adaptive",
+		    ">= 0, got -0.5");
+	expect_fail("{\"render\": {\"accel\": \"bhv\"}}",
+		    SRT_ERR_INVALID, 1, 22, "render.accel",
+		    "did you mean \"bvh\"?");
+	expect_fail("{\"render\": {\"accel\": 1}}",
+		    SRT_ERR_INVALID, 1, 22, "render.accel",
+		    "must be a string");
 }
 
 static void image_size_limits(void)
@@ -762,6 +949,9 @@ const struct test_case tests_json[] = {
 	{"required_members", required_members},
 	{"camera_geometry", camera_geometry},
 	{"camera_direction_instead_of_look_at", camera_direction_instead_of_look_at},
+	{"camera_model_fields_read", camera_model_fields_read},
+	{"render_sampling_fields_read", render_sampling_fields_read},
+	{"camera_model_errors", camera_model_errors},
 	{"image_size_limits", image_size_limits},
 	{"materials_and_lights", materials_and_lights},
 	{"objects_and_pivots", objects_and_pivots},

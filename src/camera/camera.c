@@ -98,7 +98,7 @@ static bool read_intrinsics(struct camera *cam, const struct srt_camera_desc *d,
  * the model's whole field limit_deg. It must lie in (0, limit_deg]
  * (open: (0, limit_deg)). */
 static bool read_fov(struct camera *cam, const struct srt_camera_desc *d, bool derive,
-		     double limit_deg, bool open, const char *model,
+		     double limit_deg, bool open, const char *model, const char *why,
 		     struct srt_error *err)
 {
 	if (!check_nonneg(d->fov_deg, "fov", err))
@@ -114,9 +114,9 @@ static bool read_fov(struct camera *cam, const struct srt_camera_desc *d, bool d
 	}
 	if (open ? !(fov < limit_deg) : !(fov <= limit_deg))
 		return srt_fail(err, SRT_ERR_INVALID,
-				"fov: %g degrees%s is beyond the %s's field (%s %.9g degrees)",
+				"fov: %g degrees%s is beyond the %s's field (%s %.9g degrees%s)",
 				fov, d->fov_deg == 0 ? " (the default)" : "", model,
-				open ? "less than" : "at most", limit_deg);
+				open ? "less than" : "at most", limit_deg, why);
 	cam->theta_max = fov * DEG / 2;
 	return true;
 }
@@ -254,7 +254,7 @@ static bool init_fisheye(struct camera *cam, const struct srt_camera_desc *d,
 	snprintf(model, sizeof model, "%s fisheye", law_name(d->law));
 	double limit = 2 * camera_fisheye_law_limit(d->law) / DEG;
 	bool open = d->law == SRT_FISHEYE_STEREOGRAPHIC;
-	if (!read_fov(cam, d, derive, limit, open, model, err))
+	if (!read_fov(cam, d, derive, limit, open, model, "", err))
 		return false;
 	if (open && !derive && d->fov_deg == 0)
 		cam->theta_max = nextafter(cam->theta_max, 0); /* r finite */
@@ -282,8 +282,8 @@ static bool init_kb(struct camera *cam, const struct srt_camera_desc *d,
 	const double c[5] = {1, 3 * d->k1, 5 * d->k2, 7 * d->k3, 9 * d->k4};
 	double s = first_nonpositive(c, PI * PI);
 	double lim = isfinite(s) ? sqrt(s) : PI;
-	if (!read_fov(cam, d, derive, 2 * lim / DEG, isfinite(s),
-		      "Kannala-Brandt model (where its polynomial is monotone)", err))
+	if (!read_fov(cam, d, derive, 2 * lim / DEG, isfinite(s), "Kannala-Brandt model",
+		      ", where theta_d(theta) is monotone", err))
 		return false;
 	cam->radius_max = camera_kb_theta_d(cam->k, cam->theta_max);
 	return !derive || derive_focal(cam, cam->radius_max, "Kannala-Brandt model", err);
@@ -344,7 +344,11 @@ static bool init_sphere_models(struct camera *cam, const struct srt_camera_desc 
 	}
 	bool derive;
 	if (!read_circle(cam, d, err) || !read_intrinsics(cam, d, &derive, err) ||
-	    !read_fov(cam, d, derive, 2 * lim / DEG, true, model, err))
+	    !read_fov(cam, d, derive, 2 * lim / DEG, true, model,
+		      cam->kind == SRT_CAMERA_DOUBLE_SPHERE ? " for these xi and alpha"
+		      : cam->kind == SRT_CAMERA_UCM	    ? " for this alpha"
+							    : " for these alpha and beta",
+		      err))
 		return false;
 	if (!derive)
 		return true;

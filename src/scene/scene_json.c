@@ -222,61 +222,234 @@ static bool fail_at_field(struct loader *ld, const struct srt_error *e,
 
 /* ---- sections ------------------------------------------------------------ */
 
+/* A whole number from 0 to 2^53, the integers a JSON number holds exactly. */
+static bool get_u64(struct loader *ld, const struct member *m, uint64_t *out)
+{
+	char got[48];
+	if (!m->node)
+		return true;
+	loader_push_member(ld, m);
+	if (!cJSON_IsNumber(m->node))
+		return loader_fail_type(ld, m->node, "an integer");
+	double v = m->node->valuedouble;
+	if (!(v >= 0 && v <= 9007199254740992.0 && v == floor(v)))
+		return loader_fail(ld, false, SRT_ERR_INVALID,
+				   "must be an integer from 0 to 2^53, got %s",
+				   loader_describe(ld, m->node, got, sizeof got));
+	*out = (uint64_t)v;
+	loader_pop(ld);
+	return true;
+}
+
+static const char *const filters[] = {[SRT_FILTER_BOX] = "box", [SRT_FILTER_TENT] = "tent"};
+static const char *const accels[] = {[SRT_ACCEL_BVH] = "bvh", [SRT_ACCEL_LINEAR] = "linear"};
+
 static bool read_render(struct loader *ld, const cJSON *node,
 			struct srt_render_settings *st)
 {
 	static const char *const keys[] = {"width", "height", "max_depth",
 					   "background", "ambient", "bounding_spheres",
-					   "min_weight"};
-	enum { WIDTH, HEIGHT, DEPTH, BACKGROUND, AMBIENT, BOUNDS, MIN_WEIGHT, NKEYS };
+					   "min_weight", "samples", "filter", "seed",
+					   "adaptive", "accel"};
+	enum { WIDTH, HEIGHT, DEPTH, BACKGROUND, AMBIENT, BOUNDS, MIN_WEIGHT, SAMPLES,
+	       FILTER, SEED, ADAPTIVE, ACCEL, NKEYS };
 	struct member m[NKEYS];
-	return loader_read_members(ld, node, "render settings", keys, NKEYS, m) &&
-	       get_int(ld, &m[WIDTH], 1, SRT_MAX_IMAGE_SIDE, &st->width) &&
-	       get_int(ld, &m[HEIGHT], 1, SRT_MAX_IMAGE_SIDE, &st->height) &&
-	       get_int(ld, &m[DEPTH], 0, SRT_MAX_DEPTH, &st->max_depth) &&
-	       get_color(ld, &m[BACKGROUND], &st->background) &&
-	       get_color(ld, &m[AMBIENT], &st->ambient) &&
-	       get_bool(ld, &m[BOUNDS], &st->bounding_spheres) &&
-	       get_range(ld, &m[MIN_WEIGHT], 0, false, 1, false, &st->min_weight);
+	int filter = (int)st->filter, accel = (int)st->accel;
+	if (!loader_read_members(ld, node, "render settings", keys, NKEYS, m) ||
+	    !get_int(ld, &m[WIDTH], 1, SRT_MAX_IMAGE_SIDE, &st->width) ||
+	    !get_int(ld, &m[HEIGHT], 1, SRT_MAX_IMAGE_SIDE, &st->height) ||
+	    !get_int(ld, &m[DEPTH], 0, SRT_MAX_DEPTH, &st->max_depth) ||
+	    !get_color(ld, &m[BACKGROUND], &st->background) ||
+	    !get_color(ld, &m[AMBIENT], &st->ambient) ||
+	    !get_bool(ld, &m[BOUNDS], &st->bounding_spheres) ||
+	    !get_range(ld, &m[MIN_WEIGHT], 0, false, 1, false, &st->min_weight) ||
+	    !get_int(ld, &m[SAMPLES], 0, 4096, &st->samples) ||
+	    !get_choice(ld, &m[FILTER], "filter", filters, 2, &filter) ||
+	    !get_u64(ld, &m[SEED], &st->seed) ||
+	    !get_range(ld, &m[ADAPTIVE], 0, false, INFINITY, false, &st->adaptive) ||
+	    !get_choice(ld, &m[ACCEL], "acceleration structure", accels, 2, &accel))
+		return false;
+	st->filter = (enum srt_filter)filter;
+	st->accel = (enum srt_accel)accel;
+	return true;
 }
 
+/* Camera type names; "fisheye180" is the thesis's name for the default
+ * (orthographic, 180 degree) fisheye. */
 static const char *const camera_types[] = {
-	[SRT_CAMERA_PLAIN] = "plain",
-	[SRT_CAMERA_PINHOLE] = "pinhole",
-	[SRT_CAMERA_FISHEYE] = "fisheye180",
-	[SRT_CAMERA_FISHEYE360] = "fisheye360",
+	"plain", "pinhole", "fisheye", "fisheye180", "fisheye360", "kannala_brandt",
+	"double_sphere", "ucm", "eucm", "equirectangular", "cylindrical",
 };
+static const enum srt_camera_kind camera_type_kinds[] = {
+	SRT_CAMERA_PLAIN, SRT_CAMERA_PINHOLE, SRT_CAMERA_FISHEYE, SRT_CAMERA_FISHEYE,
+	SRT_CAMERA_FISHEYE360, SRT_CAMERA_KANNALA_BRANDT, SRT_CAMERA_DOUBLE_SPHERE,
+	SRT_CAMERA_UCM, SRT_CAMERA_EUCM, SRT_CAMERA_EQUIRECTANGULAR, SRT_CAMERA_CYLINDRICAL,
+};
+#define NCAMERA_TYPES (sizeof camera_types / sizeof camera_types[0])
+
+static const char *const fisheye_laws[] = {
+	[SRT_FISHEYE_ORTHOGRAPHIC] = "orthographic",
+	[SRT_FISHEYE_EQUIDISTANT] = "equidistant",
+	[SRT_FISHEYE_EQUISOLID] = "equisolid",
+	[SRT_FISHEYE_STEREOGRAPHIC] = "stereographic",
+};
+static const char *const image_circles[] = {
+	[SRT_CIRCLE_INSCRIBED] = "inscribed",
+	[SRT_CIRCLE_FILL_WIDTH] = "fill_width",
+	[SRT_CIRCLE_DIAGONAL] = "diagonal",
+};
+
+enum camera_key {
+	C_TYPE, C_POSITION, C_LOOK_AT, C_UP, C_REAL_W, C_REAL_H, C_PINHOLE_D, C_FOV,
+	C_DIRECTION, C_LAW, C_CIRCLE, C_INTRINSICS, C_DISTORTION, C_XI, C_ALPHA, C_BETA,
+	C_APERTURE, C_FOCUS, C_VFOV, C_NKEYS
+};
+static const char *const camera_keys[C_NKEYS] = {
+	"type", "position", "look_at", "up", "real_width", "real_height",
+	"pinhole_distance", "fov", "direction", "law", "circle", "intrinsics",
+	"distortion", "xi", "alpha", "beta", "aperture", "focus_distance", "vfov",
+};
+
+#define BIT(k) (1u << (k))
+/* The keys of one model, beyond the ones every model takes (placement,
+ * the thesis's rectangle, fov). */
+static unsigned model_keys(enum srt_camera_kind k)
+{
+	const unsigned vision = BIT(C_CIRCLE) | BIT(C_INTRINSICS);
+	switch (k) {
+	case SRT_CAMERA_PLAIN: return 0;
+	case SRT_CAMERA_PINHOLE:
+		return BIT(C_INTRINSICS) | BIT(C_DISTORTION) | BIT(C_APERTURE) | BIT(C_FOCUS);
+	case SRT_CAMERA_FISHEYE: return vision | BIT(C_LAW);
+	case SRT_CAMERA_FISHEYE360: return BIT(C_CIRCLE);
+	case SRT_CAMERA_KANNALA_BRANDT: return vision | BIT(C_DISTORTION);
+	case SRT_CAMERA_DOUBLE_SPHERE: return vision | BIT(C_XI) | BIT(C_ALPHA);
+	case SRT_CAMERA_UCM: return vision | BIT(C_ALPHA);
+	case SRT_CAMERA_EUCM: return vision | BIT(C_ALPHA) | BIT(C_BETA);
+	case SRT_CAMERA_EQUIRECTANGULAR:
+	case SRT_CAMERA_CYLINDRICAL: return BIT(C_VFOV);
+	}
+	return 0;
+}
+
+/* "intrinsics": {"fx", "fy", "cx", "cy"}, pixels; (cx, cy) in sewerrt's
+ * continuous image coordinates. */
+static bool read_intrinsics(struct loader *ld, const struct member *im,
+			    struct srt_camera_desc *cam)
+{
+	static const char *const keys[] = {"fx", "fy", "cx", "cy"};
+	enum { FX, FY, CX, CY, NKEYS };
+	struct member m[NKEYS];
+	if (!im->node)
+		return true;
+	loader_push_member(ld, im);
+	if (!loader_read_members(ld, im->node, "the intrinsics", keys, NKEYS, m) ||
+	    !get_range(ld, &m[FX], 0, true, INFINITY, false, &cam->fx) ||
+	    !get_range(ld, &m[FY], 0, true, INFINITY, false, &cam->fy) ||
+	    !get_number(ld, &m[CX], &cam->cx) || !get_number(ld, &m[CY], &cam->cy))
+		return false;
+	if (m[FY].node && !m[FX].node) {
+		loader_push_member(ld, &m[FY]);
+		return loader_fail(ld, false, SRT_ERR_INVALID,
+				   "needs fx as well (without fx both come from fov)");
+	}
+	for (int k = CX; k <= CY; k++) {
+		if (m[k].node && m[k].node->valuedouble == 0) {
+			loader_push_member(ld, &m[k]);
+			return loader_fail(ld, false, SRT_ERR_INVALID,
+					   "0 means the image centre; leave %s out for the centre",
+					   keys[k]);
+		}
+	}
+	loader_pop(ld);
+	return true;
+}
+
+/* "distortion": the pinhole's OpenCV k1, k2, k3, p1, p2, or
+ * Kannala-Brandt's k1..k4. */
+static bool read_distortion(struct loader *ld, const struct member *dm,
+			    struct srt_camera_desc *cam)
+{
+	static const char *const radtan[] = {"k1", "k2", "k3", "p1", "p2"};
+	static const char *const kb[] = {"k1", "k2", "k3", "k4"};
+	struct member m[5];
+	if (!dm->node)
+		return true;
+	bool pinhole = cam->kind == SRT_CAMERA_PINHOLE;
+	double *radtan_out[5] = {&cam->k1, &cam->k2, &cam->k3, &cam->p1, &cam->p2};
+	double *kb_out[4] = {&cam->k1, &cam->k2, &cam->k3, &cam->k4};
+	double **out = pinhole ? radtan_out : kb_out;
+	size_t n = pinhole ? 5 : 4;
+	loader_push_member(ld, dm);
+	if (!loader_read_members(ld, dm->node,
+				 pinhole ? "the pinhole's distortion, which takes k1, k2, k3, p1, p2"
+					 : "the Kannala-Brandt distortion, which takes k1, k2, k3, k4",
+				 pinhole ? radtan : kb, n, m))
+		return false;
+	for (size_t k = 0; k < n; k++)
+		if (!get_number(ld, &m[k], out[k]))
+			return false;
+	loader_pop(ld);
+	return true;
+}
 
 static bool read_camera(struct loader *ld, const cJSON *node,
 			const struct srt_render_settings *st,
 			struct srt_camera_desc *cam)
 {
-	static const char *const keys[] = {"type", "position", "look_at", "up",
-					   "real_width", "real_height",
-					   "pinhole_distance", "fov", "direction"};
-	enum { TYPE, POSITION, LOOK_AT, UP, REAL_W, REAL_H, PINHOLE_D, FOV, DIRECTION,
-	       NKEYS };
-	struct member m[NKEYS];
+	struct member m[C_NKEYS];
 	struct srt_vec3 dir = {0, 0, 0};
-	int kind = (int)cam->kind;
-	if (!loader_read_members(ld, node, "the camera", keys, NKEYS, m) ||
-	    !get_choice(ld, &m[TYPE], "camera type", camera_types, 4, &kind) ||
-	    !get_vec3(ld, &m[POSITION], &cam->position) ||
-	    !get_vec3(ld, &m[LOOK_AT], &cam->look_at) ||
-	    !get_vec3(ld, &m[UP], &cam->up) ||
+	int type = -1, law = (int)cam->law, circle = (int)cam->circle;
+	if (!loader_read_members(ld, node, "the camera", camera_keys, C_NKEYS, m) ||
+	    !get_choice(ld, &m[C_TYPE], "camera type", camera_types, NCAMERA_TYPES, &type))
+		return false;
+	if (type >= 0)
+		cam->kind = camera_type_kinds[type];
+	/* the default camera's fov (60) is the pinhole's; the other models'
+	 * fields of view mean something else, and 0 is their default */
+	if (cam->kind != SRT_CAMERA_PINHOLE && cam->kind != SRT_CAMERA_PLAIN &&
+	    !m[C_FOV].node)
+		cam->fov_deg = 0;
+	const char *tname = type >= 0 ? camera_types[type] : "pinhole";
+	unsigned allowed = model_keys(cam->kind);
+	for (int k = C_LAW; k < C_NKEYS; k++) {
+		if (m[k].node && !(allowed & BIT(k))) {
+			loader_push_member(ld, &m[k]);
+			return loader_fail(ld, true, SRT_ERR_INVALID,
+					   "the %s camera has no \"%s\" (docs/cameras.md lists "
+					   "each model's parameters)", tname, camera_keys[k]);
+		}
+	}
+	/* fov: the pinhole's is in (0, 180); the others' up to a full turn,
+	 * narrowed by the model (camera_init) */
+	bool narrow = cam->kind == SRT_CAMERA_PINHOLE || cam->kind == SRT_CAMERA_PLAIN;
+	if (!get_vec3(ld, &m[C_POSITION], &cam->position) ||
+	    !get_vec3(ld, &m[C_LOOK_AT], &cam->look_at) ||
+	    !get_vec3(ld, &m[C_UP], &cam->up) ||
 	    /* checked for every model, so that switching models from the
 	     * command line cannot turn a bad value into an error later */
-	    !get_range(ld, &m[REAL_W], 0, true, INFINITY, false, &cam->real_width) ||
-	    !get_range(ld, &m[REAL_H], 0, false, INFINITY, false, &cam->real_height) ||
-	    !get_range(ld, &m[PINHOLE_D], 0, true, INFINITY, false, &cam->pinhole_distance) ||
-	    !get_range(ld, &m[FOV], 0, true, 180, true, &cam->fov_deg) ||
-	    !get_vec3(ld, &m[DIRECTION], &dir))
+	    !get_range(ld, &m[C_REAL_W], 0, true, INFINITY, false, &cam->real_width) ||
+	    !get_range(ld, &m[C_REAL_H], 0, false, INFINITY, false, &cam->real_height) ||
+	    !get_range(ld, &m[C_PINHOLE_D], 0, true, INFINITY, false, &cam->pinhole_distance) ||
+	    !get_range(ld, &m[C_FOV], 0, true, narrow ? 180 : 360, narrow, &cam->fov_deg) ||
+	    !get_vec3(ld, &m[C_DIRECTION], &dir) ||
+	    !get_choice(ld, &m[C_LAW], "fisheye law", fisheye_laws, 4, &law) ||
+	    !get_choice(ld, &m[C_CIRCLE], "image circle", image_circles, 3, &circle) ||
+	    !read_intrinsics(ld, &m[C_INTRINSICS], cam) ||
+	    !read_distortion(ld, &m[C_DISTORTION], cam) ||
+	    !get_number(ld, &m[C_XI], &cam->xi) ||
+	    !get_number(ld, &m[C_ALPHA], &cam->alpha) ||
+	    !get_range(ld, &m[C_BETA], 0, true, INFINITY, false, &cam->beta) ||
+	    !get_range(ld, &m[C_APERTURE], 0, false, INFINITY, false, &cam->aperture) ||
+	    !get_range(ld, &m[C_FOCUS], 0, true, INFINITY, false, &cam->focus_distance) ||
+	    !get_range(ld, &m[C_VFOV], 0, true, 180, false, &cam->vfov_deg))
 		return false;
-	cam->kind = (enum srt_camera_kind)kind;
-	if (m[DIRECTION].node) {
+	cam->law = (enum srt_fisheye_law)law;
+	cam->circle = (enum srt_image_circle)circle;
+	if (m[C_DIRECTION].node) {
 		/* the view direction s_k itself, instead of a point to look at */
-		loader_push_member(ld, &m[DIRECTION]);
-		if (m[LOOK_AT].node)
+		loader_push_member(ld, &m[C_DIRECTION]);
+		if (m[C_LOOK_AT].node)
 			return loader_fail(ld, false, SRT_ERR_INVALID,
 					   "give either look_at or direction, not both");
 		if (!srt_camera_set_direction(cam, dir))
@@ -284,27 +457,29 @@ static bool read_camera(struct loader *ld, const cJSON *node,
 					   "must not be the zero vector");
 		loader_pop(ld);
 	}
-	if (m[PINHOLE_D].node) {
-		if (m[FOV].node) {
-			loader_push_member(ld, &m[PINHOLE_D]);
+	if (m[C_PINHOLE_D].node) {
+		if (m[C_FOV].node) {
+			loader_push_member(ld, &m[C_PINHOLE_D]);
 			return loader_fail(ld, false, SRT_ERR_INVALID,
 					   "give either fov or pinhole_distance, not both");
 		}
-		cam->fov_deg = 0; /* camera_init: fov 0 means "use the distance" */
+		if (cam->kind == SRT_CAMERA_PINHOLE)
+			cam->fov_deg = 0; /* camera_init: fov 0 means "use the distance" */
 	}
 	/* the camera models own the geometric checks (zero-length direction,
-	 * up parallel to it); run them now to point at the line */
+	 * up parallel to it) and the models' ranges; run them now to point at
+	 * the line */
 	struct camera probe;
 	struct srt_error e;
 	if (!camera_init(&probe, cam, st->width, st->height, &e)) {
 		/* position == look_at: blame look_at, or position if only it is given */
-		if (!strncmp(e.message, "look_at:", 8) && !m[LOOK_AT].node &&
-		    m[POSITION].node) {
-			loader_push_member(ld, &m[POSITION]);
+		if (!strncmp(e.message, "look_at:", 8) && !m[C_LOOK_AT].node &&
+		    m[C_POSITION].node) {
+			loader_push_member(ld, &m[C_POSITION]);
 			return loader_fail(ld, false, e.code,
 					   "equals look_at (zero-length view direction)");
 		}
-		return fail_at_field(ld, &e, m, NKEYS);
+		return fail_at_field(ld, &e, m, C_NKEYS);
 	}
 	return true;
 }
