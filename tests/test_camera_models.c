@@ -490,6 +490,49 @@ static void radtan_monotone_radius(void)
 	}
 }
 
+/* The thesis's own formulas and the general ones agree: the pinhole's
+ * (i, j) rays and the same camera written as OpenCV intrinsics, the
+ * thesis fisheye and the orthographic law with f given. */
+static void thesis_models_as_vision_models(void)
+{
+	struct camera a, b;
+	struct srt_camera_desc d = base(SRT_CAMERA_PINHOLE);
+	d.position = (struct srt_vec3){1, 2, 3}, d.look_at = (struct srt_vec3){-2, 0, -4};
+	if (!make(&a, d, 320, 200))
+		return;
+	d.fx = a.fx, d.fy = a.fy, d.cx = 160, d.cy = 100;
+	if (!make(&b, d, 320, 200))
+		return;
+	CHECK(a.thesis_pinhole && !b.thesis_pinhole);
+	struct test_rng rng = {5};
+	int bad = 0;
+	for (int s = 0; s < 1000; s++) {
+		double px = test_rand(&rng) * 320, py = test_rand(&rng) * 200;
+		struct ray ra, rb;
+		if (!camera_generate(&a, px, py, 0.5, 0.5, &ra) ||
+		    !camera_generate(&b, px, py, 0.5, 0.5, &rb) ||
+		    angle(ra.dir, rb.dir) > 1e-14 || v3_len(v3_sub(ra.origin, rb.origin)) > 1e-14)
+			bad++;
+	}
+	CHECK(bad == 0);
+	d = base(SRT_CAMERA_FISHEYE);
+	if (!make(&a, d, 300, 200))
+		return;
+	d.fx = 100, d.cx = 150, d.cy = 100;
+	if (!make(&b, d, 300, 200))
+		return;
+	bad = 0;
+	for (int s = 0; s < 1000; s++) {
+		double px = test_rand(&rng) * 300, py = test_rand(&rng) * 200;
+		struct ray ra, rb;
+		bool ga = camera_generate(&a, px, py, 0.5, 0.5, &ra);
+		bool gb = camera_generate(&b, px, py, 0.5, 0.5, &rb);
+		if (ga != gb || (ga && angle(ra.dir, rb.dir) > 1e-14))
+			bad++;
+	}
+	CHECK(bad == 0);
+}
+
 /* ---- validity edges ---------------------------------------------------------- */
 
 static void image_circle_edges(void)
@@ -895,6 +938,7 @@ const struct test_case tests_camera_models[] = {
 	{"hand_panoramas", hand_panoramas},
 	{"hand_pinhole_radtan", hand_pinhole_radtan},
 	{"radtan_monotone_radius", radtan_monotone_radius},
+	{"thesis_models_as_vision_models", thesis_models_as_vision_models},
 	{"image_circle_edges", image_circle_edges},
 	{"pinhole_behind_and_outside", pinhole_behind_and_outside},
 	{"thin_lens_converges", thin_lens_converges},
