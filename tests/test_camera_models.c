@@ -518,6 +518,7 @@ static void thesis_models_as_vision_models(void)
 	d = base(SRT_CAMERA_FISHEYE);
 	if (!make(&a, d, 300, 200))
 		return;
+	CHECK(a.thesis_fisheye); /* eq. 30 itself, so its images stay as they were */
 	d.fx = 100, d.cx = 150, d.cy = 100;
 	if (!make(&b, d, 300, 200))
 		return;
@@ -687,6 +688,8 @@ static void public_api_matches(void)
 	CHECK_NEAR(py, 100, 1e-9);
 	CHECK(!srt_camera_ray(cam, 0.5, 0.5, 0.5, 0.5, &o, &dir)); /* corner, outside */
 	CHECK(!srt_camera_ray(cam, NAN, 0.5, 0.5, 0.5, &o, &dir));
+	CHECK(!srt_camera_ray(cam, 150, 100, 1.0, 0.5, &o, &dir)); /* lens samples in [0, 1) */
+	CHECK(!srt_camera_ray(cam, 150, 100, 0.5, NAN, &o, &dir));
 	srt_camera_destroy(cam);
 	srt_camera_destroy(NULL);
 }
@@ -722,6 +725,30 @@ static double arr(const cJSON *o, const char *key, int k)
 	const cJSON *a = cJSON_GetObjectItemCaseSensitive(o, key);
 	const cJSON *v = cJSON_GetArrayItem(a, k);
 	return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* rvec (Rodrigues: angle |rvec| about rvec / |rvec|) rebuilds R:
+ * R = cos t I + sin t [k]x + (1 - cos t) k k^T. */
+static bool rvec_is_r(const cJSON *e)
+{
+	const cJSON *rm = cJSON_GetObjectItemCaseSensitive(e, "R");
+	double rv[3], worst = 0;
+	for (int i = 0; i < 3; i++)
+		rv[i] = arr(e, "rvec", i);
+	double t = sqrt(rv[0] * rv[0] + rv[1] * rv[1] + rv[2] * rv[2]);
+	double k[3] = {0, 0, 0};
+	for (int i = 0; t > 0 && i < 3; i++)
+		k[i] = rv[i] / t;
+	const double kx[3][3] = {{0, -k[2], k[1]}, {k[2], 0, -k[0]}, {-k[1], k[0], 0}};
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++) {
+			double want = (i == j) * cos(t) + sin(t) * kx[i][j] + (1 - cos(t)) * k[i] * k[j];
+			double got = cJSON_GetArrayItem(cJSON_GetArrayItem(rm, i), j)->valuedouble;
+			worst = fmax(worst, fabs(got - want));
+		}
+	if (worst > 1e-9)
+		fprintf(stderr, "    rvec (%g, %g, %g) misses R by %g\n", rv[0], rv[1], rv[2], worst);
+	return worst <= 1e-9;
 }
 
 static void json_camera_file(void)
@@ -776,6 +803,7 @@ static void json_camera_file(void)
 			CHECK_NEAR(500 * xd + 320.5, px - 0.5, 1e-9);
 			CHECK_NEAR(490 * yd + 238.5, py - 0.5, 1e-9);
 		}
+		CHECK(rvec_is_r(e));
 		/* rvec: its angle is R's, acos((trace - 1) / 2) */
 		double ang = sqrt(rv[0] * rv[0] + rv[1] * rv[1] + rv[2] * rv[2]);
 		CHECK_NEAR(cos(ang), (r[0][0] + r[1][1] + r[2][2] - 1) / 2, 1e-12);
@@ -788,6 +816,10 @@ static void json_camera_file(void)
 	}
 	remove(path);
 	srt_camera_destroy(cam);
+	/* nothing left beside it: the temporary file was renamed */
+	char cmd[600];
+	snprintf(cmd, sizeof cmd, "ls %s* >/dev/null 2>&1", path);
+	CHECK(system(cmd) != 0);
 
 	/* a fisheye: law, field, circle */
 	d = base(SRT_CAMERA_FISHEYE);
@@ -821,7 +853,9 @@ static void json_camera_file(void)
 		cam = srt_camera_create(&cases[c].d, cases[c].w, cases[c].h, &err);
 		if (CHECK(cam != NULL) && CHECK(srt_camera_write_json(cam, path, &err))) {
 			root = read_json(path);
-			CHECK(root != NULL && cJSON_GetObjectItemCaseSensitive(root, "extrinsics"));
+			const cJSON *e = cJSON_GetObjectItemCaseSensitive(root, "extrinsics");
+			if (CHECK(e != NULL))
+				CHECK(rvec_is_r(e));
 			cJSON_Delete(root);
 		}
 		srt_camera_destroy(cam);

@@ -140,19 +140,27 @@ enum srt_image_circle {
  * Every field after fov_deg is 0 by default, and 0 means "the model's
  * default" (docs/cameras.md gives each model's formula):
  * - fov_deg for the fisheyes, Kannala-Brandt, Double Sphere, (E)UCM: the
- *   full field of view across the image circle (default 180); for the
- *   panoramas the horizontal field (default 360).
+ *   full field of view across the image circle (default 180; with fx
+ *   given, 0 is the model's whole valid field); for the panoramas the
+ *   horizontal field (default 360). A model refuses a field its law or
+ *   parameters cannot reach.
  * - fx, fy, cx, cy: intrinsics in pixels, the vision models' convention;
  *   (cx, cy) in continuous image coordinates, (0, 0) the top-left corner
- *   of the image, so the centre of a W x H image is (W/2, H/2). When fx is
- *   0 they are derived from fov_deg and the image circle.
+ *   of the image, so the centre of a W x H image is (W/2, H/2) (OpenCV's
+ *   cx is this cx - 0.5). When fx is 0 (fy must be 0 too) the focal
+ *   length is derived from fov_deg and the image circle, for the pinhole
+ *   from its rectangle (fx = d_s W / real_width); fy 0 is fx; cx, cy 0
+ *   the image centre.
  * - k1, k2, k3, p1, p2: OpenCV radial-tangential distortion of the pinhole;
  *   k1..k4: Kannala-Brandt's theta polynomial.
- * - xi, alpha, beta: Double Sphere (xi, alpha), UCM (alpha), EUCM (alpha, beta).
- * - aperture (lens diameter, scene units) and focus_distance (along the
- *   view axis): the pinhole's thin lens; aperture 0 is a pinhole.
+ * - xi, alpha, beta: Double Sphere (xi in (-1, 1], alpha in [0, 1]), UCM
+ *   (alpha), EUCM (alpha, beta > 0; 0 means 1). xi and alpha 0 are values.
+ * - aperture (lens diameter, scene units) and focus_distance (from the
+ *   pinhole along the view axis; 0: the plane through look_at): the
+ *   pinhole's thin lens; aperture 0 is a pinhole.
  * - vfov_deg: the panoramas' vertical field (equirectangular default 180;
- *   cylindrical default: square pixels). */
+ *   cylindrical default: square pixels).
+ * A model ignores the fields of the others. */
 struct srt_camera_desc {
 	enum srt_camera_kind kind;
 	struct srt_vec3 position;
@@ -174,7 +182,8 @@ struct srt_camera_desc {
 /* A camera made ready for use: both directions of its model. */
 struct srt_camera;
 
-/* Validates desc for a width x height image. */
+/* Validates desc for a width x height image; messages read
+ * "camera: field: what". */
 SRT_API struct srt_camera *srt_camera_create(const struct srt_camera_desc *desc,
 					     int width, int height,
 					     struct srt_error *err);
@@ -186,9 +195,9 @@ SRT_API void srt_camera_destroy(struct srt_camera *cam);
 SRT_API bool srt_camera_ray(const struct srt_camera *cam, double px, double py,
 			    double lens_u, double lens_v, struct srt_vec3 *origin,
 			    struct srt_vec3 *dir);
-/* Where a world point appears: false when the camera does not see it
- * (behind it, outside its field of view or its image). A thin lens
- * projects through its centre. */
+/* Where a world point appears, in the closed image [0, W] x [0, H]: false
+ * when the camera does not see it (behind it, outside its valid field or
+ * its image). A thin lens projects through its centre. */
 SRT_API bool srt_camera_project(const struct srt_camera *cam, struct srt_vec3 point,
 				double *px, double *py);
 /* Writes the camera, every intrinsic and extrinsic in the conventions of

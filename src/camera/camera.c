@@ -259,6 +259,9 @@ static bool init_fisheye(struct camera *cam, const struct srt_camera_desc *d,
 	if (open && !derive && d->fov_deg == 0)
 		cam->theta_max = nextafter(cam->theta_max, 0); /* r finite */
 	cam->radius_max = camera_fisheye_law(cam->law, cam->theta_max);
+	cam->thesis_fisheye = derive && d->law == SRT_FISHEYE_ORTHOGRAPHIC &&
+			      cam->theta_max == PI / 2 && d->circle == SRT_CIRCLE_INSCRIBED &&
+			      d->cx == 0 && d->cy == 0;
 	return !derive || derive_focal(cam, cam->radius_max, model, err);
 }
 
@@ -474,6 +477,7 @@ bool camera_init(struct camera *cam, const struct srt_camera_desc *d, int width,
 		cam->cx = width / 2.0;
 		cam->cy = height / 2.0;
 		cam->radius_max = 1;
+		cam->thesis_fisheye = cam->circle == SRT_CIRCLE_INSCRIBED;
 		return true;
 	}
 	case SRT_CAMERA_KANNALA_BRANDT:
@@ -609,13 +613,24 @@ bool camera_generate(const struct camera *cam, double px, double py, double lens
 			out->dir = v3_norm(v3_sub(focus, o));
 		}
 		return true;
+	case SRT_CAMERA_FISHEYE:
+	case SRT_CAMERA_FISHEYE360:
+		if (cam->thesis_fisheye) {
+			camera_pixel_ij(cam, px, py, &i, &j);
+			out->origin = cam->center;
+			return cam->kind == SRT_CAMERA_FISHEYE
+				       ? camera_fisheye180_thesis_dir(cam, i, j, &out->dir)
+				       : camera_fisheye360_thesis_dir(cam, i, j, &out->dir);
+		}
+		break;
 	default:
-		if (!model_unproject(cam, px, py, &d))
-			return false;
-		out->origin = cam->center;
-		out->dir = v3_norm(camera_to_world_dir(cam, d));
-		return true;
+		break;
 	}
+	if (!model_unproject(cam, px, py, &d))
+		return false;
+	out->origin = cam->center;
+	out->dir = v3_norm(camera_to_world_dir(cam, d));
+	return true;
 }
 
 bool camera_project(const struct camera *cam, struct vec3 p, double *px, double *py)
@@ -708,8 +723,10 @@ bool srt_camera_ray(const struct srt_camera *cam, double px, double py, double l
 		    double lens_v, struct srt_vec3 *origin, struct srt_vec3 *dir)
 {
 	struct ray r;
-	if (!isfinite(px) || !isfinite(py) || !camera_generate(&cam->cam, px, py, lens_u,
-							       lens_v, &r))
+	/* lens samples outside [0, 1) would leave the lens disc */
+	if (!isfinite(px) || !isfinite(py) || !(lens_u >= 0 && lens_u < 1) ||
+	    !(lens_v >= 0 && lens_v < 1) ||
+	    !camera_generate(&cam->cam, px, py, lens_u, lens_v, &r))
 		return false;
 	if (origin)
 		*origin = (struct srt_vec3){r.origin.x, r.origin.y, r.origin.z};

@@ -50,7 +50,8 @@ struct camera {
 	double radius_max;
 	double hfov, vfov;              /* panoramas, radians */
 	double f_vertical;              /* cylindrical: py = cy - f_vertical tan(lat) */
-	bool thesis_pinhole;            /* the thesis's (i, j) formula, bit for bit */
+	bool thesis_pinhole;            /* the thesis's (i, j) formulas, bit for bit */
+	bool thesis_fisheye;            /* (the 180 and 360 fisheyes, inscribed) */
 	bool distorted;                 /* the pinhole has k1..p2 */
 };
 
@@ -125,8 +126,15 @@ bool camera_cylindrical_unproject(const struct camera *cam, double px, double py
 bool camera_cylindrical_project(const struct camera *cam, struct vec3 d, double *px,
 				double *py);
 
-/* The thesis pinhole's ray through (i, j) (eq. 27), bit for bit as before. */
+/* The thesis's own formulas through (i, j), kept bit for bit so that its
+ * images do not change: the pinhole's ray (eq. 27), the orthographic 180
+ * fisheye (eq. 30) and the 360 fisheye (eq. 31 corrected); the fisheyes
+ * return false outside the inscribed circle. */
 struct vec3 camera_pinhole_thesis_dir(const struct camera *cam, double i, double j);
+bool camera_fisheye180_thesis_dir(const struct camera *cam, double i, double j,
+				  struct vec3 *dir);
+bool camera_fisheye360_thesis_dir(const struct camera *cam, double i, double j,
+				  struct vec3 *dir);
 
 /* Helpers with their formulas, pure, exposed for tests and init. */
 

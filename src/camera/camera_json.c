@@ -5,6 +5,7 @@
 #include <cJSON.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -255,15 +256,24 @@ bool srt_camera_write_json(const struct srt_camera *c, const char *path,
 	if (!text)
 		return srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory writing the camera", path);
 
-	size_t n = strlen(path) + 32;
+	/* a new temporary file beside path: O_EXCL keeps it ours, the counter
+	 * keeps writers in other threads apart */
+	static atomic_uint counter;
+	size_t n = strlen(path) + 48;
 	char *tmp = malloc(n);
 	bool ok = false;
 	if (!tmp) {
 		srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory", path);
 		goto free_text;
 	}
-	snprintf(tmp, n, "%s.tmp-%ld", path, (long)getpid());
-	int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+	int fd = -1;
+	for (int attempt = 0; attempt < 100 && fd < 0; attempt++) {
+		snprintf(tmp, n, "%s.tmp-%ld-%u", path, (long)getpid(),
+			 atomic_fetch_add(&counter, 1));
+		fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+		if (fd < 0 && errno != EEXIST)
+			break;
+	}
 	if (fd < 0) {
 		srt_fail(err, SRT_ERR_IO, "%s: cannot create the camera file: %s", path,
 			 strerror(errno));

@@ -135,6 +135,50 @@ bool camera_fisheye360_project(const struct camera *cam, struct vec3 d, double *
 	return isfinite(*px) && isfinite(*py);
 }
 
+/* ---- the thesis's formulas, in (i, j) --------------------------------------- */
+
+/* The inscribed circle: (x, y) = (i a_x, j a_y), a = side / shorter side,
+ * so that v = |(x, y)| = 1 on the circle. */
+static double thesis_xy(const struct camera *cam, double i, double j, double *x,
+			double *y)
+{
+	*x = i * cam->aspect_x;
+	*y = j * cam->aspect_y;
+	return sqrt(*x * *x + *y * *y);
+}
+
+/* eq. 30: X = O(i, j) + d_k s_k with d_k = sqrt(1 - v^2). */
+bool camera_fisheye180_thesis_dir(const struct camera *cam, double i, double j,
+				  struct vec3 *dir)
+{
+	double x, y, v = thesis_xy(cam, i, j, &x, &y);
+	if (!(v <= 1.0))
+		return false;
+	struct vec3 d = v3_scale(cam->forward, sqrt(fmax(0.0, 1.0 - v * v)));
+	d = v3_madd(d, cam->right, x);
+	d = v3_madd(d, cam->up, y);
+	*dir = v3_norm(d);
+	return true;
+}
+
+/* eq. 31 corrected: the lateral part of length sin(theta(v)). */
+bool camera_fisheye360_thesis_dir(const struct camera *cam, double i, double j,
+				  struct vec3 *dir)
+{
+	double x, y, v = thesis_xy(cam, i, j, &x, &y);
+	if (!(v <= 1.0))
+		return false;
+	double theta = camera_fisheye360_theta(v);
+	struct vec3 d = v3_scale(cam->forward, cos(theta));
+	if (v > 0.0) {
+		double s = sin(theta) / v;
+		d = v3_madd(d, cam->right, x * s);
+		d = v3_madd(d, cam->up, y * s);
+	}
+	*dir = v3_norm(d);
+	return true;
+}
+
 /* ---- Kannala-Brandt ------------------------------------------------------ */
 
 double camera_kb_theta_d(const double k[4], double t)
