@@ -690,6 +690,41 @@ static void camera_model_errors(void)
 		    "must be a string");
 }
 
+/* The camera examples of docs/scene-format.md load. */
+static void documented_camera_examples_load(void)
+{
+	static const char *const cams[] = {
+		"{\"type\": \"plain\", \"position\": [0, 6, 13], \"look_at\": [0, 0.5, 0], \"real_width\": 14}",
+		"{\"type\": \"pinhole\", \"position\": [0, 7, 16], \"look_at\": [0, 0, 1], \"fov\": 48}",
+		"{\"type\": \"pinhole\", \"position\": [0, 7, 16], \"look_at\": [0, 0, 1],"
+		" \"real_width\": 2, \"pinhole_distance\": 2.25}",
+		"{\"type\": \"pinhole\", \"position\": [0, 7, 16], \"look_at\": [0, 0, 1],"
+		" \"intrinsics\": {\"fx\": 520, \"fy\": 518, \"cx\": 321.5, \"cy\": 240.5},"
+		" \"distortion\": {\"k1\": -0.28, \"k2\": 0.07, \"p1\": 0.0002, \"p2\": -0.0001},"
+		" \"aperture\": 0.3, \"focus_distance\": 15}",
+		"{\"type\": \"fisheye180\", \"position\": [0, 1, 0], \"look_at\": [0, 1, -1]}",
+		"{\"type\": \"fisheye\", \"law\": \"equidistant\", \"fov\": 360, \"circle\": \"diagonal\","
+		" \"position\": [0, 1, 0], \"look_at\": [0, 1, -1]}",
+		"{\"type\": \"fisheye360\", \"position\": [0, 1, 0], \"look_at\": [0, 1, -1], \"up\": [0, 1, 0]}",
+		"{\"type\": \"kannala_brandt\", \"fov\": 220,"
+		" \"distortion\": {\"k1\": -0.01, \"k2\": 0.005, \"k3\": -0.002, \"k4\": 0.0003}}",
+		"{\"type\": \"double_sphere\", \"xi\": -0.2, \"alpha\": 0.6, \"fov\": 195}",
+		"{\"type\": \"eucm\", \"alpha\": 0.6, \"beta\": 1.1,"
+		" \"intrinsics\": {\"fx\": 160, \"cx\": 320, \"cy\": 240}}",
+		"{\"type\": \"equirectangular\", \"position\": [0, 1, 0], \"look_at\": [0, 1, -1]}",
+		"{\"type\": \"cylindrical\", \"fov\": 180, \"vfov\": 90}",
+	};
+	for (size_t k = 0; k < sizeof cams / sizeof cams[0]; k++) {
+		char json[1024];
+		struct srt_error err;
+		snprintf(json, sizeof json, "{\"camera\": %s}", cams[k]);
+		struct srt_scene *s = load(json, &err);
+		if (!CHECK(s != NULL))
+			fprintf(stderr, "  example %zu: %s\n", k, err.message);
+		srt_scene_destroy(s);
+	}
+}
+
 static void image_size_limits(void)
 {
 	expect_fail("{\"render\": {\n  \"width\": 0\n}}", SRT_ERR_INVALID, 2, 12, "render.width",
@@ -952,6 +987,7 @@ const struct test_case tests_json[] = {
 	{"camera_model_fields_read", camera_model_fields_read},
 	{"render_sampling_fields_read", render_sampling_fields_read},
 	{"camera_model_errors", camera_model_errors},
+	{"documented_camera_examples_load", documented_camera_examples_load},
 	{"image_size_limits", image_size_limits},
 	{"materials_and_lights", materials_and_lights},
 	{"objects_and_pivots", objects_and_pivots},
