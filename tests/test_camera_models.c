@@ -481,6 +481,15 @@ static void radtan_monotone_radius(void)
 	double px, py;
 	CHECK(!project_dir(&c, v3(c.radius_max * 1.01, 0, -1), &px, &py));
 	CHECK(project_dir(&c, v3(c.radius_max * 0.99, 0, -1), &px, &py));
+	/* a fold that closes again: 1 + 3 k1 s + 5 k2 s^2 + 7 k3 s^3 =
+	 * (1 - s)(1 - s/2)(1 + s/10) = 1 - 1.4 s + 0.35 s^2 + 0.05 s^3 is
+	 * negative only on (1, 2); the field still ends at s = 1 (regression:
+	 * a coarse scan stepped over it) */
+	struct srt_camera_desc fold = base(SRT_CAMERA_PINHOLE);
+	fold.fx = 100, fold.k1 = -1.4 / 3, fold.k2 = 0.35 / 5, fold.k3 = 0.05 / 7;
+	struct camera cf;
+	if (make(&cf, fold, 200, 200))
+		CHECK_NEAR(cf.radius_max, 1, 1e-12);
 	/* undistortion meets 1e-12 */
 	double x, y, xd, yd;
 	camera_radtan_distort(&c, 0.7, -0.4, &xd, &yd);

@@ -146,19 +146,22 @@ static bool read_circle(struct camera *cam, const struct srt_camera_desc *d,
 }
 
 /* The smallest s in (0, s_hi] where the polynomial p (degree < 5, p(0) > 0)
- * is <= 0, or INFINITY: scanned in fine steps, then bisected. */
+ * is <= 0, or INFINITY: scanned in geometric steps of 0.5% from
+ * 1e-9 s_hi (so that a root near 0 is not stepped over), then bisected. */
 static double first_nonpositive(const double c[5], double s_hi)
 {
-	const int steps = 20000;
+	const int steps = 4200;
 	double prev = 0;
-	for (int n = 1; n <= steps; n++) {
-		double s = s_hi * n / steps;
+	for (int n = 0; n <= steps; n++) {
+		double s = s_hi * pow(1e-9, 1.0 - (double)n / steps);
 		double p = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * c[4])));
 		if (p <= 0) {
 			double lo = prev, hi = s;
-			for (int it = 0; it < 200; it++) {
+			for (int it = 0; it < 200 && lo < hi; it++) {
 				double mid = 0.5 * (lo + hi);
 				double pm = c[0] + mid * (c[1] + mid * (c[2] + mid * (c[3] + mid * c[4])));
+				if (mid == lo || mid == hi)
+					break;
 				if (pm <= 0)
 					hi = mid;
 				else
