@@ -103,8 +103,16 @@ bool options_apply(const struct options *o, struct srt_camera_desc *cam,
 			.real_height = cam->real_height,
 			.pinhole_distance = cam->pinhole_distance, .fov_deg = cam->fov_deg,
 		};
-		if (fresh.kind != SRT_CAMERA_PINHOLE && fresh.kind != SRT_CAMERA_PLAIN)
+		bool flat = fresh.kind == SRT_CAMERA_PINHOLE || fresh.kind == SRT_CAMERA_PLAIN;
+		bool was_flat = cam->kind == SRT_CAMERA_PINHOLE || cam->kind == SRT_CAMERA_PLAIN;
+		if (!flat)
 			fresh.fov_deg = 0; /* the pinhole's fov is no fisheye's */
+		else if (!was_flat) {
+			fresh.fov_deg = 60; /* a fisheye's field is no pinhole's */
+			fresh.pinhole_distance = 0;
+			if (!(fresh.real_width > 0))
+				fresh.real_width = 2;
+		}
 		*cam = fresh;
 	}
 	if (k->has_position)

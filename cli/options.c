@@ -30,10 +30,12 @@ static const char usage[] =
 	"Camera (docs/cameras.md gives every model's formula):\n"
 	"      --camera MODEL       plain | pinhole | fisheye (= fisheye180) | fisheye360 |\n"
 	"                           kannala-brandt | double-sphere | ucm | eucm |\n"
+	"                           (or kannala_brandt, double_sphere, as in scene files)\n"
 	"                           equirectangular | cylindrical\n"
 	"      --law LAW            fisheye law: orthographic | equidistant | equisolid |\n"
 	"                           stereographic\n"
-	"      --circle C           fisheye image circle: inscribed | width | diagonal\n"
+	"      --circle C           fisheye image circle: inscribed | width (= fill_width) |\n"
+	"                           diagonal\n"
 	"      --fov DEG            field of view (pinhole: horizontal; fisheyes: across the\n"
 	"                           image circle; panoramas: horizontal)\n"
 	"      --vfov DEG           panoramas' vertical field of view\n"
@@ -208,7 +210,9 @@ static const struct name cameras[] = {
 	{"fisheye180", SRT_CAMERA_FISHEYE},
 	{"fisheye360", SRT_CAMERA_FISHEYE360},
 	{"kannala-brandt", SRT_CAMERA_KANNALA_BRANDT},
+	{"kannala_brandt", SRT_CAMERA_KANNALA_BRANDT},
 	{"double-sphere", SRT_CAMERA_DOUBLE_SPHERE},
+	{"double_sphere", SRT_CAMERA_DOUBLE_SPHERE},
 	{"ucm", SRT_CAMERA_UCM},
 	{"eucm", SRT_CAMERA_EUCM},
 	{"equirectangular", SRT_CAMERA_EQUIRECTANGULAR},
@@ -223,6 +227,7 @@ static const struct name laws[] = {
 static const struct name circles[] = {
 	{"inscribed", SRT_CIRCLE_INSCRIBED},
 	{"width", SRT_CIRCLE_FILL_WIDTH},
+	{"fill_width", SRT_CIRCLE_FILL_WIDTH},
 	{"diagonal", SRT_CIRCLE_DIAGONAL},
 };
 static const struct name filters[] = {

@@ -370,6 +370,35 @@ run 0 --width 64 --height 48 -o "$out/built-in.png"
 cmp -s "$out/built-in.png" "$out/file.png" || bad "the two images differ"
 end
 
+# every model renders the comparison scene from the command line
+ok_render model_fisheye_equidistant_220 --camera fisheye --law equidistant --fov 220 --position 0,1.5,2 --look-at 0,1,-3
+ok_render model_fisheye_equisolid_diag --camera fisheye --law equisolid --circle diagonal
+ok_render model_fisheye_stereographic --camera fisheye --law stereographic --fov 200 --circle width
+ok_render model_pinhole_distorted --camera pinhole --fov 70 --distortion -0.2,0.05,0.001,-0.001,0.01
+ok_render model_pinhole_intrinsics --camera pinhole --intrinsics 50,50,32,24
+ok_render model_thin_lens --camera pinhole --aperture 0.3 --focus-distance 12 --samples 4
+ok_render model_kannala_brandt --camera kannala-brandt --fov 200 --distortion 0.02,-0.01,0.001,0
+ok_render model_double_sphere --camera double_sphere --xi -0.2 --alpha 0.6 --fov 195
+ok_render model_ucm --camera ucm --alpha 0.6 --fov 190
+ok_render model_eucm --camera eucm --alpha 0.6 --beta 1.1 --fov 190
+ok_render model_equirectangular --camera equirectangular --position 0,2,6
+ok_render model_cylindrical --camera cylindrical --fov 270 --position 0,2,6
+ok_render model_fisheye_from_pinhole_scene "$THESIS" --camera fisheye180
+
+begin camera_file_written
+run 0 --width 64 --height 48 -o "$out/img.png" --camera kannala-brandt --fov 190 \
+	--camera-file "$out/cam.json"
+grep -q '"kannala' "$out/cam.json" || bad "cam.json names no Kannala-Brandt model"
+end
+
+bad_usage distortion_wrong_count "--distortion" --camera kannala-brandt --distortion 1,2,3
+begin fov_too_wide_for_law
+run 1 --width 64 --height 48 -o "$out/img.png" --camera fisheye --fov 200
+one_error_line
+says "camera: fov"
+nothing_written
+end
+
 ok_render samples_tent --samples 4 --filter tent --seed 3
 ok_render accel_linear --accel linear
 ok_render accel_linear_no_bounds --accel linear --no-bounds

@@ -224,7 +224,73 @@ static void truth_not_kept_is_not_written(void)
 	srt_image_destroy(img);
 }
 
+/* Every model: each pixel centre's hit, projected back through the
+ * camera's forward model, lands on that pixel centre (within 1e-4 px). */
+static void hits_reproject_onto_their_pixel_centres(void)
+{
+	struct srt_scene *s = srt_scene_create_default(NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	const struct srt_vec3 eye = {0, 2.5, 7}, at = {0, 1, 0}, up = {0, 1, 0};
+	struct srt_camera_desc d[] = {
+		{.kind = SRT_CAMERA_PLAIN, .real_width = 14},
+		{.kind = SRT_CAMERA_PINHOLE, .real_width = 2, .fov_deg = 70},
+		{.kind = SRT_CAMERA_PINHOLE, .real_width = 2, .fov_deg = 80, .k1 = -0.25,
+		 .k2 = 0.06, .k3 = -0.004, .p1 = 0.001, .p2 = -0.0015},
+		{.kind = SRT_CAMERA_PINHOLE, .real_width = 2, .fov_deg = 50, .aperture = 0.2,
+		 .focus_distance = 6},
+		{.kind = SRT_CAMERA_FISHEYE},
+		{.kind = SRT_CAMERA_FISHEYE, .law = SRT_FISHEYE_EQUIDISTANT, .fov_deg = 300},
+		{.kind = SRT_CAMERA_FISHEYE, .law = SRT_FISHEYE_EQUISOLID, .fov_deg = 250,
+		 .circle = SRT_CIRCLE_DIAGONAL},
+		{.kind = SRT_CAMERA_FISHEYE, .law = SRT_FISHEYE_STEREOGRAPHIC, .fov_deg = 220,
+		 .circle = SRT_CIRCLE_FILL_WIDTH},
+		{.kind = SRT_CAMERA_FISHEYE360},
+		{.kind = SRT_CAMERA_KANNALA_BRANDT, .fov_deg = 210, .k1 = 0.03, .k2 = -0.01,
+		 .k3 = 0.002, .k4 = -0.0002},
+		{.kind = SRT_CAMERA_DOUBLE_SPHERE, .fov_deg = 195, .xi = -0.2, .alpha = 0.6},
+		{.kind = SRT_CAMERA_UCM, .fov_deg = 190, .alpha = 0.65},
+		{.kind = SRT_CAMERA_EUCM, .fov_deg = 190, .alpha = 0.6, .beta = 1.2},
+		{.kind = SRT_CAMERA_EQUIRECTANGULAR},
+		{.kind = SRT_CAMERA_CYLINDRICAL, .fov_deg = 300},
+	};
+	for (size_t m = 0; m < sizeof d / sizeof d[0]; m++) {
+		d[m].position = eye;
+		d[m].look_at = at;
+		d[m].up = up;
+		struct srt_render_settings st = {.width = 64, .height = 48, .threads = 2,
+						 .aovs = SRT_AOV_POSITION | SRT_AOV_OBJECT_ID};
+		struct srt_error e;
+		struct srt_image *img = srt_render(s, &d[m], &st, NULL, &e);
+		struct srt_camera *cam = srt_camera_create(&d[m], 64, 48, &e);
+		if (!CHECK(img && cam)) {
+			fprintf(stderr, "  model %zu: %s\n", m, e.message);
+			srt_image_destroy(img);
+			srt_camera_destroy(cam);
+			continue;
+		}
+		int hits = 0;
+		double worst = 0;
+		for (int y = 0; y < 48; y++)
+			for (int x = 0; x < 64; x++) {
+				struct srt_ground_truth g = srt_image_ground_truth(img, x, y);
+				if (g.object_id < 0)
+					continue;
+				double px, py;
+				if (!CHECK(srt_camera_project(cam, g.position, &px, &py)))
+					continue;
+				worst = fmax(worst, fmax(fabs(px - (x + 0.5)), fabs(py - (y + 0.5))));
+				hits++;
+			}
+		if (!CHECK(hits > 100 && worst <= 1e-4))
+			fprintf(stderr, "  model %zu: %d hits, worst %.3g px\n", m, hits, worst);
+		srt_image_destroy(img);
+		srt_camera_destroy(cam);
+	}
+	srt_scene_destroy(s);
+}
+
 const struct test_case tests_truth[] = {
+	{"hits_reproject_onto_their_pixel_centres", hits_reproject_onto_their_pixel_centres},
 	{"centre_pixel_hits_the_sphere_front", centre_pixel_hits_the_sphere_front},
 	{"depth_is_along_the_axis_distance_along_the_ray",
 	 depth_is_along_the_axis_distance_along_the_ray},
