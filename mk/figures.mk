@@ -1,5 +1,5 @@
 # make figures: renders the thesis's chapter 5 experiments as contact sheets
-# in docs/figures (tools/figures.c; docs/chapter5.md shows them). The tool
+# in docs/figures (tools/figures.c; docs/cameras.md, "Chapter 5 reproduced" shows them). The tool
 # links the public library only. test-fast builds it, so it keeps compiling.
 
 FIG_SRC := $(sort $(wildcard tools/figures*.c tools/contact_sheet*.c))

@@ -1,5 +1,5 @@
 /* The thesis's chapter 5 findings, each checked by measuring rendered
- * images (docs/chapter5.md lists them). The cameras are the experiments'
+ * images (docs/cameras.md, "Chapter 5 reproduced" lists them). The cameras are the experiments'
  * own (tools/chapter5.h). Most tests render a copy of the comparison
  * scene's geometry in flat, unique colours (ambient only, no lights), so
  * every pixel says which object it shows; silhouettes are then counted,

@@ -2,7 +2,7 @@
  * comparison scene and writes them as labelled contact sheets like its
  * figures 5.2-5.8, plus one sheet of the fisheye laws at 180 degrees, to
  * FOLDER (default docs/figures). `make figures` runs it. The experiments'
- * cameras are in tools/chapter5.h; docs/chapter5.md explains the sheets. */
+ * cameras are in tools/chapter5.h; docs/cameras.md, "Chapter 5 reproduced" explains the sheets. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
