@@ -23,6 +23,10 @@ bool image_png_encode(FILE *f, const char *path, int width, int height, int chan
 	pi.width = (png_uint_32)width;
 	pi.height = (png_uint_32)height;
 	pi.format = channels == 1 ? PNG_FORMAT_GRAY : PNG_FORMAT_RGB;
+	/* faster compression for slightly larger files: rendered images are
+	 * written once, and zlib at its default level is a large share of a
+	 * fast render */
+	pi.flags = PNG_IMAGE_FLAG_FAST;
 	/* the 8-bit values are already encoded; libpng tags the file sRGB */
 	if (!png_image_write_to_stdio(&pi, f, 0, buf, 0, NULL)) {
 		srt_fail(err, SRT_ERR_IO, "%s: cannot write PNG: %s", path, pi.message);
