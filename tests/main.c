@@ -14,6 +14,7 @@
 	X(camera)     \
 	X(scene)      \
 	X(mesh)       \
+	X(bvh)        \
 	X(json)       \
 	X(tracer)     \
 	X(render)

@@ -1,6 +1,6 @@
 /* Scene queries by a linear walk over the objects, each guarded by its
  * bounding sphere (thesis 3.4.2). Meshes test every triangle. */
-#include "accel/query.h"
+#include "accel/linear.h"
 #include "scene/surface.h"
 #include "geometry/sphere.h"
 #include "geometry/triangle.h"
@@ -44,10 +44,9 @@ static bool object_intersect(const struct object *o, struct ray *r, struct hit *
 	return false;
 }
 
-bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
-		     enum query_mode mode)
+bool linear_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
+		      bool use_bounds)
 {
-	bool use_bounds = mode != QUERY_LINEAR; /* no BVH yet: bounded walk */
 	bool any = false;
 	for (size_t i = 0; i < s->nobjects; i++) {
 		const struct object *o = &s->objects[i];
@@ -61,10 +60,9 @@ bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
 	return any;
 }
 
-struct rgb scene_transmittance(const struct srt_scene *s, const struct ray *r,
-			       enum query_mode mode)
+struct rgb linear_transmittance(const struct srt_scene *s, const struct ray *r,
+				bool use_bounds)
 {
-	bool use_bounds = mode != QUERY_LINEAR;
 	struct rgb through = rgb(1, 1, 1);
 	for (size_t i = 0; i < s->nobjects; i++) {
 		const struct object *o = &s->objects[i];

@@ -1,6 +1,8 @@
-/* Commit: pivots applied, world-space geometry and bounding spheres built. */
+/* Commit: pivots applied, world-space geometry, bounding spheres and the
+ * BVH built. */
 #include <string.h>
 
+#include "accel/bvh.h"
 #include "core/error.h"
 #include "scene/scene_impl.h"
 
@@ -97,6 +99,11 @@ bool srt_scene_commit(struct srt_scene *s, struct srt_error *err)
 			return false;
 		}
 	}
+	/* the old hierarchy goes first: a big scene need not hold two */
+	bvh_destroy(s->bvh);
+	s->bvh = bvh_build(s, err);
+	if (!s->bvh)
+		return false;
 	s->committed = true;
 	return true;
 }

@@ -1,6 +1,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "accel/bvh.h"
 #include "core/error.h"
 #include "scene/scene_impl.h"
 
@@ -77,6 +78,7 @@ void srt_scene_destroy(struct srt_scene *s)
 	free(s->objects);
 	free(s->materials);
 	free(s->lights);
+	bvh_destroy(s->bvh);
 	free(s);
 }
 

@@ -32,6 +32,8 @@ struct object {
 	struct bsphere bound;
 };
 
+struct bvh; /* accel/bvh.h */
+
 struct srt_scene {
 	struct srt_material *materials;
 	size_t nmaterials, cap_materials;
@@ -41,6 +43,7 @@ struct srt_scene {
 	size_t nlights, cap_lights;
 	struct srt_camera_desc camera;
 	struct srt_render_settings settings;
+	struct bvh *bvh;         /* over every primitive, made by commit */
 	bool committed;
 };
 

@@ -1,0 +1,80 @@
+/* A bounding volume hierarchy over every primitive of a committed scene
+ * (each sphere, each board, each triangle of each mesh): four children a
+ * node (a BVH4, as in Embree), built by a binned surface-area heuristic
+ * (Wald, "On fast construction of SAH-based bounding volume hierarchies",
+ * IRT 2007). Boxes are double precision, laid out structure-of-arrays so
+ * that one AVX2 register holds one coordinate of all four children; leaves
+ * hold up to four triangles the same way, tested four at once by the
+ * watertight test (geometry/triangle_wt.h). Spheres and boards sit in
+ * small generic leaves tested by their own kernels. */
+#ifndef SRT_ACCEL_BVH_H
+#define SRT_ACCEL_BVH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "accel/query.h"
+
+#define BVH_WIDTH 4
+#define BVH_LEAF_MAX 4 /* primitives a leaf, one triangle block */
+
+/* A child reference: an inner node's index, or a leaf. A triangle leaf is
+ * LEAF | block index; a generic leaf is LEAF | GENERIC | first << 2 |
+ * (count - 1) into the generic primitive list. */
+#define BVH_LEAF 0x80000000u
+#define BVH_GENERIC 0x40000000u
+#define BVH_INDEX_MAX 0x0fffffffu
+
+/* 224 bytes: the children's boxes as lo[axis][child], hi[axis][child]. */
+struct bvh_node {
+	_Alignas(32) double lo[3][BVH_WIDTH];
+	double hi[3][BVH_WIDTH];
+	uint32_t child[BVH_WIDTH];
+	uint32_t nchild; /* children fill lanes 0 .. nchild - 1 */
+	uint32_t pad_[3];
+};
+
+/* Four triangles as v[vertex][axis][lane]; unused lanes hold NaN
+ * vertices, which no ray hits. 320 bytes. */
+struct bvh_tri4 {
+	_Alignas(32) double v[3][3][BVH_WIDTH];
+	uint32_t object[BVH_WIDTH];
+	uint32_t prim[BVH_WIDTH];
+};
+
+/* A primitive of a generic leaf: an object and, for meshes, a triangle. */
+struct bvh_prim {
+	uint32_t object, prim;
+};
+
+struct bvh {
+	struct bvh_node *nodes; /* nodes[0] is the root */
+	size_t nnodes, cap_nodes;
+	struct bvh_tri4 *tris;
+	size_t ntris4, cap_tris4;
+	struct bvh_prim *prims;
+	size_t nprims, cap_prims;
+	size_t ntriangles;      /* triangles over all meshes */
+	size_t nprimitives;     /* all primitives, triangles included */
+	bool simd;              /* use the AVX2 kernels (machine has them and
+				   SEWERRT_NO_SIMD is unset at commit) */
+};
+
+/* Builds the hierarchy of a scene whose objects have their world-space
+ * data (commit.c). NULL with err set when out of memory. */
+struct bvh *bvh_build(const struct srt_scene *s, struct srt_error *err);
+void bvh_destroy(struct bvh *b);
+
+/* Bytes the hierarchy holds (nodes, triangle blocks, generic leaves). */
+size_t bvh_memory_bytes(const struct bvh *b);
+
+/* Does this machine have the vector kernels? */
+bool bvh_simd_available(void);
+
+/* The queries of accel/query.h through the hierarchy. */
+bool bvh_intersect(const struct bvh *b, const struct srt_scene *s, struct ray *r,
+		   struct hit *h);
+struct rgb bvh_transmittance(const struct bvh *b, const struct srt_scene *s,
+			     const struct ray *r);
+
+#endif

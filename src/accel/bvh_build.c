@@ -1,0 +1,736 @@
+/* BVH4 construction by binned SAH (Wald 2007): the primitives' boxes are
+ * binned by centroid into NBINS slabs along each axis of the node's
+ * centroid bounds, and the cheapest of the NBINS - 1 planes per axis is
+ * taken, by the surface-area cost A_left N_left + A_right N_right
+ * (MacDonald and Booth 1990), N counted in leaf blocks of four. A node of
+ * four children is made as Embree does: split the set, then split the
+ * child with the largest surface again, until there are four. */
+#define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE (Linux) */
+#include <stdlib.h>
+#include <string.h>
+#include <pthread.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include "accel/bvh.h"
+#include "core/error.h"
+
+#define NBINS 32
+/* Small sets get fewer bins: the bins' fixed cost would dominate them. */
+static int bins_for(size_t n)
+{
+	return n >= 2 * NBINS ? NBINS : n < 16 ? 8 : (int)(n / 2);
+}
+/* Below this many binary splits on a path the SAH decides; deeper, plain
+ * halving does, so the depth stays below 40 + 28 levels whatever the input
+ * (the traversal stack in bvh_traverse.h relies on it). */
+#define SAH_DEPTH_MAX 40
+
+/* Four lanes, the last unused, so that one AVX2 register holds a corner. */
+struct box {
+	_Alignas(32) double lo[4], hi[4];
+};
+
+/* A primitive while building: its box, and who it is in the spare lanes
+ * (object in lo[3], prim in hi[3]; integers below 2^32 are exact doubles),
+ * which keeps a reference at two vector loads. */
+struct bref {
+	struct box b;
+};
+
+static uint32_t ref_object(const struct bref *r)
+{
+	return (uint32_t)r->b.lo[3];
+}
+
+static uint32_t ref_prim(const struct bref *r)
+{
+	return (uint32_t)r->b.hi[3];
+}
+
+struct range {
+	size_t begin, end;
+	struct box box;  /* of the primitives */
+	struct box cbox; /* of their centroids */
+	int depth;
+};
+
+struct builder {
+	const struct srt_scene *s;
+	struct bref *refs;
+	struct bvh *bvh;
+	bool ok;
+};
+
+static struct box box_empty(void)
+{
+	return (struct box){{INFINITY, INFINITY, INFINITY, INFINITY},
+			    {-INFINITY, -INFINITY, -INFINITY, -INFINITY}};
+}
+
+static void box_grow_point(struct box *b, const double p[3])
+{
+	for (int k = 0; k < 3; k++) {
+		b->lo[k] = p[k] < b->lo[k] ? p[k] : b->lo[k];
+		b->hi[k] = p[k] > b->hi[k] ? p[k] : b->hi[k];
+	}
+}
+
+static void box_grow_box(struct box *b, const struct box *o)
+{
+	for (int k = 0; k < 4; k++) { /* four lanes: the compiler may pair them */
+		b->lo[k] = o->lo[k] < b->lo[k] ? o->lo[k] : b->lo[k];
+		b->hi[k] = o->hi[k] > b->hi[k] ? o->hi[k] : b->hi[k];
+	}
+}
+
+static void box_grow_vec(struct box *b, struct vec3 v)
+{
+	double p[3] = {v.x, v.y, v.z};
+	box_grow_point(b, p);
+}
+
+static void centroid(const struct box *b, double c[3])
+{
+	for (int k = 0; k < 3; k++)
+		c[k] = 0.5 * b->lo[k] + 0.5 * b->hi[k]; /* no overflow near 1e150 */
+}
+
+/* Half the surface area, extents scaled by s (so that the SAH sums stay
+ * finite for boxes near SRT_MAX_COORD). */
+static double half_area(const struct box *b, double s)
+{
+	double dx = (b->hi[0] - b->lo[0]) * s, dy = (b->hi[1] - b->lo[1]) * s,
+	       dz = (b->hi[2] - b->lo[2]) * s;
+	if (!(dx >= 0.0)) /* an empty box */
+		return 0.0;
+	return dx * dy + dy * dz + dz * dx;
+}
+
+static double blocks(size_t n)
+{
+	return (double)((n + BVH_LEAF_MAX - 1) / BVH_LEAF_MAX);
+}
+
+static struct box prim_box(const struct srt_scene *s, uint32_t object, uint32_t prim)
+{
+	const struct object *o = &s->objects[object];
+	struct box b = box_empty();
+	switch (o->kind) {
+	case SHAPE_SPHERE: {
+		struct vec3 r = v3(o->w_radius, o->w_radius, o->w_radius);
+		box_grow_vec(&b, v3_sub(o->w_center, r));
+		box_grow_vec(&b, v3_add(o->w_center, r));
+		break;
+	}
+	case SHAPE_BOARD: {
+		const struct board_geom *g = &o->w_board;
+		box_grow_vec(&b, v3_add(v3_add(g->c, g->u), g->w));
+		box_grow_vec(&b, v3_sub(v3_add(g->c, g->u), g->w));
+		box_grow_vec(&b, v3_add(v3_sub(g->c, g->u), g->w));
+		box_grow_vec(&b, v3_sub(v3_sub(g->c, g->u), g->w));
+		break;
+	}
+	case SHAPE_MESH: {
+		const struct mesh *m = o->w_mesh;
+		for (int k = 0; k < 3; k++)
+			box_grow_vec(&b, m->pos[m->tri[prim][k]]);
+		break;
+	}
+	}
+	return b;
+}
+
+/* 32-byte aligned memory for the vector loads. A big block is asked for
+ * in transparent huge pages where the system has them: a million
+ * triangles need some 200 MB, and faulting that in 4 KB pages costs a
+ * quarter of the build. */
+static void *big_alloc(size_t size)
+{
+	const size_t huge = (size_t)2 << 20;
+	if (size < 2 * huge)
+		return aligned_alloc(32, (size + 31) / 32 * 32);
+	size = (size + huge - 1) / huge * huge;
+	void *p = aligned_alloc(huge, size);
+#ifdef MADV_HUGEPAGE
+	if (p)
+		madvise(p, size, MADV_HUGEPAGE); /* only a hint: failure is fine */
+#endif
+	return p;
+}
+
+/* Room for one more element of size elem (a multiple of 32) in a 32-byte
+ * aligned array; the vector kernels load the boxes aligned. */
+static bool grow_aligned(void **arr, size_t *cap, size_t n, size_t elem)
+{
+	if (n < *cap)
+		return true;
+	size_t nc = *cap + *cap / 2 + 16;
+	if (nc > SIZE_MAX / elem)
+		return false;
+	void *p = big_alloc(nc * elem);
+	if (!p)
+		return false;
+	if (*arr)
+		memcpy(p, *arr, n * elem);
+	free(*arr);
+	*arr = p;
+	*cap = nc;
+	return true;
+}
+
+static size_t bin_of(double c, double lo, double scale, int nb)
+{
+	double f = (c - lo) * scale;
+	if (!(f > 0.0))
+		return 0;
+	if (f >= nb - 1)
+		return (size_t)nb - 1;
+	return (size_t)f;
+}
+
+/* Moves the primitives of in with bin < split along axis to the front,
+ * or halves in by index when axis < 0; fills both sides' bounds. */
+static void partition(struct builder *bd, const struct range *in, int axis, size_t split,
+		      double lo, double scale, int nb, struct range *l, struct range *r)
+{
+	struct bref *refs = bd->refs;
+	size_t mid = in->begin + (in->end - in->begin) / 2;
+	size_t i = in->begin, j = in->end;
+	l->box = r->box = l->cbox = r->cbox = box_empty();
+	double c[3];
+	while (i < j) {
+		centroid(&refs[i].b, c);
+		bool left = axis >= 0 ? bin_of(c[axis], lo, scale, nb) < split : i < mid;
+		if (left) {
+			box_grow_box(&l->box, &refs[i].b);
+			box_grow_point(&l->cbox, c);
+			i++;
+		} else {
+			j--;
+			struct bref t = refs[i];
+			refs[i] = refs[j];
+			refs[j] = t;
+			box_grow_box(&r->box, &refs[j].b);
+			box_grow_point(&r->cbox, c);
+		}
+	}
+	l->begin = in->begin;
+	l->end = r->begin = i;
+	r->end = in->end;
+	l->depth = r->depth = in->depth + 1;
+}
+
+struct bin {
+	struct box b;
+	size_t n;
+};
+
+/* Bins the centroids of in along the axes in use. */
+static void bin_refs(const struct bref *refs, const struct range *in, const double scale[3],
+		     const bool use[3], int nb, struct bin bins[3][NBINS])
+{
+	double c[3];
+	for (size_t i = in->begin; i < in->end; i++) {
+		const struct box *b = &refs[i].b;
+		centroid(b, c);
+		for (int k = 0; k < 3; k++) {
+			if (!use[k])
+				continue;
+			struct bin *bn = &bins[k][bin_of(c[k], in->cbox.lo[k], scale[k], nb)];
+			box_grow_box(&bn->b, b);
+			bn->n++;
+		}
+	}
+}
+
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+#include <immintrin.h>
+#define BVH_BUILD_AVX2 1
+
+/* bin_refs with the box corners and centroids four lanes at a time; the
+ * same bins come out (min and max are exact, the bin index is computed by
+ * the same operations and clamped as bin_of does). */
+__attribute__((target("avx2"))) static void bin_refs_avx2(const struct bref *refs,
+							 const struct range *in,
+							 const double scale[3],
+							 const bool use[3], int nb,
+							 struct bin bins[3][NBINS])
+{
+	__m256d half = _mm256_set1_pd(0.5);
+	__m256d cmin = _mm256_loadu_pd(in->cbox.lo);
+	__m256d sc = _mm256_setr_pd(use[0] ? scale[0] : 0.0, use[1] ? scale[1] : 0.0,
+				    use[2] ? scale[2] : 0.0, 0.0);
+	__m256d zero = _mm256_setzero_pd(), top = _mm256_set1_pd(nb - 1);
+	for (size_t i = in->begin; i < in->end; i++) {
+		__m256d lo = _mm256_load_pd(refs[i].b.lo), hi = _mm256_load_pd(refs[i].b.hi);
+		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, lo), _mm256_mul_pd(half, hi));
+		__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, cmin), sc);
+		/* max(f, 0) is 0 for NaN (the second operand), as bin_of */
+		f = _mm256_min_pd(_mm256_max_pd(f, zero), top);
+		int idx[4];
+		_mm_storeu_si128((__m128i *)idx, _mm256_cvttpd_epi32(f));
+		for (int k = 0; k < 3; k++) {
+			if (!use[k])
+				continue;
+			struct bin *bn = &bins[k][idx[k]];
+			_mm256_store_pd(bn->b.lo, _mm256_min_pd(lo, _mm256_load_pd(bn->b.lo)));
+			_mm256_store_pd(bn->b.hi, _mm256_max_pd(hi, _mm256_load_pd(bn->b.hi)));
+			bn->n++;
+		}
+	}
+}
+#endif
+
+/* Splits in (more than one primitive) into two non-empty ranges. */
+static void split_range(struct builder *bd, const struct range *in, struct range *l,
+			struct range *r)
+{
+	struct bin bins[3][NBINS];
+	int nb = bins_for(in->end - in->begin);
+	double scale[3];
+	bool use[3];
+	for (int k = 0; k < 3; k++) {
+		double ext = in->cbox.hi[k] - in->cbox.lo[k];
+		/* the factor keeps the largest centroid inside the last bin */
+		scale[k] = nb * (1.0 - 0x1p-20) / ext;
+		use[k] = ext > 0.0 && isfinite(scale[k]) && in->depth < SAH_DEPTH_MAX;
+		for (int i = 0; i < nb; i++) {
+			bins[k][i].b = box_empty();
+			bins[k][i].n = 0;
+		}
+	}
+#ifdef BVH_BUILD_AVX2
+	if (bd->bvh->simd)
+		bin_refs_avx2(bd->refs, in, scale, use, nb, bins);
+	else
+#endif
+		bin_refs(bd->refs, in, scale, use, nb, bins);
+
+	double ext = 0.0;
+	for (int k = 0; k < 3; k++)
+		ext = fmax(ext, in->box.hi[k] - in->box.lo[k]);
+	double as = ext > 0.0 && isfinite(1.0 / ext) ? 1.0 / ext : 1.0;
+	int best_axis = -1;
+	size_t best_split = 0;
+	double best_cost = INFINITY;
+	for (int k = 0; k < 3; k++) {
+		if (!use[k])
+			continue;
+		/* right[i]: cost share of bins i .. nb - 1 */
+		double right_cost[NBINS];
+		struct box acc = box_empty();
+		size_t n = 0;
+		for (int i = nb - 1; i > 0; i--) {
+			box_grow_box(&acc, &bins[k][i].b);
+			n += bins[k][i].n;
+			right_cost[i] = n ? half_area(&acc, as) * blocks(n) : -1.0;
+		}
+		acc = box_empty();
+		n = 0;
+		for (int i = 1; i < nb; i++) {
+			box_grow_box(&acc, &bins[k][i - 1].b);
+			n += bins[k][i - 1].n;
+			if (!n || right_cost[i] < 0.0)
+				continue;
+			double cost = half_area(&acc, as) * blocks(n) + right_cost[i];
+			if (cost < best_cost) {
+				best_cost = cost;
+				best_axis = k;
+				best_split = (size_t)i;
+			}
+		}
+	}
+	if (best_axis < 0) /* centroids all equal, or too deep: halve */
+		partition(bd, in, -1, 0, 0.0, 0.0, nb, l, r);
+	else
+		partition(bd, in, best_axis, best_split, in->cbox.lo[best_axis],
+			  scale[best_axis], nb, l, r);
+}
+
+static size_t count(const struct range *r)
+{
+	return r->end - r->begin;
+}
+
+static uint32_t make_leaf(struct builder *bd, const struct range *r)
+{
+	struct bvh *b = bd->bvh;
+	const struct srt_scene *s = bd->s;
+	bool all_tri = true;
+	for (size_t i = r->begin; i < r->end; i++)
+		all_tri = all_tri && s->objects[ref_object(&bd->refs[i])].kind == SHAPE_MESH;
+	if (!all_tri) {
+		size_t first = b->nprims;
+		for (size_t i = r->begin; i < r->end; i++) {
+			if (b->nprims == b->cap_prims) {
+				size_t nc = b->cap_prims * 2 + 16;
+				void *p = realloc(b->prims, nc * sizeof *b->prims);
+				if (!p) {
+					bd->ok = false;
+					return 0;
+				}
+				b->prims = p;
+				b->cap_prims = nc;
+			}
+			b->prims[b->nprims++] = (struct bvh_prim){ref_object(&bd->refs[i]),
+								  ref_prim(&bd->refs[i])};
+		}
+		return BVH_LEAF | BVH_GENERIC | (uint32_t)first << 2 |
+		       (uint32_t)(count(r) - 1);
+	}
+	if (!grow_aligned((void **)&b->tris, &b->cap_tris4, b->ntris4, sizeof *b->tris)) {
+		bd->ok = false;
+		return 0;
+	}
+	struct bvh_tri4 *q = &b->tris[b->ntris4];
+	for (int lane = 0; lane < BVH_WIDTH; lane++) {
+		size_t i = r->begin + (size_t)lane;
+		if (i >= r->end) {
+			for (int v = 0; v < 3; v++)
+				for (int k = 0; k < 3; k++)
+					q->v[v][k][lane] = NAN;
+			q->object[lane] = q->prim[lane] = UINT32_MAX;
+			continue;
+		}
+		uint32_t obj = ref_object(&bd->refs[i]), prim = ref_prim(&bd->refs[i]);
+		const struct mesh *m = s->objects[obj].w_mesh;
+		for (int v = 0; v < 3; v++) {
+			struct vec3 p = m->pos[m->tri[prim][v]];
+			q->v[v][0][lane] = p.x;
+			q->v[v][1][lane] = p.y;
+			q->v[v][2][lane] = p.z;
+		}
+		q->object[lane] = obj;
+		q->prim[lane] = prim;
+	}
+	return BVH_LEAF | (uint32_t)b->ntris4++;
+}
+
+/* A child's box in lane k, widened by 2^-40 of its largest coordinate:
+ * thousands of ulps, so that a hit a primitive's own test finds (with its
+ * own rounding) lies inside every box above it. The slab test's rounding
+ * is covered separately (bvh_traverse.h). */
+static void set_child_box(struct bvh_node *n, int k, const struct box *b)
+{
+	double m = 0.0;
+	for (int a = 0; a < 3; a++)
+		m = fmax(m, fmax(fabs(b->lo[a]), fabs(b->hi[a])));
+	double pad = m * 0x1p-40;
+	for (int a = 0; a < 3; a++) {
+		n->lo[a][k] = b->lo[a] - pad;
+		n->hi[a][k] = b->hi[a] + pad;
+	}
+}
+
+static bool alloc_node(struct builder *bd, size_t *idx)
+{
+	struct bvh *b = bd->bvh;
+	if (!grow_aligned((void **)&b->nodes, &b->cap_nodes, b->nnodes, sizeof *b->nodes)) {
+		bd->ok = false;
+		return false;
+	}
+	*idx = b->nnodes++;
+	struct bvh_node *n = &b->nodes[*idx];
+	memset(n, 0, sizeof *n);
+	return true;
+}
+
+/* Splits r into up to four ranges c (those of more than a leaf's worth
+ * split again, largest surface first); returns how many. */
+static int split_children(struct builder *bd, const struct range *r,
+			  struct range c[BVH_WIDTH])
+{
+	int n = 1;
+	c[0] = *r;
+	while (n < BVH_WIDTH) {
+		int best = -1;
+		double area = -1.0;
+		for (int k = 0; k < n; k++) {
+			double a = half_area(&c[k].box, 1.0);
+			if (count(&c[k]) > BVH_LEAF_MAX && (best < 0 || a > area)) {
+				best = k;
+				area = a;
+			}
+		}
+		if (best < 0)
+			break;
+		struct range l, rr;
+		split_range(bd, &c[best], &l, &rr);
+		c[best] = l;
+		c[n++] = rr;
+	}
+	return n;
+}
+
+static uint32_t build_node(struct builder *bd, const struct range *r)
+{
+	struct range c[BVH_WIDTH];
+	int n = split_children(bd, r, c);
+	size_t idx;
+	if (!alloc_node(bd, &idx))
+		return 0;
+	struct bvh_node *node = &bd->bvh->nodes[idx];
+	node->nchild = (uint32_t)n;
+	for (int k = 0; k < n; k++)
+		set_child_box(node, k, &c[k].box);
+	for (int k = 0; k < n; k++) {
+		uint32_t ref = count(&c[k]) <= BVH_LEAF_MAX ? make_leaf(bd, &c[k])
+							     : build_node(bd, &c[k]);
+		if (!bd->ok)
+			return 0;
+		bd->bvh->nodes[idx].child[k] = ref; /* nodes may have moved */
+	}
+	return (uint32_t)idx;
+}
+
+/* ---- the root's subtrees on threads of their own */
+
+struct subtree {
+	struct builder bd; /* its own node and leaf arrays (bd.bvh) */
+	struct bvh part;
+	struct range r;
+	uint32_t ref;
+	pthread_t thread;
+	bool used, threaded;
+};
+
+static void *subtree_run(void *arg)
+{
+	struct subtree *st = arg;
+	struct bvh *p = &st->part;
+	size_t n = count(&st->r);
+	p->cap_tris4 = n / 3 + 1; /* as bvh_build guesses */
+	p->cap_nodes = n / 6 + 1;
+	p->tris = big_alloc(p->cap_tris4 * sizeof *p->tris);
+	p->nodes = big_alloc(p->cap_nodes * sizeof *p->nodes);
+	if (!p->tris || !p->nodes)
+		st->bd.ok = false;
+	else
+		st->ref = build_node(&st->bd, &st->r);
+	return NULL;
+}
+
+/* A child reference of a part moved by the offsets of its arrays in b. */
+static uint32_t relocate(uint32_t ref, size_t node_off, size_t tri_off, size_t prim_off)
+{
+	if (!(ref & BVH_LEAF))
+		return ref + (uint32_t)node_off;
+	if (!(ref & BVH_GENERIC))
+		return ref + (uint32_t)tri_off;
+	uint32_t first = (ref & ~(BVH_LEAF | BVH_GENERIC)) >> 2;
+	return BVH_LEAF | BVH_GENERIC | (first + (uint32_t)prim_off) << 2 | (ref & 3u);
+}
+
+/* Grows a 32-byte aligned array to exactly cap elements. */
+static bool resize(void **arr, size_t n, size_t *cap, size_t want, size_t elem)
+{
+	if (want <= *cap)
+		return true;
+	void *p = big_alloc(want * elem);
+	if (!p)
+		return false;
+	if (*arr)
+		memcpy(p, *arr, n * elem);
+	free(*arr);
+	*arr = p;
+	*cap = want;
+	return true;
+}
+
+/* Appends the parts' arrays to b in order, their references moved. */
+static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
+{
+	struct bvh *b = bd->bvh;
+	size_t nodes = b->nnodes, tris = b->ntris4, prims = b->nprims;
+	for (int k = 0; k < n; k++) {
+		if (!st[k].used)
+			continue;
+		if (!st[k].bd.ok)
+			return false;
+		nodes += st[k].part.nnodes;
+		tris += st[k].part.ntris4;
+		prims += st[k].part.nprims;
+	}
+	if (!resize((void **)&b->nodes, b->nnodes, &b->cap_nodes, nodes, sizeof *b->nodes) ||
+	    !resize((void **)&b->tris, b->ntris4, &b->cap_tris4, tris, sizeof *b->tris))
+		return false;
+	if (prims > b->cap_prims) {
+		void *q = realloc(b->prims, prims * sizeof *b->prims);
+		if (!q)
+			return false;
+		b->prims = q;
+		b->cap_prims = prims;
+	}
+	for (int k = 0; k < n; k++) {
+		const struct bvh *p = &st[k].part;
+		if (!st[k].used)
+			continue;
+		size_t node_off = b->nnodes, tri_off = b->ntris4, prim_off = b->nprims;
+		memcpy(b->nodes + node_off, p->nodes, p->nnodes * sizeof *p->nodes);
+		memcpy(b->tris + tri_off, p->tris, p->ntris4 * sizeof *p->tris);
+		if (p->nprims)
+			memcpy(b->prims + prim_off, p->prims, p->nprims * sizeof *p->prims);
+		b->nnodes += p->nnodes;
+		b->ntris4 += p->ntris4;
+		b->nprims += p->nprims;
+		for (size_t i = node_off; i < b->nnodes; i++)
+			for (uint32_t j = 0; j < b->nodes[i].nchild; j++)
+				b->nodes[i].child[j] = relocate(b->nodes[i].child[j], node_off,
+								tri_off, prim_off);
+		b->nodes[0].child[k] = relocate(st[k].ref, node_off, tri_off, prim_off);
+	}
+	return true;
+}
+
+/* The root made here; its subtrees built in parallel (each child range
+ * touches only its own part of refs), then appended to b. The tree is the
+ * one build_node would make, laid out subtree by subtree. */
+static void build_root_parallel(struct builder *bd, const struct range *all)
+{
+	struct bvh *b = bd->bvh;
+	struct range c[BVH_WIDTH];
+	int n = split_children(bd, all, c);
+	size_t idx;
+	if (!alloc_node(bd, &idx))
+		return;
+	b->nodes[0].nchild = (uint32_t)n;
+	for (int k = 0; k < n; k++)
+		set_child_box(&b->nodes[0], k, &c[k].box);
+	struct subtree st[BVH_WIDTH];
+	memset(st, 0, sizeof st);
+	for (int k = 0; k < n && bd->ok; k++) {
+		if (count(&c[k]) <= BVH_LEAF_MAX) {
+			b->nodes[0].child[k] = make_leaf(bd, &c[k]);
+			continue;
+		}
+		st[k].used = true;
+		st[k].part.simd = b->simd;
+		st[k].bd = (struct builder){bd->s, bd->refs, &st[k].part, true};
+		st[k].r = c[k];
+		st[k].threaded = pthread_create(&st[k].thread, NULL, subtree_run, &st[k]) == 0;
+		if (!st[k].threaded) /* no thread to be had: build it here */
+			subtree_run(&st[k]);
+	}
+	for (int k = 0; k < n; k++)
+		if (st[k].threaded)
+			pthread_join(st[k].thread, NULL);
+	if (bd->ok && !merge(bd, st, n))
+		bd->ok = false;
+	for (int k = 0; k < n; k++) {
+		free(st[k].part.nodes);
+		free(st[k].part.tris);
+		free(st[k].part.prims);
+	}
+}
+
+/* Threads for the subtrees: only for big scenes, where the build takes
+ * long enough to pay for them. */
+#define PARALLEL_MIN 65536
+
+bool bvh_simd_available(void)
+{
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+	__builtin_cpu_init();
+	return __builtin_cpu_supports("avx2");
+#else
+	return false;
+#endif
+}
+
+struct bvh *bvh_build(const struct srt_scene *s, struct srt_error *err)
+{
+	struct bvh *b = calloc(1, sizeof *b);
+	struct builder bd = {s, NULL, b, true};
+	if (!b)
+		goto nomem;
+	const char *no_simd = getenv("SEWERRT_NO_SIMD");
+	b->simd = bvh_simd_available() && !(no_simd && *no_simd && strcmp(no_simd, "0"));
+
+	size_t n = 0;
+	for (size_t i = 0; i < s->nobjects; i++) {
+		const struct object *o = &s->objects[i];
+		size_t k = o->kind == SHAPE_MESH ? o->w_mesh->ntri : 1;
+		if (o->kind == SHAPE_MESH)
+			b->ntriangles += k;
+		n += k;
+		if (n > BVH_INDEX_MAX) {
+			bvh_destroy(b);
+			srt_fail(err, SRT_ERR_INVALID,
+				 "scene: more than %u primitives", BVH_INDEX_MAX);
+			return NULL;
+		}
+	}
+	b->nprimitives = n;
+	if (n == 0)
+		return b;
+	bd.refs = big_alloc(n * sizeof *bd.refs);
+	if (!bd.refs)
+		goto nomem;
+	bool parallel = n >= PARALLEL_MIN && sysconf(_SC_NPROCESSORS_ONLN) > 1;
+	/* room for the usual counts up front: about n / 3 blocks, n / 6 nodes
+	 * (the root alone when the subtrees come in parts) */
+	b->cap_tris4 = parallel ? 1 : b->ntriangles / 3 + 1;
+	b->cap_nodes = parallel ? 1 : n / 6 + 1;
+	b->tris = big_alloc(b->cap_tris4 * sizeof *b->tris);
+	b->nodes = big_alloc(b->cap_nodes * sizeof *b->nodes);
+	if (!b->tris || !b->nodes)
+		goto nomem;
+
+	struct range all = {0, n, box_empty(), box_empty(), 0};
+	size_t at = 0;
+	double c[3];
+	for (size_t i = 0; i < s->nobjects; i++) {
+		const struct object *o = &s->objects[i];
+		size_t k = o->kind == SHAPE_MESH ? o->w_mesh->ntri : 1;
+		for (size_t p = 0; p < k; p++) {
+			struct bref *r = &bd.refs[at++];
+			r->b = prim_box(s, (uint32_t)i, (uint32_t)p);
+			r->b.lo[3] = (double)i;
+			r->b.hi[3] = (double)p;
+			centroid(&r->b, c);
+			box_grow_box(&all.box, &r->b);
+			box_grow_point(&all.cbox, c);
+		}
+	}
+	if (n <= BVH_LEAF_MAX) { /* the root is always a node */
+		size_t idx;
+		if (alloc_node(&bd, &idx)) {
+			b->nodes[0].nchild = 1;
+			set_child_box(&b->nodes[0], 0, &all.box);
+			uint32_t leaf = make_leaf(&bd, &all);
+			b->nodes[0].child[0] = leaf;
+		}
+	} else if (parallel) {
+		build_root_parallel(&bd, &all);
+	} else {
+		build_node(&bd, &all);
+	}
+	if (!bd.ok)
+		goto nomem;
+	free(bd.refs);
+	return b;
+nomem:
+	free(bd.refs);
+	bvh_destroy(b);
+	srt_fail(err, SRT_ERR_NOMEM, "out of memory building the BVH");
+	return NULL;
+}
+
+void bvh_destroy(struct bvh *b)
+{
+	if (!b)
+		return;
+	free(b->nodes);
+	free(b->tris);
+	free(b->prims);
+	free(b);
+}
+
+size_t bvh_memory_bytes(const struct bvh *b)
+{
+	if (!b)
+		return 0;
+	return sizeof *b + b->cap_nodes * sizeof *b->nodes +
+	       b->cap_tris4 * sizeof *b->tris + b->cap_prims * sizeof *b->prims;
+}

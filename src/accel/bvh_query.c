@@ -1,0 +1,132 @@
+/* The BVH queries: per-ray setup, the choice of kernel set, and the scalar
+ * pieces both kernel sets share (generic leaves, the shadow filter). */
+#include <float.h>
+#include <stddef.h>
+
+#include "accel/bvh_kernels.h"
+#include "accel/linear.h"
+#include "geometry/board.h"
+#include "geometry/sphere.h"
+#include "scene/surface.h"
+
+/* False when no primitive can be hit: a non-finite origin or direction, a
+ * zero direction, or an empty or NaN range (the linear walk misses these
+ * too, primitive by primitive). */
+static bool ray_setup(const struct ray *r, struct bvh_ray *br)
+{
+	if (!v3_finite(r->origin) || !wt_ray_setup(r, &br->wt) ||
+	    !(r->tmin <= r->tmax))
+		return false;
+	br->ray = r;
+	double o[3] = {r->origin.x, r->origin.y, r->origin.z};
+	double d[3] = {r->dir.x, r->dir.y, r->dir.z};
+	for (int a = 0; a < 3; a++) {
+		double inv = 1.0 / d[a];
+		if (!isfinite(inv)) /* a zero or subnormal component */
+			inv = copysign(DBL_MAX, d[a]);
+		br->org[a] = o[a];
+		br->inv[a] = inv;
+		size_t lo = offsetof(struct bvh_node, lo) + (size_t)a * sizeof(double[BVH_WIDTH]);
+		size_t hi = offsetof(struct bvh_node, hi) + (size_t)a * sizeof(double[BVH_WIDTH]);
+		br->near_off[a] = signbit(inv) ? hi : lo;
+		br->far_off[a] = signbit(inv) ? lo : hi;
+	}
+	return true;
+}
+
+bool bvh_intersect(const struct bvh *b, const struct srt_scene *s, struct ray *r,
+		   struct hit *h)
+{
+	struct bvh_ray br;
+	if (b->nnodes == 0 || !ray_setup(r, &br))
+		return false;
+#ifdef BVH_HAVE_AVX2
+	if (b->simd)
+		return bvh_closest_avx2(b, s, &br, r, h);
+#endif
+	return bvh_closest_scalar(b, s, &br, r, h);
+}
+
+struct rgb bvh_transmittance(const struct bvh *b, const struct srt_scene *s,
+			     const struct ray *r)
+{
+	struct bvh_ray br;
+	if (b->nnodes == 0 || !ray_setup(r, &br))
+		return rgb(1, 1, 1);
+	bool overflow = false;
+	struct rgb through;
+#ifdef BVH_HAVE_AVX2
+	if (b->simd)
+		through = bvh_transmit_avx2(b, s, &br, &overflow);
+	else
+#endif
+		through = bvh_transmit_scalar(b, s, &br, &overflow);
+	/* a segment through more transparent objects than the set holds:
+	 * the linear walk has no such limit */
+	if (overflow)
+		return linear_transmittance(s, r, true);
+	return through;
+}
+
+bool bvh_prim_intersect(const struct srt_scene *s, const struct bvh_prim *p,
+			const struct bvh_ray *br, double tmax, struct tri_hit *out)
+{
+	const struct object *o = &s->objects[p->object];
+	struct ray r = *br->ray;
+	r.tmax = tmax;
+	out->alpha = out->beta = 0.0;
+	switch (o->kind) {
+	case SHAPE_SPHERE:
+		return sphere_intersect(o->w_center, o->w_radius, &r, &out->t);
+	case SHAPE_BOARD:
+		return board_intersect(&o->w_board, &r, &out->t, NULL, NULL);
+	case SHAPE_MESH: {
+		const struct mesh *m = o->w_mesh;
+		const uint32_t *v = m->tri[p->prim];
+		double a[3] = {m->pos[v[0]].x, m->pos[v[0]].y, m->pos[v[0]].z};
+		double b[3] = {m->pos[v[1]].x, m->pos[v[1]].y, m->pos[v[1]].z};
+		double c[3] = {m->pos[v[2]].x, m->pos[v[2]].y, m->pos[v[2]].z};
+		return wt_intersect3(&br->wt, a, b, c, r.tmin, tmax, out);
+	}
+	}
+	return false;
+}
+
+bool shadow_add(struct shadow_set *set, const struct srt_scene *s, uint32_t object,
+		uint32_t prim, double t)
+{
+	const struct object *o = &s->objects[object];
+	struct hit h = {.t = t, .object = (int)object, .prim = prim};
+	int mat = scene_hit_material(o, &h);
+	if (s->materials[mat].transparency <= 0.0)
+		return false;
+	for (int i = 0; i < set->n; i++) {
+		if (set->e[i].object != object)
+			continue;
+		if (t < set->e[i].t) {
+			set->e[i].t = t;
+			set->e[i].material = mat;
+		}
+		return true;
+	}
+	if (set->n == SHADOW_SET_MAX) {
+		set->overflow = true;
+		return true;
+	}
+	set->e[set->n].object = object;
+	set->e[set->n].material = mat;
+	set->e[set->n].t = t;
+	set->n++;
+	return true;
+}
+
+struct rgb shadow_product(const struct shadow_set *set, const struct srt_scene *s)
+{
+	struct rgb through = rgb(1, 1, 1);
+	for (int i = 0; i < set->n; i++) {
+		const struct srt_material *m = &s->materials[set->e[i].material];
+		through = rgb_mul(through, rgb_scale(rgb(m->color.r, m->color.g, m->color.b),
+						     m->transparency));
+	}
+	return through;
+}
