@@ -329,9 +329,32 @@ static void simd_matches_portable(void)
 	CHECK(bad == 0);
 }
 
-/* The environment switch of the portable path is read at commit. */
+static bool same_tree(const struct bvh *a, const struct bvh *b)
+{
+	return a->nnodes == b->nnodes && a->ntris4 == b->ntris4 && a->nprims == b->nprims &&
+	       !memcmp(a->nodes, b->nodes, a->nnodes * sizeof *a->nodes) &&
+	       !memcmp(a->tris, b->tris, a->ntris4 * sizeof *a->tris) &&
+	       (!a->nprims || !memcmp(a->prims, b->prims, a->nprims * sizeof *a->prims));
+}
+
+/* The environment switch of the portable path is read at commit; the
+ * build's vector binning and partition make the very same tree. */
 static void no_simd_switch(void)
 {
+	struct test_rng g = {12};
+	struct srt_scene *big = random_scene(&g, false);
+	scene_add_mesh(big, icosphere(6), -1, NULL, NULL); /* parallel build too */
+	CHECK(srt_scene_commit(big, NULL));
+	struct bvh *with = big->bvh;
+	big->bvh = NULL;
+	setenv("SEWERRT_NO_SIMD", "1", 1);
+	CHECK(srt_scene_commit(big, NULL));
+	unsetenv("SEWERRT_NO_SIMD");
+	CHECK(!big->bvh->simd);
+	CHECK(same_tree(with, big->bvh));
+	bvh_destroy(with);
+	srt_scene_destroy(big);
+
 	setenv("SEWERRT_NO_SIMD", "1", 1);
 	struct srt_scene *s = srt_scene_create(NULL);
 	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1, -1, NULL, NULL);

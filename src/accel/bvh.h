@@ -25,19 +25,25 @@
 #define BVH_GENERIC 0x40000000u
 #define BVH_INDEX_MAX 0x0fffffffu
 
-/* 224 bytes: the children's boxes as lo[axis][child], hi[axis][child]. */
+/* 128 bytes, two cache lines: the children's boxes as lo[axis][child],
+ * hi[axis][child], in single precision rounded outwards (a coordinate
+ * beyond float's range becomes an infinite bound, which the slab test
+ * takes without NaN). The kernels widen them to double before the slab
+ * test, so the ray stays in double precision; half the node of double
+ * boxes means half the memory traffic of a traversal. */
 struct bvh_node {
-	_Alignas(32) double lo[3][BVH_WIDTH];
-	double hi[3][BVH_WIDTH];
+	_Alignas(64) float lo[3][BVH_WIDTH];
+	float hi[3][BVH_WIDTH];
 	uint32_t child[BVH_WIDTH];
 	uint32_t nchild; /* children fill lanes 0 .. nchild - 1 */
 	uint32_t pad_[3];
 };
 
 /* Four triangles as v[vertex][axis][lane]; unused lanes hold NaN
- * vertices, which no ray hits. 320 bytes. */
+ * vertices, which no ray hits. 320 bytes, double precision: the
+ * watertight test runs on the mesh's own vertices. */
 struct bvh_tri4 {
-	_Alignas(32) double v[3][3][BVH_WIDTH];
+	_Alignas(64) double v[3][3][BVH_WIDTH];
 	uint32_t object[BVH_WIDTH];
 	uint32_t prim[BVH_WIDTH];
 };

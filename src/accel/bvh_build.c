@@ -8,6 +8,7 @@
 #define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE (Linux) */
 #include <stdlib.h>
 #include <string.h>
+#include <float.h>
 #include <pthread.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -141,7 +142,7 @@ static struct box prim_box(const struct srt_scene *s, uint32_t object, uint32_t 
 	return b;
 }
 
-/* 32-byte aligned memory for the vector loads. A big block is asked for
+/* 64-byte aligned memory: nodes on cache lines, vector loads aligned. A big block is asked for
  * in transparent huge pages where the system has them: a million
  * triangles need some 200 MB, and faulting that in 4 KB pages costs a
  * quarter of the build. */
@@ -149,7 +150,7 @@ static void *big_alloc(size_t size)
 {
 	const size_t huge = (size_t)2 << 20;
 	if (size < 2 * huge)
-		return aligned_alloc(32, (size + 31) / 32 * 32);
+		return aligned_alloc(64, (size + 63) / 64 * 64);
 	size = (size + huge - 1) / huge * huge;
 	void *p = aligned_alloc(huge, size);
 #ifdef MADV_HUGEPAGE
@@ -191,10 +192,71 @@ static size_t bin_of(double c, double lo, double scale, int nb)
 
 /* Moves the primitives of in with bin < split along axis to the front,
  * or halves in by index when axis < 0; fills both sides' bounds. */
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+#include <immintrin.h>
+#define BVH_BUILD_AVX2 1
+
+/* partition with the bounds kept in registers, four lanes at a time: the
+ * same sides and the same bounds (min and max are exact; the centroid is
+ * the same 0.5 lo + 0.5 hi). */
+__attribute__((target("avx2"))) static void
+partition_avx2(struct bref *refs, const struct range *in, int axis, size_t split, double lo,
+	       double scale, int nb, struct range *l, struct range *r)
+{
+	size_t mid = in->begin + (in->end - in->begin) / 2;
+	size_t i = in->begin, j = in->end;
+	__m256d half = _mm256_set1_pd(0.5);
+	__m256d inf = _mm256_set1_pd(INFINITY), ninf = _mm256_set1_pd(-INFINITY);
+	__m256d llo = inf, lhi = ninf, lclo = inf, lchi = ninf;
+	__m256d rlo = inf, rhi = ninf, rclo = inf, rchi = ninf;
+	while (i < j) {
+		__m256d blo = _mm256_load_pd(refs[i].b.lo), bhi = _mm256_load_pd(refs[i].b.hi);
+		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, blo), _mm256_mul_pd(half, bhi));
+		bool left = axis >= 0 ? bin_of(0.5 * refs[i].b.lo[axis] + 0.5 * refs[i].b.hi[axis],
+					      lo, scale, nb) < split
+				      : i < mid;
+		if (left) {
+			llo = _mm256_min_pd(blo, llo);
+			lhi = _mm256_max_pd(bhi, lhi);
+			lclo = _mm256_min_pd(c, lclo);
+			lchi = _mm256_max_pd(c, lchi);
+			i++;
+		} else {
+			j--;
+			struct bref t = refs[i];
+			refs[i] = refs[j];
+			refs[j] = t;
+			rlo = _mm256_min_pd(blo, rlo);
+			rhi = _mm256_max_pd(bhi, rhi);
+			rclo = _mm256_min_pd(c, rclo);
+			rchi = _mm256_max_pd(c, rchi);
+		}
+	}
+	_mm256_store_pd(l->box.lo, llo);
+	_mm256_store_pd(l->box.hi, lhi);
+	_mm256_store_pd(l->cbox.lo, lclo);
+	_mm256_store_pd(l->cbox.hi, lchi);
+	_mm256_store_pd(r->box.lo, rlo);
+	_mm256_store_pd(r->box.hi, rhi);
+	_mm256_store_pd(r->cbox.lo, rclo);
+	_mm256_store_pd(r->cbox.hi, rchi);
+	l->begin = in->begin;
+	l->end = r->begin = i;
+	r->end = in->end;
+	l->depth = r->depth = in->depth + 1;
+}
+#endif
+
 static void partition(struct builder *bd, const struct range *in, int axis, size_t split,
 		      double lo, double scale, int nb, struct range *l, struct range *r)
 {
 	struct bref *refs = bd->refs;
+#ifdef BVH_BUILD_AVX2
+	if (bd->bvh->simd) {
+		partition_avx2(refs, in, axis, split, lo, scale, nb, l, r);
+		return;
+	}
+#endif
 	size_t mid = in->begin + (in->end - in->begin) / 2;
 	size_t i = in->begin, j = in->end;
 	l->box = r->box = l->cbox = r->cbox = box_empty();
@@ -244,10 +306,7 @@ static void bin_refs(const struct bref *refs, const struct range *in, const doub
 	}
 }
 
-#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
-#include <immintrin.h>
-#define BVH_BUILD_AVX2 1
-
+#ifdef BVH_BUILD_AVX2
 /* bin_refs with the box corners and centroids four lanes at a time; the
  * same bins come out (min and max are exact, the bin index is computed by
  * the same operations and clamped as bin_of does). */
@@ -407,10 +466,32 @@ static uint32_t make_leaf(struct builder *bd, const struct range *r)
 	return BVH_LEAF | (uint32_t)b->ntris4++;
 }
 
-/* A child's box in lane k, widened by 2^-40 of its largest coordinate:
- * thousands of ulps, so that a hit a primitive's own test finds (with its
- * own rounding) lies inside every box above it. The slab test's rounding
- * is covered separately (bvh_traverse.h). */
+/* The float at or below x (-inf below float's range), and at or above. */
+static float float_down(double x)
+{
+	if (!(x >= -FLT_MAX))
+		return -INFINITY;
+	if (x >= FLT_MAX)
+		return FLT_MAX;
+	float f = (float)x;
+	return (double)f > x ? nextafterf(f, -INFINITY) : f;
+}
+
+static float float_up(double x)
+{
+	if (!(x <= FLT_MAX))
+		return INFINITY;
+	if (x <= -FLT_MAX)
+		return -FLT_MAX;
+	float f = (float)x;
+	return (double)f < x ? nextafterf(f, INFINITY) : f;
+}
+
+/* A child's box in lane k, widened by 2^-40 of its largest coordinate
+ * (thousands of ulps, so that a hit a primitive's own test finds, with
+ * its own rounding, lies inside every box above it), then rounded
+ * outwards to float. The slab test's rounding is covered separately
+ * (bvh_kernels.h). */
 static void set_child_box(struct bvh_node *n, int k, const struct box *b)
 {
 	double m = 0.0;
@@ -418,8 +499,8 @@ static void set_child_box(struct bvh_node *n, int k, const struct box *b)
 		m = fmax(m, fmax(fabs(b->lo[a]), fabs(b->hi[a])));
 	double pad = m * 0x1p-40;
 	for (int a = 0; a < 3; a++) {
-		n->lo[a][k] = b->lo[a] - pad;
-		n->hi[a][k] = b->hi[a] + pad;
+		n->lo[a][k] = float_down(b->lo[a] - pad);
+		n->hi[a][k] = float_up(b->hi[a] + pad);
 	}
 }
 

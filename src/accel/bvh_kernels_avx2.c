@@ -13,28 +13,40 @@
 
 BVH_TARGET static inline __m256d load_plane(const struct bvh_node *n, size_t off)
 {
-	return _mm256_load_pd((const double *)((const char *)n + off));
+	return _mm256_cvtps_pd(_mm_load_ps((const float *)((const char *)n + off)));
 }
 
+/* The slab distances of axis a: (plane - origin) / direction. */
+#define SLAB(plane, a)                                                  \
+	_mm256_mul_pd(_mm256_sub_pd(load_plane(n, r->plane[a]),          \
+				    _mm256_set1_pd(r->org[a])),          \
+		      _mm256_set1_pd(r->inv[a]))
+
+/* Written out axis by axis: a loop over arrays of vectors is kept in
+ * memory by the compiler at -O2, and the node test is the inner loop. */
 BVH_TARGET static inline unsigned node_hits(const struct bvh_node *n,
 					    const struct bvh_ray *r, double tmax,
 					    double tn[BVH_WIDTH])
 {
-	__m256d tnear[3], tfar[3];
-	for (int a = 0; a < 3; a++) {
-		__m256d o = _mm256_set1_pd(r->org[a]), inv = _mm256_set1_pd(r->inv[a]);
-		tnear[a] = _mm256_mul_pd(_mm256_sub_pd(load_plane(n, r->near_off[a]), o), inv);
-		tfar[a] = _mm256_mul_pd(_mm256_sub_pd(load_plane(n, r->far_off[a]), o), inv);
-	}
-	__m256d t0 = _mm256_max_pd(_mm256_max_pd(tnear[0], tnear[1]),
-				   _mm256_max_pd(tnear[2], _mm256_set1_pd(r->ray->tmin)));
-	__m256d t1 = _mm256_min_pd(_mm256_min_pd(tfar[0], tfar[1]), tfar[2]);
+	__m256d nx = SLAB(near_off, 0), ny = SLAB(near_off, 1), nz = SLAB(near_off, 2);
+	__m256d fx = SLAB(far_off, 0), fy = SLAB(far_off, 1), fz = SLAB(far_off, 2);
+	__m256d t0 = _mm256_max_pd(_mm256_max_pd(nx, ny),
+				   _mm256_max_pd(nz, _mm256_set1_pd(r->ray->tmin)));
+	__m256d t1 = _mm256_min_pd(_mm256_min_pd(fx, fy), fz);
 	t1 = _mm256_min_pd(_mm256_mul_pd(t1, _mm256_set1_pd(BVH_TFAR_SCALE)),
 			   _mm256_set1_pd(tmax));
 	_mm256_storeu_pd(tn, t0);
 	unsigned mask = (unsigned)_mm256_movemask_pd(_mm256_cmp_pd(t0, t1, _CMP_LE_OQ));
 	return mask & ((1u << n->nchild) - 1u);
 }
+
+/* One vertex of the four triangles, translated and sheared (wt_intersect3). */
+#define SHEAR(vi, X, Y, Z)                                                          \
+	__m256d Z = _mm256_sub_pd(_mm256_load_pd(q->v[vi][kz]), oz);                \
+	__m256d X = _mm256_sub_pd(_mm256_sub_pd(_mm256_load_pd(q->v[vi][kx]), ox),  \
+				  _mm256_mul_pd(sx, Z));                           \
+	__m256d Y = _mm256_sub_pd(_mm256_sub_pd(_mm256_load_pd(q->v[vi][ky]), oy),  \
+				  _mm256_mul_pd(sy, Z))
 
 BVH_TARGET static inline unsigned tri4_hits(const struct bvh_tri4 *q,
 					    const struct bvh_ray *r, double tmax,
@@ -47,18 +59,12 @@ BVH_TARGET static inline unsigned tri4_hits(const struct bvh_tri4 *q,
 		oz = _mm256_set1_pd(w->org[kz]);
 	__m256d sx = _mm256_set1_pd(w->sx), sy = _mm256_set1_pd(w->sy),
 		sz = _mm256_set1_pd(w->sz);
-	__m256d px[3], py[3], pz[3];
-	for (int v = 0; v < 3; v++) {
-		pz[v] = _mm256_sub_pd(_mm256_load_pd(q->v[v][kz]), oz);
-		px[v] = _mm256_sub_pd(_mm256_sub_pd(_mm256_load_pd(q->v[v][kx]), ox),
-				      _mm256_mul_pd(sx, pz[v]));
-		py[v] = _mm256_sub_pd(_mm256_sub_pd(_mm256_load_pd(q->v[v][ky]), oy),
-				      _mm256_mul_pd(sy, pz[v]));
-	}
-	/* a = 0, b = 1, c = 2, as in wt_intersect3 */
-	__m256d u = _mm256_sub_pd(_mm256_mul_pd(px[2], py[1]), _mm256_mul_pd(py[2], px[1]));
-	__m256d v = _mm256_sub_pd(_mm256_mul_pd(px[0], py[2]), _mm256_mul_pd(py[0], px[2]));
-	__m256d ww = _mm256_sub_pd(_mm256_mul_pd(px[1], py[0]), _mm256_mul_pd(py[1], px[0]));
+	SHEAR(0, ax, ay, az);
+	SHEAR(1, bx, by, bz);
+	SHEAR(2, cx, cy, cz);
+	__m256d u = _mm256_sub_pd(_mm256_mul_pd(cx, by), _mm256_mul_pd(cy, bx));
+	__m256d v = _mm256_sub_pd(_mm256_mul_pd(ax, cy), _mm256_mul_pd(ay, cx));
+	__m256d ww = _mm256_sub_pd(_mm256_mul_pd(bx, ay), _mm256_mul_pd(by, ax));
 	__m256d zero = _mm256_setzero_pd();
 	__m256d neg = _mm256_or_pd(_mm256_or_pd(_mm256_cmp_pd(u, zero, _CMP_LT_OQ),
 						_mm256_cmp_pd(v, zero, _CMP_LT_OQ)),
@@ -67,19 +73,20 @@ BVH_TARGET static inline unsigned tri4_hits(const struct bvh_tri4 *q,
 						_mm256_cmp_pd(v, zero, _CMP_GT_OQ)),
 				   _mm256_cmp_pd(ww, zero, _CMP_GT_OQ));
 	__m256d det = _mm256_add_pd(_mm256_add_pd(u, v), ww);
+	/* lanes that fail the edge test (or are NaN padding) end here */
+	__m256d ok = _mm256_andnot_pd(_mm256_and_pd(neg, pos),
+				      _mm256_cmp_pd(det, zero, _CMP_NEQ_OQ));
+	if (!_mm256_movemask_pd(ok))
+		return 0;
 	__m256d inv = _mm256_div_pd(_mm256_set1_pd(1.0), det);
 	__m256d b0 = _mm256_mul_pd(u, inv), b1 = _mm256_mul_pd(v, inv),
 		b2 = _mm256_mul_pd(ww, inv);
-	__m256d tt = _mm256_add_pd(
-		_mm256_add_pd(_mm256_mul_pd(b0, _mm256_mul_pd(sz, pz[0])),
-			      _mm256_mul_pd(b1, _mm256_mul_pd(sz, pz[1]))),
-		_mm256_mul_pd(b2, _mm256_mul_pd(sz, pz[2])));
-	__m256d ok = _mm256_and_pd(_mm256_cmp_pd(det, zero, _CMP_NEQ_OQ),
-				   _mm256_and_pd(_mm256_cmp_pd(tt, _mm256_set1_pd(r->ray->tmin),
-							       _CMP_GT_OQ),
-						 _mm256_cmp_pd(tt, _mm256_set1_pd(tmax),
-							       _CMP_LT_OQ)));
-	ok = _mm256_andnot_pd(_mm256_and_pd(neg, pos), ok);
+	__m256d tt = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(b0, _mm256_mul_pd(sz, az)),
+						 _mm256_mul_pd(b1, _mm256_mul_pd(sz, bz))),
+				   _mm256_mul_pd(b2, _mm256_mul_pd(sz, cz)));
+	ok = _mm256_and_pd(ok, _mm256_and_pd(_mm256_cmp_pd(tt, _mm256_set1_pd(r->ray->tmin),
+							   _CMP_GT_OQ),
+					     _mm256_cmp_pd(tt, _mm256_set1_pd(tmax), _CMP_LT_OQ)));
 	unsigned mask = (unsigned)_mm256_movemask_pd(ok);
 	if (mask) {
 		_mm256_storeu_pd(t, tt);

@@ -21,8 +21,8 @@ static inline unsigned node_hits(const struct bvh_node *n, const struct bvh_ray 
 	for (int k = 0; k < BVH_WIDTH; k++) {
 		double tnear[3], tfar[3];
 		for (int a = 0; a < 3; a++) {
-			double nearp = ((const double *)(base + r->near_off[a]))[k];
-			double farp = ((const double *)(base + r->far_off[a]))[k];
+			double nearp = ((const float *)(base + r->near_off[a]))[k];
+			double farp = ((const float *)(base + r->far_off[a]))[k];
 			tnear[a] = (nearp - r->org[a]) * r->inv[a];
 			tfar[a] = (farp - r->org[a]) * r->inv[a];
 		}

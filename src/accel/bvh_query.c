@@ -26,8 +26,8 @@ static bool ray_setup(const struct ray *r, struct bvh_ray *br)
 			inv = copysign(DBL_MAX, d[a]);
 		br->org[a] = o[a];
 		br->inv[a] = inv;
-		size_t lo = offsetof(struct bvh_node, lo) + (size_t)a * sizeof(double[BVH_WIDTH]);
-		size_t hi = offsetof(struct bvh_node, hi) + (size_t)a * sizeof(double[BVH_WIDTH]);
+		size_t lo = offsetof(struct bvh_node, lo) + (size_t)a * sizeof(float[BVH_WIDTH]);
+		size_t hi = offsetof(struct bvh_node, hi) + (size_t)a * sizeof(float[BVH_WIDTH]);
 		br->near_off[a] = signbit(inv) ? hi : lo;
 		br->far_off[a] = signbit(inv) ? lo : hi;
 	}
