@@ -26,7 +26,7 @@ static bool shoot(const struct srt_scene *s, struct vec3 o, struct vec3 d,
 		  struct hit *h, struct surface *surf)
 {
 	struct ray r = {o, d, 0.0, INFINITY};
-	if (!scene_intersect(s, &r, h, true))
+	if (!scene_intersect(s, &r, h, QUERY_LINEAR_BOUNDS))
 		return false;
 	scene_surface(s, &r, h, surf);
 	return true;
@@ -512,6 +512,9 @@ static void closed_mesh_does_not_leak(void)
 			leaks++;
 		else if (v3_dot(sf.ng, d) <= 0)
 			wrong_side++;
+		struct ray rb = {p, d, 0.0, INFINITY};
+		struct hit hb;
+		leaks += !scene_intersect(s, &rb, &hb, QUERY_BVH) || hb.prim != h.prim;
 	}
 	CHECK(leaks == 0);
 	CHECK(wrong_side == 0);
@@ -610,23 +613,26 @@ static void check_real_mesh(const char *path)
 
 	struct test_rng rng = {777};
 	size_t step = m->ntri / 256 + 1;
-	int missed = 0;
+	int missed = 0, missed_bvh = 0;
 	for (size_t t = 0; t < m->ntri; t += step) {
 		struct vec3 n = face_normal(m, t);
 		const uint32_t *v = m->tri[t];
 		double e = fmax(v3_len(v3_sub(m->pos[v[1]], m->pos[v[0]])),
 				fmax(v3_len(v3_sub(m->pos[v[2]], m->pos[v[1]])),
 				     v3_len(v3_sub(m->pos[v[0]], m->pos[v[2]]))));
-		if (v3_dot(n, n) < 1e-12 * e * e * e * e)
-			continue; /* a sliver: its centroid is not well defined */
+		if (v3_dot(n, n) <= 1e-12 * e * e * e * e)
+			continue; /* a sliver or a point (spider.obj has one): its
+				     centroid is not well defined */
 		struct vec3 c = v3_scale(v3_add(v3_add(m->pos[v[0]], m->pos[v[1]]),
 						m->pos[v[2]]), 1.0 / 3);
 		struct vec3 from = v3_madd(c, random_dir(&rng), 4 * o->bound.radius + 1);
-		struct ray r = {from, v3_sub(c, from), 0.0, 1.0 + 1e-9};
+		struct ray r = {from, v3_sub(c, from), 0.0, 1.0 + 1e-9}, rb = r;
 		struct hit h;
-		missed += !scene_intersect(s, &r, &h, true);
+		missed += !scene_intersect(s, &r, &h, QUERY_LINEAR_BOUNDS);
+		missed_bvh += !scene_intersect(s, &rb, &h, QUERY_BVH);
 	}
 	CHECK(missed == 0);
+	CHECK(missed_bvh == 0);
 out:
 	srt_scene_destroy(s);
 }

@@ -31,7 +31,7 @@ static void pivot_moves_sphere(void)
 	/* a ray down the z axis at y = 2 meets it at z = 6 */
 	struct ray r = {v3(0, 2, 20), v3(0, 0, -1), 0, INFINITY};
 	struct hit h;
-	CHECK(scene_intersect(s, &r, &h, true));
+	CHECK(scene_intersect(s, &r, &h, QUERY_LINEAR_BOUNDS));
 	CHECK_NEAR(h.t, 14.0, 1e-12);
 	srt_scene_destroy(s);
 }
@@ -67,9 +67,9 @@ static void board_world_geometry(void)
 	struct ray in = {v3(1.9, 0.9, 0), v3(0, 0, -1), 0, INFINITY};
 	struct ray out = {v3(2.1, 0, 0), v3(0, 0, -1), 0, INFINITY};
 	struct hit h;
-	CHECK(scene_intersect(s, &in, &h, true));
+	CHECK(scene_intersect(s, &in, &h, QUERY_LINEAR_BOUNDS));
 	CHECK_NEAR(h.t, 3.0, 1e-12);
-	CHECK(!scene_intersect(s, &out, &h, true));
+	CHECK(!scene_intersect(s, &out, &h, QUERY_LINEAR_BOUNDS));
 	/* commit gave the material-less board the default material */
 	CHECK(s->objects[0].material == 0 && s->nmaterials == 1);
 	srt_scene_destroy(s);
@@ -84,13 +84,13 @@ static void closest_hit_of_many(void)
 	CHECK(srt_scene_commit(s, NULL));
 	struct ray r = {v3(0, 0, 10), v3(0, 0, -1), 0, INFINITY};
 	struct hit h;
-	CHECK(scene_intersect(s, &r, &h, true));
+	CHECK(scene_intersect(s, &r, &h, QUERY_LINEAR_BOUNDS));
 	CHECK(h.object == 0);
 	CHECK_NEAR(h.t, 9.0, 1e-12);
 	CHECK_NEAR(r.tmax, 9.0, 1e-12); /* the hit shrank the ray */
 	/* the same answer without the bounding spheres */
 	struct ray r2 = {v3(0, 0, -20), v3(0, 0, 1), 0, INFINITY};
-	CHECK(scene_intersect(s, &r2, &h, false));
+	CHECK(scene_intersect(s, &r2, &h, QUERY_LINEAR));
 	CHECK(h.object == 4);
 	CHECK_NEAR(h.t, 7.0, 1e-12);
 	srt_scene_destroy(s);
@@ -110,12 +110,12 @@ static void shadow_through_glass_is_filtered(void)
 	CHECK(srt_scene_add_sphere(s, (struct srt_vec3){0, 0, -5}, 1, -1, NULL, NULL) == 1);
 	CHECK(srt_scene_commit(s, NULL));
 	struct ray r = {v3(0, 0, 5), v3(0, 0, -1), 0, 8.0}; /* stops short of sphere 2 */
-	struct rgb t = scene_transmittance(s, &r, true);
+	struct rgb t = scene_transmittance(s, &r, QUERY_LINEAR_BOUNDS);
 	CHECK_NEAR(t.r, 0.5, 1e-15);
 	CHECK_NEAR(t.g, 0.25, 1e-15);
 	CHECK_NEAR(t.b, 0.0, 1e-15);
 	r.tmax = 20.0;
-	t = scene_transmittance(s, &r, true);
+	t = scene_transmittance(s, &r, QUERY_LINEAR_BOUNDS);
 	CHECK(t.r == 0.0 && t.g == 0.0 && t.b == 0.0);
 	srt_scene_destroy(s);
 }
