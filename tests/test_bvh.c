@@ -407,7 +407,8 @@ static void icosphere_does_not_leak(void)
 
 /* Rays aimed exactly at the mesh's vertices and at the midpoints of its
  * edges, from the centre and from outside: the watertight test hits every
- * one; the thesis's two-phase test misses some (printed, not checked). */
+ * one; the thesis's two-phase test misses some (printed, not checked: a
+ * sample of one ray in 13, the linear walk being slow). */
 static void shared_edges_and_vertices(void)
 {
 	struct srt_scene *s = srt_scene_create(NULL);
@@ -425,14 +426,17 @@ static void shared_edges_and_vertices(void)
 					struct vec3 d = v3_sub(targets[j], origins[o]);
 					struct ray r = {origins[o], d, 0.0, INFINITY}, r2 = r;
 					struct hit h;
-					aimed++;
 					lost += !scene_intersect(s, &r, &h, QUERY_BVH);
-					lost_thesis += !scene_intersect(s, &r2, &h, QUERY_LINEAR);
+					/* the linear walk is slow: one ray in 13 (prime to
+					 * the 12 a triangle aims) */
+					if (aimed++ % 13 == 0)
+						lost_thesis += !scene_intersect(s, &r2, &h,
+										QUERY_LINEAR);
 				}
 			}
 		}
-	printf("  %ld rays at edges and vertices: watertight missed %ld, thesis %ld\n", aimed,
-	       lost, lost_thesis);
+	printf("  %ld rays at edges and vertices: watertight missed %ld; the thesis's test "
+	       "%ld of %ld\n", aimed, lost, lost_thesis, (aimed + 12) / 13);
 	CHECK(lost == 0);
 	srt_scene_destroy(s);
 }
