@@ -35,7 +35,9 @@ struct bvh_node {
 	_Alignas(64) float lo[3][BVH_WIDTH];
 	float hi[3][BVH_WIDTH];
 	uint32_t child[BVH_WIDTH];
-	uint32_t nchild; /* children fill lanes 0 .. nchild - 1 */
+	uint32_t nchild; /* children fill lanes 0 .. nchild - 1; the boxes of
+			    the lanes after are lo = +inf, hi = -inf, which the
+			    slab test misses whatever the direction's signs */
 	uint32_t pad_[3];
 };
 

@@ -514,6 +514,11 @@ static bool alloc_node(struct builder *bd, size_t *idx)
 	*idx = b->nnodes++;
 	struct bvh_node *n = &b->nodes[*idx];
 	memset(n, 0, sizeof *n);
+	for (int a = 0; a < 3; a++)
+		for (int k = 0; k < BVH_WIDTH; k++) {
+			n->lo[a][k] = INFINITY;
+			n->hi[a][k] = -INFINITY;
+		}
 	return true;
 }
 

@@ -12,6 +12,7 @@
 
 struct bvh_ray {
 	const struct ray *ray;
+	double tmin; /* of ray, at hand */
 	double org[3];
 	/* 1 / dir, a zero component as +-DBL_MAX: (lo - o) * inv is then
 	 * never 0 * inf = NaN, and a ray lying in a slab's plane is inside it

@@ -31,13 +31,13 @@ BVH_TARGET static inline unsigned node_hits(const struct bvh_node *n,
 	__m256d nx = SLAB(near_off, 0), ny = SLAB(near_off, 1), nz = SLAB(near_off, 2);
 	__m256d fx = SLAB(far_off, 0), fy = SLAB(far_off, 1), fz = SLAB(far_off, 2);
 	__m256d t0 = _mm256_max_pd(_mm256_max_pd(nx, ny),
-				   _mm256_max_pd(nz, _mm256_set1_pd(r->ray->tmin)));
+				   _mm256_max_pd(nz, _mm256_set1_pd(r->tmin)));
 	__m256d t1 = _mm256_min_pd(_mm256_min_pd(fx, fy), fz);
 	t1 = _mm256_min_pd(_mm256_mul_pd(t1, _mm256_set1_pd(BVH_TFAR_SCALE)),
 			   _mm256_set1_pd(tmax));
 	_mm256_storeu_pd(tn, t0);
 	unsigned mask = (unsigned)_mm256_movemask_pd(_mm256_cmp_pd(t0, t1, _CMP_LE_OQ));
-	return mask & ((1u << n->nchild) - 1u);
+	return mask; /* empty lanes never hit (bvh.h) */
 }
 
 /* One vertex of the four triangles, translated and sheared (wt_intersect3). */
@@ -84,7 +84,7 @@ BVH_TARGET static inline unsigned tri4_hits(const struct bvh_tri4 *q,
 	__m256d tt = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(b0, _mm256_mul_pd(sz, az)),
 						 _mm256_mul_pd(b1, _mm256_mul_pd(sz, bz))),
 				   _mm256_mul_pd(b2, _mm256_mul_pd(sz, cz)));
-	ok = _mm256_and_pd(ok, _mm256_and_pd(_mm256_cmp_pd(tt, _mm256_set1_pd(r->ray->tmin),
+	ok = _mm256_and_pd(ok, _mm256_and_pd(_mm256_cmp_pd(tt, _mm256_set1_pd(r->tmin),
 							   _CMP_GT_OQ),
 					     _mm256_cmp_pd(tt, _mm256_set1_pd(tmax), _CMP_LT_OQ)));
 	unsigned mask = (unsigned)_mm256_movemask_pd(ok);

@@ -26,14 +26,14 @@ static inline unsigned node_hits(const struct bvh_node *n, const struct bvh_ray 
 			tnear[a] = (nearp - r->org[a]) * r->inv[a];
 			tfar[a] = (farp - r->org[a]) * r->inv[a];
 		}
-		double t0 = vmax(vmax(tnear[0], tnear[1]), vmax(tnear[2], r->ray->tmin));
+		double t0 = vmax(vmax(tnear[0], tnear[1]), vmax(tnear[2], r->tmin));
 		double t1 = vmin(vmin(tfar[0], tfar[1]), tfar[2]);
 		t1 = vmin(t1 * BVH_TFAR_SCALE, tmax);
 		tn[k] = t0;
 		if (t0 <= t1)
 			mask |= 1u << k;
 	}
-	return mask & ((1u << n->nchild) - 1u);
+	return mask; /* empty lanes never hit (bvh.h) */
 }
 
 static inline unsigned tri4_hits(const struct bvh_tri4 *q, const struct bvh_ray *r,
@@ -49,7 +49,7 @@ static inline unsigned tri4_hits(const struct bvh_tri4 *q, const struct bvh_ray 
 			c[k] = q->v[2][k][l];
 		}
 		struct tri_hit th;
-		if (wt_intersect3(&r->wt, a, b, c, r->ray->tmin, tmax, &th)) {
+		if (wt_intersect3(&r->wt, a, b, c, r->tmin, tmax, &th)) {
 			t[l] = th.t;
 			al[l] = th.alpha;
 			be[l] = th.beta;

@@ -18,6 +18,7 @@ static bool ray_setup(const struct ray *r, struct bvh_ray *br)
 	    !(r->tmin <= r->tmax))
 		return false;
 	br->ray = r;
+	br->tmin = r->tmin;
 	double o[3] = {r->origin.x, r->origin.y, r->origin.z};
 	double d[3] = {r->dir.x, r->dir.y, r->dir.z};
 	for (int a = 0; a < 3; a++) {
