@@ -2,11 +2,13 @@
  * (each sphere, each board, each triangle of each mesh): four children a
  * node (a BVH4, as in Embree), built by a binned surface-area heuristic
  * (Wald, "On fast construction of SAH-based bounding volume hierarchies",
- * IRT 2007). Boxes are double precision, laid out structure-of-arrays so
- * that one AVX2 register holds one coordinate of all four children; leaves
- * hold up to four triangles the same way, tested four at once by the
- * watertight test (geometry/triangle_wt.h). Spheres and boards sit in
- * small generic leaves tested by their own kernels. */
+ * IRT 2007). A node holds its four children's boxes structure-of-arrays
+ * (single precision, rounded outwards), widened to double so that one
+ * AVX2 register holds one plane of all four; leaves hold up to four
+ * triangles the same way in double, tested four at once by the watertight
+ * test (geometry/triangle_wt.h). Spheres and boards sit in small generic
+ * leaves tested by their own kernels. The build runs the root's subtrees
+ * on threads of their own for big scenes. */
 #ifndef SRT_ACCEL_BVH_H
 #define SRT_ACCEL_BVH_H
 

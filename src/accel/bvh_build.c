@@ -1,10 +1,7 @@
-/* BVH4 construction by binned SAH (Wald 2007): the primitives' boxes are
- * binned by centroid into NBINS slabs along each axis of the node's
- * centroid bounds, and the cheapest of the NBINS - 1 planes per axis is
- * taken, by the surface-area cost A_left N_left + A_right N_right
- * (MacDonald and Booth 1990), N counted in leaf blocks of four. A node of
- * four children is made as Embree does: split the set, then split the
- * child with the largest surface again, until there are four. */
+/* BVH4 construction: a node of four children is made as Embree does,
+ * split the set by the SAH (accel/bvh_sah.c), then split the child with
+ * the largest surface again, until there are four. Leaves of up to four
+ * primitives; big scenes build the root's subtrees on threads. */
 #define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE (Linux) */
 #include <stdlib.h>
 #include <string.h>
@@ -14,48 +11,11 @@
 #include <unistd.h>
 
 #include "accel/bvh.h"
+#include "accel/bvh_sah.h"
 #include "core/error.h"
 
-#define NBINS 32
-/* Small sets get fewer bins: the bins' fixed cost would dominate them. */
-static int bins_for(size_t n)
-{
-	return n >= 2 * NBINS ? NBINS : n < 16 ? 8 : (int)(n / 2);
-}
-/* Below this many binary splits on a path the SAH decides; deeper, plain
- * halving does, so the depth stays below 40 + 28 levels whatever the input
- * (the traversal stack in bvh_traverse.h relies on it). */
-#define SAH_DEPTH_MAX 40
-
-/* Four lanes, the last unused, so that one AVX2 register holds a corner. */
-struct box {
-	_Alignas(32) double lo[4], hi[4];
-};
-
-/* A primitive while building: its box, and who it is in the spare lanes
- * (object in lo[3], prim in hi[3]; integers below 2^32 are exact doubles),
- * which keeps a reference at two vector loads. */
-struct bref {
-	struct box b;
-};
-
-static uint32_t ref_object(const struct bref *r)
-{
-	return (uint32_t)r->b.lo[3];
-}
-
-static uint32_t ref_prim(const struct bref *r)
-{
-	return (uint32_t)r->b.hi[3];
-}
-
-struct range {
-	size_t begin, end;
-	struct box box;  /* of the primitives */
-	struct box cbox; /* of their centroids */
-	int depth;
-};
-
+/* One build (or one subtree of a parallel build): the scene, the shared
+ * reference array, the arrays it fills. */
 struct builder {
 	const struct srt_scene *s;
 	struct bref *refs;
@@ -63,54 +23,10 @@ struct builder {
 	bool ok;
 };
 
-static struct box box_empty(void)
-{
-	return (struct box){{INFINITY, INFINITY, INFINITY, INFINITY},
-			    {-INFINITY, -INFINITY, -INFINITY, -INFINITY}};
-}
-
-static void box_grow_point(struct box *b, const double p[3])
-{
-	for (int k = 0; k < 3; k++) {
-		b->lo[k] = p[k] < b->lo[k] ? p[k] : b->lo[k];
-		b->hi[k] = p[k] > b->hi[k] ? p[k] : b->hi[k];
-	}
-}
-
-static void box_grow_box(struct box *b, const struct box *o)
-{
-	for (int k = 0; k < 4; k++) { /* four lanes: the compiler may pair them */
-		b->lo[k] = o->lo[k] < b->lo[k] ? o->lo[k] : b->lo[k];
-		b->hi[k] = o->hi[k] > b->hi[k] ? o->hi[k] : b->hi[k];
-	}
-}
-
 static void box_grow_vec(struct box *b, struct vec3 v)
 {
 	double p[3] = {v.x, v.y, v.z};
 	box_grow_point(b, p);
-}
-
-static void centroid(const struct box *b, double c[3])
-{
-	for (int k = 0; k < 3; k++)
-		c[k] = 0.5 * b->lo[k] + 0.5 * b->hi[k]; /* no overflow near 1e150 */
-}
-
-/* Half the surface area, extents scaled by s (so that the SAH sums stay
- * finite for boxes near SRT_MAX_COORD). */
-static double half_area(const struct box *b, double s)
-{
-	double dx = (b->hi[0] - b->lo[0]) * s, dy = (b->hi[1] - b->lo[1]) * s,
-	       dz = (b->hi[2] - b->lo[2]) * s;
-	if (!(dx >= 0.0)) /* an empty box */
-		return 0.0;
-	return dx * dy + dy * dz + dz * dx;
-}
-
-static double blocks(size_t n)
-{
-	return (double)((n + BVH_LEAF_MAX - 1) / BVH_LEAF_MAX);
 }
 
 static struct box prim_box(const struct srt_scene *s, uint32_t object, uint32_t prim)
@@ -178,233 +94,6 @@ static bool grow_aligned(void **arr, size_t *cap, size_t n, size_t elem)
 	*arr = p;
 	*cap = nc;
 	return true;
-}
-
-static size_t bin_of(double c, double lo, double scale, int nb)
-{
-	double f = (c - lo) * scale;
-	if (!(f > 0.0))
-		return 0;
-	if (f >= nb - 1)
-		return (size_t)nb - 1;
-	return (size_t)f;
-}
-
-/* Moves the primitives of in with bin < split along axis to the front,
- * or halves in by index when axis < 0; fills both sides' bounds. */
-#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
-#include <immintrin.h>
-#define BVH_BUILD_AVX2 1
-
-/* partition with the bounds kept in registers, four lanes at a time: the
- * same sides and the same bounds (min and max are exact; the centroid is
- * the same 0.5 lo + 0.5 hi). */
-__attribute__((target("avx2"))) static void
-partition_avx2(struct bref *refs, const struct range *in, int axis, size_t split, double lo,
-	       double scale, int nb, struct range *l, struct range *r)
-{
-	size_t mid = in->begin + (in->end - in->begin) / 2;
-	size_t i = in->begin, j = in->end;
-	__m256d half = _mm256_set1_pd(0.5);
-	__m256d inf = _mm256_set1_pd(INFINITY), ninf = _mm256_set1_pd(-INFINITY);
-	__m256d llo = inf, lhi = ninf, lclo = inf, lchi = ninf;
-	__m256d rlo = inf, rhi = ninf, rclo = inf, rchi = ninf;
-	while (i < j) {
-		__m256d blo = _mm256_load_pd(refs[i].b.lo), bhi = _mm256_load_pd(refs[i].b.hi);
-		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, blo), _mm256_mul_pd(half, bhi));
-		bool left = axis >= 0 ? bin_of(0.5 * refs[i].b.lo[axis] + 0.5 * refs[i].b.hi[axis],
-					      lo, scale, nb) < split
-				      : i < mid;
-		if (left) {
-			llo = _mm256_min_pd(blo, llo);
-			lhi = _mm256_max_pd(bhi, lhi);
-			lclo = _mm256_min_pd(c, lclo);
-			lchi = _mm256_max_pd(c, lchi);
-			i++;
-		} else {
-			j--;
-			struct bref t = refs[i];
-			refs[i] = refs[j];
-			refs[j] = t;
-			rlo = _mm256_min_pd(blo, rlo);
-			rhi = _mm256_max_pd(bhi, rhi);
-			rclo = _mm256_min_pd(c, rclo);
-			rchi = _mm256_max_pd(c, rchi);
-		}
-	}
-	_mm256_store_pd(l->box.lo, llo);
-	_mm256_store_pd(l->box.hi, lhi);
-	_mm256_store_pd(l->cbox.lo, lclo);
-	_mm256_store_pd(l->cbox.hi, lchi);
-	_mm256_store_pd(r->box.lo, rlo);
-	_mm256_store_pd(r->box.hi, rhi);
-	_mm256_store_pd(r->cbox.lo, rclo);
-	_mm256_store_pd(r->cbox.hi, rchi);
-	l->begin = in->begin;
-	l->end = r->begin = i;
-	r->end = in->end;
-	l->depth = r->depth = in->depth + 1;
-}
-#endif
-
-static void partition(struct builder *bd, const struct range *in, int axis, size_t split,
-		      double lo, double scale, int nb, struct range *l, struct range *r)
-{
-	struct bref *refs = bd->refs;
-#ifdef BVH_BUILD_AVX2
-	if (bd->bvh->simd) {
-		partition_avx2(refs, in, axis, split, lo, scale, nb, l, r);
-		return;
-	}
-#endif
-	size_t mid = in->begin + (in->end - in->begin) / 2;
-	size_t i = in->begin, j = in->end;
-	l->box = r->box = l->cbox = r->cbox = box_empty();
-	double c[3];
-	while (i < j) {
-		centroid(&refs[i].b, c);
-		bool left = axis >= 0 ? bin_of(c[axis], lo, scale, nb) < split : i < mid;
-		if (left) {
-			box_grow_box(&l->box, &refs[i].b);
-			box_grow_point(&l->cbox, c);
-			i++;
-		} else {
-			j--;
-			struct bref t = refs[i];
-			refs[i] = refs[j];
-			refs[j] = t;
-			box_grow_box(&r->box, &refs[j].b);
-			box_grow_point(&r->cbox, c);
-		}
-	}
-	l->begin = in->begin;
-	l->end = r->begin = i;
-	r->end = in->end;
-	l->depth = r->depth = in->depth + 1;
-}
-
-struct bin {
-	struct box b;
-	size_t n;
-};
-
-/* Bins the centroids of in along the axes in use. */
-static void bin_refs(const struct bref *refs, const struct range *in, const double scale[3],
-		     const bool use[3], int nb, struct bin bins[3][NBINS])
-{
-	double c[3];
-	for (size_t i = in->begin; i < in->end; i++) {
-		const struct box *b = &refs[i].b;
-		centroid(b, c);
-		for (int k = 0; k < 3; k++) {
-			if (!use[k])
-				continue;
-			struct bin *bn = &bins[k][bin_of(c[k], in->cbox.lo[k], scale[k], nb)];
-			box_grow_box(&bn->b, b);
-			bn->n++;
-		}
-	}
-}
-
-#ifdef BVH_BUILD_AVX2
-/* bin_refs with the box corners and centroids four lanes at a time; the
- * same bins come out (min and max are exact, the bin index is computed by
- * the same operations and clamped as bin_of does). */
-__attribute__((target("avx2"))) static void bin_refs_avx2(const struct bref *refs,
-							 const struct range *in,
-							 const double scale[3],
-							 const bool use[3], int nb,
-							 struct bin bins[3][NBINS])
-{
-	__m256d half = _mm256_set1_pd(0.5);
-	__m256d cmin = _mm256_loadu_pd(in->cbox.lo);
-	__m256d sc = _mm256_setr_pd(use[0] ? scale[0] : 0.0, use[1] ? scale[1] : 0.0,
-				    use[2] ? scale[2] : 0.0, 0.0);
-	__m256d zero = _mm256_setzero_pd(), top = _mm256_set1_pd(nb - 1);
-	for (size_t i = in->begin; i < in->end; i++) {
-		__m256d lo = _mm256_load_pd(refs[i].b.lo), hi = _mm256_load_pd(refs[i].b.hi);
-		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, lo), _mm256_mul_pd(half, hi));
-		__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, cmin), sc);
-		/* max(f, 0) is 0 for NaN (the second operand), as bin_of */
-		f = _mm256_min_pd(_mm256_max_pd(f, zero), top);
-		int idx[4];
-		_mm_storeu_si128((__m128i *)idx, _mm256_cvttpd_epi32(f));
-		for (int k = 0; k < 3; k++) {
-			if (!use[k])
-				continue;
-			struct bin *bn = &bins[k][idx[k]];
-			_mm256_store_pd(bn->b.lo, _mm256_min_pd(lo, _mm256_load_pd(bn->b.lo)));
-			_mm256_store_pd(bn->b.hi, _mm256_max_pd(hi, _mm256_load_pd(bn->b.hi)));
-			bn->n++;
-		}
-	}
-}
-#endif
-
-/* Splits in (more than one primitive) into two non-empty ranges. */
-static void split_range(struct builder *bd, const struct range *in, struct range *l,
-			struct range *r)
-{
-	struct bin bins[3][NBINS];
-	int nb = bins_for(in->end - in->begin);
-	double scale[3];
-	bool use[3];
-	for (int k = 0; k < 3; k++) {
-		double ext = in->cbox.hi[k] - in->cbox.lo[k];
-		/* the factor keeps the largest centroid inside the last bin */
-		scale[k] = nb * (1.0 - 0x1p-20) / ext;
-		use[k] = ext > 0.0 && isfinite(scale[k]) && in->depth < SAH_DEPTH_MAX;
-		for (int i = 0; i < nb; i++) {
-			bins[k][i].b = box_empty();
-			bins[k][i].n = 0;
-		}
-	}
-#ifdef BVH_BUILD_AVX2
-	if (bd->bvh->simd)
-		bin_refs_avx2(bd->refs, in, scale, use, nb, bins);
-	else
-#endif
-		bin_refs(bd->refs, in, scale, use, nb, bins);
-
-	double ext = 0.0;
-	for (int k = 0; k < 3; k++)
-		ext = fmax(ext, in->box.hi[k] - in->box.lo[k]);
-	double as = ext > 0.0 && isfinite(1.0 / ext) ? 1.0 / ext : 1.0;
-	int best_axis = -1;
-	size_t best_split = 0;
-	double best_cost = INFINITY;
-	for (int k = 0; k < 3; k++) {
-		if (!use[k])
-			continue;
-		/* right[i]: cost share of bins i .. nb - 1 */
-		double right_cost[NBINS];
-		struct box acc = box_empty();
-		size_t n = 0;
-		for (int i = nb - 1; i > 0; i--) {
-			box_grow_box(&acc, &bins[k][i].b);
-			n += bins[k][i].n;
-			right_cost[i] = n ? half_area(&acc, as) * blocks(n) : -1.0;
-		}
-		acc = box_empty();
-		n = 0;
-		for (int i = 1; i < nb; i++) {
-			box_grow_box(&acc, &bins[k][i - 1].b);
-			n += bins[k][i - 1].n;
-			if (!n || right_cost[i] < 0.0)
-				continue;
-			double cost = half_area(&acc, as) * blocks(n) + right_cost[i];
-			if (cost < best_cost) {
-				best_cost = cost;
-				best_axis = k;
-				best_split = (size_t)i;
-			}
-		}
-	}
-	if (best_axis < 0) /* centroids all equal, or too deep: halve */
-		partition(bd, in, -1, 0, 0.0, 0.0, nb, l, r);
-	else
-		partition(bd, in, best_axis, best_split, in->cbox.lo[best_axis],
-			  scale[best_axis], nb, l, r);
 }
 
 static size_t count(const struct range *r)
@@ -542,7 +231,7 @@ static int split_children(struct builder *bd, const struct range *r,
 		if (best < 0)
 			break;
 		struct range l, rr;
-		split_range(bd, &c[best], &l, &rr);
+		sah_split(bd->refs, bd->bvh->simd, &c[best], &l, &rr);
 		c[best] = l;
 		c[n++] = rr;
 	}
