@@ -24,8 +24,36 @@ struct wt_ray {
 	double org[3]; /* the origin in x, y, z order */
 };
 
-/* False for a zero or non-finite direction: no triangle can be hit. */
-bool wt_ray_setup(const struct ray *r, struct wt_ray *w);
+/* False for a zero or non-finite direction: no triangle can be hit.
+ * Inline: it runs once a ray, and rays are many. */
+static inline bool wt_ray_setup(const struct ray *r, struct wt_ray *w)
+{
+	double d[3] = {r->dir.x, r->dir.y, r->dir.z};
+	w->org[0] = r->origin.x;
+	w->org[1] = r->origin.y;
+	w->org[2] = r->origin.z;
+	int kz = 0;
+	if (fabs(d[1]) > fabs(d[kz]))
+		kz = 1;
+	if (fabs(d[2]) > fabs(d[kz]))
+		kz = 2;
+	if (!(fabs(d[kz]) > 0.0) || !isfinite(d[0]) || !isfinite(d[1]) || !isfinite(d[2]))
+		return false;
+	int kx = kz == 2 ? 0 : kz + 1;
+	int ky = kx == 2 ? 0 : kx + 1;
+	if (d[kz] < 0.0) { /* a mirrored frame would flip the winding */
+		int k = kx;
+		kx = ky;
+		ky = k;
+	}
+	w->kx = kx;
+	w->ky = ky;
+	w->kz = kz;
+	w->sx = d[kx] / d[kz];
+	w->sy = d[ky] / d[kz];
+	w->sz = 1.0 / d[kz];
+	return true;
+}
 
 /* The test on vertices given as x, y, z arrays. Every step is a plain
  * IEEE operation in a fixed order (no fused multiply-add), so the vector
