@@ -16,6 +16,7 @@
 	X(camera_models) \
 	X(scene)      \
 	X(mesh)       \
+	X(bvh)        \
 	X(json)       \
 	X(tracer)     \
 	X(render)     \
