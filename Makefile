@@ -82,7 +82,7 @@ test-san:
 # ThreadSanitizer over the suites that run the threaded renderer.
 test-tsan:
 	$(MAKE) BUILD=$(BUILD)/tsan SAN=thread all
-	SEWERRT_BUILD=$(BUILD)/tsan $(BUILD)/tsan/run_tests render tracer scene sampling truth
+	SEWERRT_BUILD=$(BUILD)/tsan $(BUILD)/tsan/run_tests render tracer scene sampling truth bvh
 
 test: test-fast test-san test-tsan
 
