@@ -1,0 +1,234 @@
+/* rays: sewerrt's primary-ray and shadow-ray throughput on a mesh, and its
+ * build (commit) time and memory, for make bench.
+ *
+ *   rays MESH.ply RAYFILE [--side N] [--repeat N] [--build-repeat N] [--threads N]
+ *
+ * Traces the primary rays of bench/rays_common.h with scene_intersect
+ * (closest hit) and, from their hits, one shadow ray each towards the
+ * light with scene_transmittance (any hit), both through QUERY_BVH; on 1
+ * thread and on --threads (default: all cores). Writes the hit-or-miss
+ * answers and the shadow rays to RAYFILE for bench/embree_rays.c. Prints
+ * key=value lines; the medians are over --repeat runs. */
+#include <malloc.h>
+
+#include "rays_common.h"
+
+#include "accel/query.h"
+#include "scene/surface.h"
+#include "sewerrt/sewerrt.h"
+
+/* Bytes in use on the heap (arena chunks and mmapped blocks). */
+static size_t heap_in_use(void)
+{
+	struct mallinfo2 mi = mallinfo2();
+	return mi.uordblks + mi.hblkhd;
+}
+
+/* What the committed world copy of a mesh takes (the commit makes it
+ * before any acceleration structure). */
+static size_t world_mesh_bytes(const struct mesh *m)
+{
+	size_t b = sizeof *m + m->nvert * sizeof *m->pos + m->ntri * sizeof *m->tri;
+	if (m->normal)
+		b += m->nvert * sizeof *m->normal;
+	if (m->color)
+		b += m->nvert * sizeof *m->color;
+	if (m->uv)
+		b += m->nvert * sizeof *m->uv;
+	if (m->tri_material)
+		b += m->ntri * sizeof *m->tri_material;
+	return b;
+}
+
+static struct ray to_ray(const struct bench_ray *b)
+{
+	return (struct ray){v3(b->o[0], b->o[1], b->o[2]), v3(b->d[0], b->d[1], b->d[2]),
+			    b->tmin, b->tmax};
+}
+
+struct trace_job {
+	const struct srt_scene *scene;
+	const struct bench_ray *rays;
+	uint8_t *answer;            /* per ray: 1 hit / occluded, 0 not */
+	const struct bench_view *view;
+	struct bench_ray *shadow;   /* make_shadow: one slot a primary ray */
+};
+
+static void trace_primary(void *ctx, size_t b, size_t e)
+{
+	struct trace_job *j = ctx;
+	for (size_t k = b; k < e; k++) {
+		struct ray r = to_ray(&j->rays[k]);
+		struct hit h;
+		j->answer[k] = scene_intersect(j->scene, &r, &h, QUERY_BVH);
+	}
+}
+
+static void trace_shadow(void *ctx, size_t b, size_t e)
+{
+	struct trace_job *j = ctx;
+	for (size_t k = b; k < e; k++) {
+		struct ray r = to_ray(&j->rays[k]);
+		struct rgb pass = scene_transmittance(j->scene, &r, QUERY_BVH);
+		j->answer[k] = pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0;
+	}
+}
+
+/* For each primary hit whose front side faces the light, the shadow ray
+ * from the hit point, moved off the surface towards the light, to the
+ * light; other slots get tmax = -1 (no ray: the light is behind the
+ * surface, which shadows itself). */
+static void make_shadow(void *ctx, size_t b, size_t e)
+{
+	struct trace_job *j = ctx;
+	const struct bench_view *v = j->view;
+	for (size_t k = b; k < e; k++) {
+		struct bench_ray *out = &j->shadow[k];
+		out->tmax = -1.0;
+		struct ray r = to_ray(&j->rays[k]);
+		struct hit h;
+		if (!scene_intersect(j->scene, &r, &h, QUERY_BVH))
+			continue;
+		struct surface sf;
+		scene_surface(j->scene, &r, &h, &sf);
+		struct vec3 ng = v3_dot(sf.ng, r.dir) < 0.0 ? sf.ng : v3_neg(sf.ng);
+		struct vec3 to = v3_sub(v3(v->light[0], v->light[1], v->light[2]), sf.point);
+		double dist = v3_len(to);
+		struct vec3 l = v3_scale(to, 1.0 / dist);
+		if (v3_dot(l, ng) <= 0.0)
+			continue;
+		double eps = BENCH_SHADOW_OFFSET_REL * v->radius;
+		struct vec3 o = v3_madd(sf.point, ng, eps);
+		*out = (struct bench_ray){{o.x, o.y, o.z}, {l.x, l.y, l.z}, 0.0, dist - eps};
+	}
+}
+
+/* Median Mrays/s of opts->repeat runs of fn over n rays on nthreads. */
+static double throughput(int nthreads, int repeat, size_t n, bench_range_fn fn,
+			 struct trace_job *job)
+{
+	double *mr = malloc((size_t)repeat * sizeof *mr);
+	if (!mr)
+		return 0.0;
+	for (int k = 0; k < repeat; k++)
+		mr[k] = (double)n / bench_parallel(nthreads, n, fn, job) * 1e-6;
+	double m = bench_median(mr, repeat);
+	free(mr);
+	return m;
+}
+
+static size_t count_set(const uint8_t *a, size_t n)
+{
+	size_t c = 0;
+	for (size_t k = 0; k < n; k++)
+		c += a[k];
+	return c;
+}
+
+int main(int argc, char **argv)
+{
+	struct bench_options o;
+	if (bench_parse(argc, argv, &o) != 0)
+		return 2;
+	struct bench_mesh mesh;
+	if (bench_mesh_load(o.mesh, &mesh) != 0)
+		return 1;
+	struct bench_view view;
+	bench_view_init(&view, &mesh, o.side);
+	printf("impl=sewerrt\nmesh=%s\ntriangles=%u\nthreads=%d\n", o.mesh, mesh.ntri,
+	       o.threads);
+
+	/* Build: load the file (not timed), then commit (timed): the commit
+	 * makes the world copy of the mesh and the acceleration structure. */
+	struct srt_scene *scene = NULL;
+	double *build_s = calloc((size_t)o.build_repeat, sizeof *build_s);
+	double *load_s = calloc((size_t)o.build_repeat, sizeof *load_s);
+	size_t commit_bytes = 0, world_bytes = 0;
+	struct srt_error err = {0};
+	int status = 1;
+	if (!build_s || !load_s)
+		goto done;
+	for (int b = 0; b < o.build_repeat; b++) {
+		srt_scene_destroy(scene);
+		scene = srt_scene_create(&err);
+		if (!scene)
+			goto fail;
+		struct srt_material mat = srt_material_default();
+		int mi = srt_scene_add_material(scene, &mat, &err);
+		double t0 = bench_now();
+		if (mi < 0 || srt_scene_add_mesh_file(scene, o.mesh, mi, NULL, &err) < 0)
+			goto fail;
+		double t1 = bench_now();
+		size_t before = heap_in_use();
+		if (!srt_scene_commit(scene, &err))
+			goto fail;
+		double t2 = bench_now();
+		commit_bytes = heap_in_use() - before;
+		load_s[b] = t1 - t0;
+		build_s[b] = t2 - t1;
+	}
+	if (scene->nobjects != 1 || !scene->objects[0].w_mesh ||
+	    scene->objects[0].w_mesh->ntri != mesh.ntri) {
+		fprintf(stderr, "rays: %s: sewerrt loaded %zu triangles, the PLY has %u\n",
+			o.mesh, scene->nobjects == 1 && scene->objects[0].w_mesh
+				? scene->objects[0].w_mesh->ntri : 0, mesh.ntri);
+		goto done;
+	}
+	world_bytes = world_mesh_bytes(scene->objects[0].w_mesh);
+	printf("load_s=%.4g\nbuild_s=%.4g\n", bench_median(load_s, o.build_repeat),
+	       bench_median(build_s, o.build_repeat));
+	/* Heap kept by the commit, whole and less the world copy of the mesh:
+	 * the rest is the acceleration structure (and the bounding sphere). */
+	printf("commit_bytes_per_tri=%.2f\nworld_mesh_bytes_per_tri=%.2f\n"
+	       "accel_bytes_per_tri=%.2f\n",
+	       (double)commit_bytes / mesh.ntri, (double)world_bytes / mesh.ntri,
+	       commit_bytes > world_bytes ? (double)(commit_bytes - world_bytes) / mesh.ntri
+					  : 0.0);
+
+	size_t np = bench_primary_count(&view);
+	struct bench_rayfile rf = {0};
+	struct bench_ray *primary = malloc(np * sizeof *primary);
+	struct bench_ray *slots = malloc(np * sizeof *slots);
+	rf.primary_hit = malloc(np);
+	rf.shadow = malloc(np * sizeof *rf.shadow);
+	rf.occluded = malloc(np);
+	if (!primary || !slots || !rf.primary_hit || !rf.shadow || !rf.occluded) {
+		fprintf(stderr, "rays: out of memory for %zu rays\n", np);
+		goto free_rays;
+	}
+	for (size_t k = 0; k < np; k++)
+		bench_primary_ray(&view, k, &primary[k]);
+	rf.nprimary = np;
+
+	struct trace_job job = {scene, primary, rf.primary_hit, &view, slots};
+	double p1 = throughput(1, o.repeat, np, trace_primary, &job);
+	double pn = throughput(o.threads, o.repeat, np, trace_primary, &job);
+	printf("primary_rays=%zu\nprimary_hits=%zu\nprimary_mrays_1=%.4g\nprimary_mrays_n=%.4g\n",
+	       np, count_set(rf.primary_hit, np), p1, pn);
+
+	bench_parallel(o.threads, np, make_shadow, &job);
+	for (size_t k = 0; k < np; k++)
+		if (slots[k].tmax >= 0.0)
+			rf.shadow[rf.nshadow++] = slots[k];
+	job.rays = rf.shadow;
+	job.answer = rf.occluded;
+	double s1 = throughput(1, o.repeat, rf.nshadow, trace_shadow, &job);
+	double sn = throughput(o.threads, o.repeat, rf.nshadow, trace_shadow, &job);
+	printf("shadow_rays=%zu\nshadow_occluded=%zu\nshadow_mrays_1=%.4g\nshadow_mrays_n=%.4g\n",
+	       (size_t)rf.nshadow, count_set(rf.occluded, rf.nshadow), s1, sn);
+	if (bench_rayfile_write(o.rayfile, &rf) == 0)
+		status = 0;
+free_rays:
+	free(primary);
+	free(slots);
+	bench_rayfile_free(&rf);
+	goto done;
+fail:
+	fprintf(stderr, "rays: %s\n", err.message);
+done:
+	srt_scene_destroy(scene);
+	free(build_s);
+	free(load_s);
+	bench_mesh_free(&mesh);
+	return status;
+}

@@ -1,0 +1,308 @@
+#!/bin/sh
+# The driver of `make bench` (mk/bench.mk builds the tools first). Runs
+# sewerrt and its peers in the same run on this machine, prints medians and
+# ratios, and writes the table to $BUILD/bench/results.md. A peer, mesh or
+# option that is missing gives a "skipped: why" row, never silence; a
+# command that fails gives a "failed: why" row and exit status 1.
+# docs/benchmarks.md says what each row measures.
+set -u
+
+BUILD=${BUILD:-build}
+OUT=$BUILD/bench
+LOGS=$OUT/logs
+SRT=$BUILD/sewerrt
+REPEAT=${BENCH_REPEAT:-5}
+POV_REPEAT=${BENCH_POV_REPEAT:-3}
+RAY_REPEAT=${BENCH_RAY_REPEAT:-5}
+BUILD_REPEAT=${BENCH_BUILD_REPEAT:-3}
+SIDE=${BENCH_SIDE:-1024}
+MESHES=${BENCH_MESHES:-bunny dragon}
+W=${BENCH_WIDTH:-1920}
+H=${BENCH_HEIGHT:-1080}
+DEPTH=5
+NT=${BENCH_THREADS:-$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)}
+HERE=$(dirname "$0")
+mkdir -p "$LOGS" || exit 1
+RESULTS=$OUT/results.md
+ROWS=$OUT/rows.md
+FLOORS=$OUT/floors.md
+: >"$ROWS"
+: >"$FLOORS"
+failed=0
+
+say() { printf '%s\n' "$*"; }
+
+# row WHAT SEWERRT PEER RATIO NOTE: one line of the results table
+row() {
+	printf '| %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" "$4" "$5" >>"$ROWS"
+	printf '  %-44s %-16s %-16s %-10s %s\n' "$1" "$2" "$3" "$4" "$5"
+}
+skip() {
+	row "$1" "skipped" "" "" "$2"
+}
+fail() {
+	row "$1" "failed" "" "" "$2"
+	failed=1
+}
+# floor WHAT VALUE OP LIMIT WHY-IF-MISSED: met / MISSED / skipped
+floor() {
+	if [ -z "$2" ]; then
+		verdict="skipped"
+	elif awk -v v="$2" -v l="$4" -v op="$3" \
+		'BEGIN { exit !((op == ">=") ? (v + 0 >= l + 0) : (v + 0 <= l + 0)) }'; then
+		verdict="met"
+	else
+		verdict="MISSED"
+	fi
+	printf '| %s | %s | %s %s | %s |\n' "$1" "${2:-–}" "$3" "$4" "$verdict" >>"$FLOORS"
+}
+
+now() { date +%s.%N; }
+elapsed() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.4f", b - a }'; }
+median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 }
+	END { if (NR == 0) exit 1; if (NR % 2) printf "%.4f", v[(NR + 1) / 2];
+	      else printf "%.4f", (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b + 0 == 0) print "–"; else printf "%.3g", a / b }'; }
+# key FILE NAME: the value of NAME=... in a harness's output
+key() { sed -n "s/^$2=//p" "$1" | head -n 1; }
+last_err() { tail -n 1 "$1" 2>/dev/null | cut -c1-160; }
+
+# timed N LOG CMD...: runs CMD N times, prints the median wall time of the
+# whole process; returns 1 (and leaves the output in LOG) when a run fails.
+timed() {
+	n=$1 log=$2
+	shift 2
+	times=""
+	k=0
+	while [ "$k" -lt "$n" ]; do
+		t0=$(now)
+		"$@" >"$log" 2>&1 || return 1
+		t1=$(now)
+		times="$times $(elapsed "$t0" "$t1")"
+		k=$((k + 1))
+	done
+	# shellcheck disable=SC2086
+	median $times
+}
+
+# supports OPTION...: does this sewerrt build take these options?
+supports() {
+	"$SRT" "$@" --width 16 --height 16 --threads 1 -o "$OUT/probe.png" >"$LOGS/probe.log" 2>&1
+}
+
+say "sewerrt benchmark, $(date -u '+%Y-%m-%d %H:%M UTC')"
+cpu=$(lscpu 2>/dev/null | sed -n 's/^Model name: *//p' | head -n 1)
+say "machine: ${cpu:-unknown CPU}, $NT threads used, $(nproc 2>/dev/null) online; load average at start: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)"
+say "repeats: sewerrt $REPEAT, POV-Ray $POV_REPEAT, rays $RAY_REPEAT, builds $BUILD_REPEAT; primary rays ${SIDE}x$SIDE"
+say ""
+printf '  %-44s %-16s %-16s %-10s %s\n' "what" "sewerrt" "peer" "ratio" "note"
+
+if [ ! -x "$SRT" ]; then
+	fail "sewerrt" "$SRT is not built (run make)"
+	exit 1
+fi
+
+# ---- the default scene against POV-Ray ----------------------------------
+
+ACCEL=""
+if supports --accel bvh; then
+	ACCEL="--accel bvh"
+fi
+SCENE_ARGS="--width $W --height $H --depth $DEPTH $ACCEL"
+# shellcheck disable=SC2086
+ours1=$(timed "$REPEAT" "$LOGS/ours1.log" "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/ours.png") || {
+	fail "default scene, sewerrt, 1 thread" "$(last_err "$LOGS/ours1.log")"; ours1=""; }
+# shellcheck disable=SC2086
+oursn=$(timed "$REPEAT" "$LOGS/oursn.log" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/ours_n.png") || {
+	fail "default scene, sewerrt, $NT threads" "$(last_err "$LOGS/oursn.log")"; oursn=""; }
+
+POV=$(command -v povray 2>/dev/null || true)
+if [ -z "$POV" ]; then
+	sh tools/install-deps.sh >"$LOGS/install.log" 2>&1 || true
+	POV=$(command -v povray 2>/dev/null || true)
+fi
+pov1="" povn="" psnr=""
+if [ -z "$POV" ]; then
+	skip "default scene vs POV-Ray" "povray is not installed (Debian package povray; $(last_err "$LOGS/install.log"))"
+else
+	povver=$("$POV" --version 2>&1 | sed -n 's/^\(POV-Ray [0-9][0-9.]*[0-9]\).*/\1/p' | head -n 1)
+	# -D: no display; -A: no anti-aliasing; +WT: work threads (3.7)
+	set -- +W"$W" +H"$H" -A -D +FN File_Gamma=sRGB "$HERE/thesis.pov"
+	pov1=$(timed "$POV_REPEAT" "$LOGS/pov1.log" "$POV" "$@" +WT1 +O"$OUT/pov.png") || {
+		fail "default scene, POV-Ray, 1 thread" "$(grep -i error "$LOGS/pov1.log" | head -n 1)"; pov1=""; }
+	povn=$(timed "$POV_REPEAT" "$LOGS/povn.log" "$POV" "$@" +WT"$NT" +O"$OUT/pov_n.png") || {
+		fail "default scene, POV-Ray, $NT threads" "$(grep -i error "$LOGS/povn.log" | head -n 1)"; povn=""; }
+	if [ -n "$pov1" ] && [ -n "$ours1" ]; then
+		if cmp=$("$OUT/imgcmp" "$OUT/ours.png" "$OUT/pov.png" "$OUT/diff_pov.png" 2>&1); then
+			psnr=$(printf '%s' "$cmp" | sed -n 's/.*psnr=\([^ ]*\).*/\1/p')
+			within=$(printf '%s' "$cmp" | sed -n 's/.*within8=\([^ ]*\).*/\1/p')
+			agree="images agree"
+			awk -v p="$psnr" -v w="$within" 'BEGIN { exit !(p >= 30 && w >= 0.98) }' ||
+				agree="IMAGES DISAGREE: the times compare different pictures"
+			row "default scene: sewerrt vs POV-Ray image" "PSNR $psnr dB" "" "" \
+				"$agree; $within of pixels within 8 levels; diff: $OUT/diff_pov.png"
+		else
+			fail "default scene: image comparison" "$cmp"
+		fi
+	fi
+	[ -n "$ours1" ] && [ -n "$pov1" ] &&
+		row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "$pov1" "$(ratio "$pov1" "$ours1")x" "$povver, whole process, median; ratio = POV / sewerrt"
+	[ -n "$oursn" ] && [ -n "$povn" ] &&
+		row "default scene ${W}x$H depth $DEPTH, $NT threads (s)" "$oursn" "$povn" "$(ratio "$povn" "$oursn")x" "whole process, median"
+fi
+[ -z "$POV" ] && [ -n "$ours1" ] && row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "" "" "whole process, median"
+floor "default scene: POV-Ray / sewerrt, 1 thread" \
+	"$([ -n "$pov1" ] && [ -n "$ours1" ] && ratio "$pov1" "$ours1")" ">=" 4
+
+# ---- scaling ---------------------------------------------------------------
+
+scale=""
+if [ "$NT" -lt 2 ]; then
+	skip "scaling, 1 to all threads" "one thread on this machine"
+elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
+	scale=$(ratio "$ours1" "$oursn")
+	row "scaling, default scene, 1 -> $NT threads" "${scale}x" "" "" "time 1 thread / time $NT threads"
+	if cmp=$("$OUT/imgcmp" "$OUT/ours.png" "$OUT/ours_n.png" 2>&1); then
+		case $cmp in
+		psnr=inf*) ;;
+		*) fail "scaling: the image depends on the thread count" "$cmp" ;;
+		esac
+	fi
+fi
+floor "scaling: $NT threads / 1 thread" "$scale" ">=" 1.8
+
+# ---- BVH against the thesis's linear walk (when the build has --accel) ----
+
+if [ -n "$ACCEL" ]; then
+	# shellcheck disable=SC2086
+	lin=$(timed "$REPEAT" "$LOGS/linear.log" "$SRT" --width "$W" --height "$H" --depth $DEPTH \
+		--accel linear --threads 1 -o "$OUT/ours_linear.png") &&
+		row "default scene, 1 thread: --accel bvh vs linear (s)" "$ours1" "$lin" "$(ratio "$lin" "$ours1")x" "peer column: the thesis's linear walk" ||
+		fail "default scene, --accel linear" "$(last_err "$LOGS/linear.log")"
+else
+	skip "--accel bvh vs linear" "--accel not supported by this build ($(last_err "$LOGS/probe.log"))"
+fi
+
+# ---- adaptive subsampling ----------------------------------------------------
+
+share="" apsnr=""
+if supports --adaptive; then
+	# shellcheck disable=SC2086
+	if at=$(timed "$REPEAT" "$LOGS/adaptive.log" "$SRT" $SCENE_ARGS --adaptive --threads 1 -o "$OUT/ours_adaptive.png"); then
+		# the share of pixels traced, as a percentage or as "N of M"
+		share=$(grep -i 'traced\|adaptive' "$LOGS/adaptive.log" | grep -o '[0-9][0-9.]*%' | head -n 1 | tr -d %)
+		if [ -z "$share" ]; then
+			share=$(grep -i 'traced' "$LOGS/adaptive.log" |
+				sed -n 's/.* \([0-9][0-9]*\) of \([0-9][0-9]*\).*/\1 \2/p' | head -n 1 |
+				awk '{ if ($2 > 0) printf "%.2f", 100 * $1 / $2 }')
+		fi
+		apsnr=$("$OUT/imgcmp" "$OUT/ours.png" "$OUT/ours_adaptive.png" 2>&1 | sed -n 's/.*psnr=\([^ ]*\).*/\1/p')
+		if [ -z "$share" ]; then
+			fail "adaptive subsampling: share of pixels traced" "not found in the output: $(tail -n 1 "$LOGS/adaptive.log")"
+		fi
+		row "adaptive subsampling: pixels traced (%)" "${share:-?}" "" "" "default threshold; 1 thread $at s vs full $ours1 s"
+		row "adaptive subsampling: PSNR vs full sampling (dB)" "${apsnr:-?}" "" "" "8-bit sRGB"
+	else
+		fail "adaptive subsampling" "$(last_err "$LOGS/adaptive.log")"
+	fi
+else
+	skip "adaptive subsampling" "--adaptive not supported by this build ($(last_err "$LOGS/probe.log"))"
+fi
+floor "adaptive: share of pixels traced (%)" "$share" "<=" 40
+floor "adaptive: PSNR vs full sampling (dB)" "$apsnr" ">=" 38
+
+# ---- ray throughput and builds on meshes, against Embree -------------------
+
+EMBREE=$OUT/embree_rays
+embree_why=""
+if [ ! -x "$EMBREE" ]; then
+	if [ ! -f /usr/include/embree3/rtcore.h ]; then
+		embree_why="Embree 3 is not installed (Debian package libembree-dev)"
+	else
+		embree_why="bench/embree_rays.c did not build: $(grep -i error "$OUT/embree_build.log" | head -n 1)"
+	fi
+fi
+# shellcheck disable=SC2086
+sh "$HERE/fetch-meshes.sh" "$OUT" $MESHES >"$LOGS/fetch.log" 2>&1
+for mesh in $MESHES; do
+	ply=$OUT/$mesh.ply
+	if [ ! -s "$ply" ]; then
+		skip "$mesh: rays and build" "$(sed -n "s/^skipped: //p" "$LOGS/fetch.log" | grep "^$mesh" | head -n 1)"
+		continue
+	fi
+	ours=$LOGS/rays_$mesh.txt theirs=$LOGS/embree_$mesh.txt
+	set -- "$ply" "$OUT/$mesh.rays" --side "$SIDE" --repeat "$RAY_REPEAT" \
+		--build-repeat "$BUILD_REPEAT" --threads "$NT"
+	if ! "$OUT/rays" "$@" >"$ours" 2>"$LOGS/rays_$mesh.err"; then
+		fail "$mesh: sewerrt rays" "$(last_err "$LOGS/rays_$mesh.err")"
+		continue
+	fi
+	tris=$(key "$ours" triangles)
+	have_embree=0
+	if [ -n "$embree_why" ]; then
+		skip "$mesh: Embree" "$embree_why"
+	elif "$EMBREE" "$@" >"$theirs" 2>"$LOGS/embree_$mesh.err"; then
+		have_embree=1
+	else
+		fail "$mesh: Embree rays" "$(last_err "$LOGS/embree_$mesh.err")"
+	fi
+	e() { [ $have_embree = 1 ] && key "$theirs" "$1"; }
+	r() { [ $have_embree = 1 ] && ratio "$(key "$ours" "$1")" "$(key "$theirs" "$1")"; }
+	rb() { [ $have_embree = 1 ] && ratio "$(key "$ours" build_s)" "$(key "$theirs" "$1")"; }
+	row "$mesh ($tris triangles): build (s)" "$(key "$ours" build_s)" "$(e build_s)" "$(rb build_s)" \
+		"peer: Embree medium quality, $NT build threads; ratio = sewerrt / Embree"
+	row "$mesh: build, Embree on 1 build thread (s)" "$(key "$ours" build_s)" "$(e build_s_1)" "$(rb build_s_1)" ""
+	row "$mesh: acceleration memory (bytes/triangle)" "$(key "$ours" accel_bytes_per_tri)" "$(e accel_bytes_per_tri)" "$(r accel_bytes_per_tri)" \
+		"sewerrt: heap kept by commit less the mesh copy ($(key "$ours" commit_bytes_per_tri) in all)"
+	for kind in primary shadow; do
+		call=rtcIntersect1
+		[ $kind = shadow ] && call=rtcOccluded1
+		row "$mesh: $kind rays, 1 thread (Mrays/s)" "$(key "$ours" ${kind}_mrays_1)" "$(e ${kind}_mrays_1)" "$(r ${kind}_mrays_1)" \
+			"$(key "$ours" ${kind}_rays) rays; peer: $call; ratio = sewerrt / Embree"
+		row "$mesh: $kind rays, $NT threads (Mrays/s)" "$(key "$ours" ${kind}_mrays_n)" "$(e ${kind}_mrays_n)" "$(r ${kind}_mrays_n)" ""
+		if [ $have_embree = 1 ]; then
+			agree=$(key "$theirs" ${kind}_agree_share)
+			n=$(key "$theirs" ${kind}_rays) same=$(key "$theirs" ${kind}_agree)
+			if awk -v a="$agree" 'BEGIN { exit !(a >= 0.9999) }'; then
+				row "$mesh: $kind rays, hit/miss agreement" "$agree" "" "" "$same of $n agree (>= 0.9999 required)"
+			else
+				fail "$mesh: $kind rays, hit/miss agreement" "$agree: only $same of $n agree (>= 0.9999 required)"
+			fi
+		fi
+	done
+	if [ "$mesh" = dragon ]; then
+		floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "$(r primary_mrays_1)" ">=" 0.5
+		floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "$(r shadow_mrays_1)" ">=" 0.5
+		floor "dragon: BVH build, sewerrt / Embree medium" "$(rb build_s)" "<=" 3
+	fi
+done
+case " $MESHES " in
+*" dragon "*) ;;
+*)
+	floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "" ">=" 0.5
+	floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "" ">=" 0.5
+	floor "dragon: BVH build, sewerrt / Embree medium" "" "<=" 3 ;;
+esac
+
+# ---- the report ----------------------------------------------------------------
+
+{
+	say "# sewerrt benchmark results"
+	say ""
+	say "Run $(date -u '+%Y-%m-%d %H:%M UTC') on ${cpu:-unknown CPU} ($(nproc 2>/dev/null) online CPUs, $NT threads used); load average at the end: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)."
+	say "Repeats: sewerrt $REPEAT, POV-Ray $POV_REPEAT, rays $RAY_REPEAT, builds $BUILD_REPEAT; ${SIDE}x$SIDE primary rays. Times are medians."
+	say ""
+	say "| what | sewerrt | peer | ratio | note |"
+	say "|---|---|---|---|---|"
+	cat "$ROWS"
+	say ""
+	say "| floor | value | required | |"
+	say "|---|---|---|---|"
+	cat "$FLOORS"
+} >"$RESULTS"
+say ""
+say "floors:"
+sed 's/^| \(.*\) | \(.*\) | \(.*\) | \(.*\) |$/  \1: \2 (\3): \4/' "$FLOORS"
+say ""
+say "written: $RESULTS"
+exit $failed

@@ -1,0 +1,36 @@
+# make bench: sewerrt against its peers (POV-Ray 3.7, Embree 3), on this
+# machine, in one run; prints the table and writes build/bench/results.md
+# (docs/benchmarks.md describes the rows). Knobs (environment or make
+# variables): BENCH_REPEAT (sewerrt runs, default 5), BENCH_POV_REPEAT
+# (POV-Ray runs, 3), BENCH_RAY_REPEAT (ray-throughput runs, 5),
+# BENCH_BUILD_REPEAT (BVH builds, 3), BENCH_SIDE (primary rays per side,
+# 1024), BENCH_MESHES (bunny dragon), BENCH_WIDTH / BENCH_HEIGHT (1920 x
+# 1080), BENCH_THREADS (all cores).
+
+BENCH_OUT := $(BUILD)/bench
+
+.PHONY: bench bench-tools
+
+bench-tools: $(BENCH_OUT)/rays $(BENCH_OUT)/imgcmp
+
+$(BENCH_OUT)/rays: $(BUILD)/obj/bench/rays.o $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
+
+$(BENCH_OUT)/imgcmp: $(BUILD)/obj/bench/imgcmp.o
+	@mkdir -p $(dir $@)
+	$(CC) $(OPT) $^ -o $@ $(PKG_LIBS) -lm
+
+# Embree is a peer, not a dependency: when it cannot be built the driver
+# says so ("skipped: ...") instead of the build failing.
+$(BENCH_OUT)/embree_rays: bench/embree_rays.c bench/rays_common.h
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 -Wall -Wextra -Wpedantic $(OPT) -D_POSIX_C_SOURCE=200809L \
+		bench/embree_rays.c -o $@ -lembree3 -lpthread -lm
+
+bench: all bench-tools
+	@$(MAKE) --no-print-directory $(BENCH_OUT)/embree_rays >$(BENCH_OUT)/embree_build.log 2>&1 || \
+		rm -f $(BENCH_OUT)/embree_rays
+	BUILD=$(BUILD) sh bench/run.sh
+
+-include $(BUILD)/obj/bench/rays.d $(BUILD)/obj/bench/imgcmp.d
