@@ -158,6 +158,34 @@ static void trace_shadow(void *ctx, size_t b, size_t e)
 	}
 }
 
+/* Embree alone: the shadow rays from its own hits (bench_shadow_ray). */
+static int make_shadow(RTCScene scene, const struct bench_view *v,
+		       const struct bench_ray *primary, size_t np, struct bench_rayfile *rf)
+{
+	rf->shadow = malloc((np + 1) * sizeof *rf->shadow);
+	if (!rf->shadow) {
+		fprintf(stderr, "embree_rays: out of memory for %zu rays\n", np);
+		return -1;
+	}
+	struct RTCIntersectContext ic;
+	rtcInitIntersectContext(&ic);
+	for (size_t k = 0; k < np; k++) {
+		struct RTCRayHit rh;
+		set_ray(&rh.ray, &primary[k]);
+		rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+		rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+		rtcIntersect1(scene, &ic, &rh);
+		if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
+			continue;
+		double p[3], ng[3] = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+		for (int c = 0; c < 3; c++)
+			p[c] = primary[k].o[c] + (double)rh.ray.tfar * primary[k].d[c];
+		if (bench_shadow_ray(v, p, ng, primary[k].d, &rf->shadow[rf->nshadow]))
+			rf->nshadow++;
+	}
+	return 0;
+}
+
 static double throughput(int nthreads, int repeat, size_t n, bench_range_fn fn,
 			 struct trace_job *job)
 {
@@ -194,12 +222,15 @@ int main(int argc, char **argv)
 		return 1;
 	struct bench_view view;
 	bench_view_init(&view, &mesh, o.side);
-	struct bench_rayfile rf;
-	if (bench_rayfile_read(o.rayfile, &rf) != 0) {
+	size_t np = bench_primary_count(&view);
+	int alone = strcmp(o.rayfile, "-") == 0;
+	struct bench_rayfile rf = {0};
+	if (alone) {
+		rf.nprimary = np;
+	} else if (bench_rayfile_read(o.rayfile, &rf) != 0) {
 		bench_mesh_free(&mesh);
 		return 1;
 	}
-	size_t np = bench_primary_count(&view);
 	int status = 1;
 	struct bench_ray *primary = NULL;
 	uint8_t *answer = NULL;
@@ -243,14 +274,18 @@ int main(int argc, char **argv)
 	double p1 = throughput(1, o.repeat, np, trace_primary, &job);
 	double pn = throughput(o.threads, o.repeat, np, trace_primary, &job);
 	printf("primary_rays=%zu\nprimary_mrays_1=%.4g\nprimary_mrays_n=%.4g\n", np, p1, pn);
-	agreement("primary", rf.primary_hit, answer, np);
+	if (!alone)
+		agreement("primary", rf.primary_hit, answer, np);
+	else if (make_shadow(scene, &view, primary, np, &rf) != 0)
+		goto done;
 
 	job.rays = rf.shadow;
 	double s1 = throughput(1, o.repeat, rf.nshadow, trace_shadow, &job);
 	double sn = throughput(o.threads, o.repeat, rf.nshadow, trace_shadow, &job);
 	printf("shadow_rays=%zu\nshadow_mrays_1=%.4g\nshadow_mrays_n=%.4g\n",
 	       (size_t)rf.nshadow, s1, sn);
-	agreement("shadow", rf.occluded, answer, rf.nshadow);
+	if (!alone)
+		agreement("shadow", rf.occluded, answer, rf.nshadow);
 	status = 0;
 done:
 	if (scene)

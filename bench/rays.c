@@ -74,14 +74,11 @@ static void trace_shadow(void *ctx, size_t b, size_t e)
 	}
 }
 
-/* For each primary hit whose front side faces the light, the shadow ray
- * from the hit point, moved off the surface towards the light, to the
- * light; other slots get tmax = -1 (no ray: the light is behind the
- * surface, which shadows itself). */
+/* For each primary hit, the shadow ray of bench_shadow_ray; slots with
+ * none get tmax = -1. */
 static void make_shadow(void *ctx, size_t b, size_t e)
 {
 	struct trace_job *j = ctx;
-	const struct bench_view *v = j->view;
 	for (size_t k = b; k < e; k++) {
 		struct bench_ray *out = &j->shadow[k];
 		out->tmax = -1.0;
@@ -91,15 +88,10 @@ static void make_shadow(void *ctx, size_t b, size_t e)
 			continue;
 		struct surface sf;
 		scene_surface(j->scene, &r, &h, &sf);
-		struct vec3 ng = v3_dot(sf.ng, r.dir) < 0.0 ? sf.ng : v3_neg(sf.ng);
-		struct vec3 to = v3_sub(v3(v->light[0], v->light[1], v->light[2]), sf.point);
-		double dist = v3_len(to);
-		struct vec3 l = v3_scale(to, 1.0 / dist);
-		if (v3_dot(l, ng) <= 0.0)
-			continue;
-		double eps = BENCH_SHADOW_OFFSET_REL * v->radius;
-		struct vec3 o = v3_madd(sf.point, ng, eps);
-		*out = (struct bench_ray){{o.x, o.y, o.z}, {l.x, l.y, l.z}, 0.0, dist - eps};
+		const double p[3] = {sf.point.x, sf.point.y, sf.point.z};
+		const double ng[3] = {sf.ng.x, sf.ng.y, sf.ng.z};
+		if (!bench_shadow_ray(j->view, p, ng, j->rays[k].d, out))
+			out->tmax = -1.0;
 	}
 }
 

@@ -236,6 +236,35 @@ static inline void bench_primary_ray(const struct bench_view *v, size_t k,
  * is a hundred times that, and far below a pixel of the view. */
 #define BENCH_SHADOW_OFFSET_REL 1e-5
 
+/* The shadow ray from hit point p (geometric normal ng, any length and
+ * side) of a ray along dir: off the surface on the viewer's side, to the
+ * light. false when the light is behind that side (the surface shadows
+ * itself; no ray). */
+static inline int bench_shadow_ray(const struct bench_view *v, const double p[3],
+				   const double ng[3], const double dir[3],
+				   struct bench_ray *out)
+{
+	double n[3] = {ng[0], ng[1], ng[2]}, l[3];
+	bench_norm(n);
+	double side = n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2] < 0.0 ? 1.0 : -1.0;
+	for (int c = 0; c < 3; c++) {
+		n[c] *= side;
+		l[c] = v->light[c] - p[c];
+	}
+	double dist = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+	bench_norm(l);
+	if (!(l[0] * n[0] + l[1] * n[1] + l[2] * n[2] > 0.0))
+		return 0;
+	double eps = BENCH_SHADOW_OFFSET_REL * v->radius;
+	for (int c = 0; c < 3; c++) {
+		out->o[c] = p[c] + eps * n[c];
+		out->d[c] = l[c];
+	}
+	out->tmin = 0.0;
+	out->tmax = dist - eps;
+	return 1;
+}
+
 /* ---- the ray file (sewerrt's answers and shadow rays) -------------------- */
 
 #define BENCH_RAYFILE_MAGIC "srtrays1"
@@ -314,7 +343,7 @@ static inline void bench_rayfile_free(struct bench_rayfile *rf)
 /* Calls fn(ctx, begin, end) over [0, n) in chunks of BENCH_CHUNK rays,
  * taken from an atomic counter by nthreads threads (the caller is one of
  * them). Returns the wall time. */
-#define BENCH_CHUNK 4096
+#define BENCH_CHUNK 1024
 
 typedef void (*bench_range_fn)(void *ctx, size_t begin, size_t end);
 
@@ -387,7 +416,7 @@ static inline int bench_parse(int argc, char **argv, struct bench_options *o)
 			}
 			*slot = (int)v;
 			k++;
-		} else if (argv[k][0] == '-' || pos == 2) {
+		} else if ((argv[k][0] == '-' && argv[k][1] != '\0') || pos == 2) {
 			fprintf(stderr, "usage: %s MESH.ply RAYFILE [--side N] [--repeat N] "
 				"[--build-repeat N] [--threads N]\n", argv[0]);
 			return -1;

@@ -35,7 +35,7 @@ say() { printf '%s\n' "$*"; }
 # row WHAT SEWERRT PEER RATIO NOTE: one line of the results table
 row() {
 	printf '| %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" "$4" "$5" >>"$ROWS"
-	printf '  %-44s %-16s %-16s %-10s %s\n' "$1" "$2" "$3" "$4" "$5"
+	printf '  %-50s %-16s %-16s %-10s %s\n' "$1" "$2" "$3" "$4" "$5"
 }
 skip() {
 	row "$1" "skipped" "" "" "$2"
@@ -55,6 +55,36 @@ floor() {
 		verdict="MISSED"
 	fi
 	printf '| %s | %s | %s %s | %s |\n' "$1" "${2:-–}" "$3" "$4" "$verdict" >>"$FLOORS"
+	[ "$verdict" = MISSED ]
+}
+
+# profile NAME CMD...: for a missed floor, where the time goes: the top of a
+# flat perf profile of one run of CMD, and how many CPUs it kept busy
+# (BENCH_PROFILE=0 turns this off). Appended to the report.
+PROFILES=$OUT/profiles.md
+: >"$PROFILES"
+profile() {
+	name=$1
+	shift
+	[ "${BENCH_PROFILE:-1}" = 0 ] && return 0
+	if ! command -v perf >/dev/null 2>&1; then
+		printf '\n### %s\n\nno profile: perf is not installed (Debian package linux-perf)\n' "$name" >>"$PROFILES"
+		return 0
+	fi
+	data=$OUT/perf.data
+	if ! perf record -q -F 999 -o "$data" "$@" >"$LOGS/perf.log" 2>&1 ||
+	   ! perf stat -e task-clock -o "$LOGS/perf_stat.txt" "$@" >/dev/null 2>&1; then
+		printf '\n### %s\n\nno profile: perf failed: %s\n' "$name" "$(last_err "$LOGS/perf.log")" >>"$PROFILES"
+		return 0
+	fi
+	{
+		printf '\n### %s\n\n`%s`: %s CPUs utilized\n\n```\n' "$name" "$*" \
+			"$(sed -n 's/.*# *\([0-9.]*\) CPUs utilized.*/\1/p' "$LOGS/perf_stat.txt")"
+		perf report -i "$data" --stdio --no-children --sort dso,symbol 2>/dev/null |
+			grep '%' | grep -v '^#' | sed 's/[ -]*$//' | head -n 15
+		printf '```\n'
+	} >>"$PROFILES"
+	rm -f "$data"
 }
 
 now() { date +%s.%N; }
@@ -95,7 +125,7 @@ cpu=$(lscpu 2>/dev/null | sed -n 's/^Model name: *//p' | head -n 1)
 say "machine: ${cpu:-unknown CPU}, $NT threads used, $(nproc 2>/dev/null) online; load average at start: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)"
 say "repeats: sewerrt $REPEAT, POV-Ray $POV_REPEAT, rays $RAY_REPEAT, builds $BUILD_REPEAT; primary rays ${SIDE}x$SIDE"
 say ""
-printf '  %-44s %-16s %-16s %-10s %s\n' "what" "sewerrt" "peer" "ratio" "note"
+printf '  %-50s %-16s %-16s %-10s %s\n' "what" "sewerrt" "peer" "ratio" "note"
 
 if [ ! -x "$SRT" ]; then
 	fail "sewerrt" "$SRT is not built (run make)"
@@ -151,8 +181,10 @@ else
 		row "default scene ${W}x$H depth $DEPTH, $NT threads (s)" "$oursn" "$povn" "$(ratio "$povn" "$oursn")x" "whole process, median"
 fi
 [ -z "$POV" ] && [ -n "$ours1" ] && row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "" "" "whole process, median"
+# shellcheck disable=SC2086
 floor "default scene: POV-Ray / sewerrt, 1 thread" \
-	"$([ -n "$pov1" ] && [ -n "$ours1" ] && ratio "$pov1" "$ours1")" ">=" 4
+	"$([ -n "$pov1" ] && [ -n "$ours1" ] && ratio "$pov1" "$ours1")" ">=" 4 &&
+	profile "default scene, 1 thread" "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/profile.png"
 
 # ---- scaling ---------------------------------------------------------------
 
@@ -169,7 +201,9 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 		esac
 	fi
 fi
-floor "scaling: $NT threads / 1 thread" "$scale" ">=" 1.8
+# shellcheck disable=SC2086
+floor "scaling: $NT threads / 1 thread" "$scale" ">=" 1.8 &&
+	profile "default scene, $NT threads" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/profile.png"
 
 # ---- BVH against the thesis's linear walk (when the build has --accel) ----
 
@@ -249,8 +283,10 @@ for mesh in $MESHES; do
 	e() { [ $have_embree = 1 ] && key "$theirs" "$1"; }
 	r() { [ $have_embree = 1 ] && ratio "$(key "$ours" "$1")" "$(key "$theirs" "$1")"; }
 	rb() { [ $have_embree = 1 ] && ratio "$(key "$ours" build_s)" "$(key "$theirs" "$1")"; }
-	row "$mesh ($tris triangles): build (s)" "$(key "$ours" build_s)" "$(e build_s)" "$(rb build_s)" \
-		"peer: Embree medium quality, $NT build threads; ratio = sewerrt / Embree"
+	bnote="peer: Embree medium quality, $NT build threads; ratio = sewerrt / Embree"
+	awk -v b="$(key "$ours" accel_bytes_per_tri)" 'BEGIN { exit !(b < 1) }' &&
+		bnote="NO ACCELERATION STRUCTURE: the commit only copied the mesh (this build walks it linearly); $bnote"
+	row "$mesh ($tris triangles): build (s)" "$(key "$ours" build_s)" "$(e build_s)" "$(rb build_s)" "$bnote"
 	row "$mesh: build, Embree on 1 build thread (s)" "$(key "$ours" build_s)" "$(e build_s_1)" "$(rb build_s_1)" ""
 	row "$mesh: acceleration memory (bytes/triangle)" "$(key "$ours" accel_bytes_per_tri)" "$(e accel_bytes_per_tri)" "$(r accel_bytes_per_tri)" \
 		"sewerrt: heap kept by commit less the mesh copy ($(key "$ours" commit_bytes_per_tri) in all)"
@@ -271,9 +307,12 @@ for mesh in $MESHES; do
 		fi
 	done
 	if [ "$mesh" = dragon ]; then
-		floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "$(r primary_mrays_1)" ">=" 0.5
-		floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "$(r shadow_mrays_1)" ">=" 0.5
-		floor "dragon: BVH build, sewerrt / Embree medium" "$(rb build_s)" "<=" 3
+		missed=0
+		floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "$(r primary_mrays_1)" ">=" 0.5 && missed=1
+		floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "$(r shadow_mrays_1)" ">=" 0.5 && missed=1
+		floor "dragon: BVH build, sewerrt / Embree medium" "$(rb build_s)" "<=" 3 && missed=1
+		[ $missed = 1 ] && profile "dragon: sewerrt build and rays, 1 thread" "$OUT/rays" "$ply" \
+			"$OUT/profile.rays" --side "$SIDE" --repeat 1 --build-repeat 1 --threads 1
 	fi
 done
 case " $MESHES " in
@@ -299,6 +338,11 @@ esac
 	say "| floor | value | required | |"
 	say "|---|---|---|---|"
 	cat "$FLOORS"
+	if [ -s "$PROFILES" ]; then
+		say ""
+		say "## Profiles of the missed floors"
+		cat "$PROFILES"
+	fi
 } >"$RESULTS"
 say ""
 say "floors:"
