@@ -78,6 +78,7 @@ profile() {
 		return 0
 	fi
 	{
+		# shellcheck disable=SC2016
 		printf '\n### %s\n\n`%s`: %s CPUs utilized\n\n```\n' "$name" "$*" \
 			"$(sed -n 's/.*# *\([0-9.]*\) CPUs utilized.*/\1/p' "$LOGS/perf_stat.txt")"
 		perf report -i "$data" --stdio --no-children --sort dso,symbol 2>/dev/null |
@@ -123,6 +124,11 @@ supports() {
 say "sewerrt benchmark, $(date -u '+%Y-%m-%d %H:%M UTC')"
 cpu=$(lscpu 2>/dev/null | sed -n 's/^Model name: *//p' | head -n 1)
 say "machine: ${cpu:-unknown CPU}, $NT threads used, $(nproc 2>/dev/null) online; load average at start: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)"
+load0=$(cut -d' ' -f1 /proc/loadavg 2>/dev/null || echo 0)
+busy=""
+awk -v l="$load0" -v n="$(nproc 2>/dev/null || echo 1)" 'BEGIN { exit !(l > 0.5 * n) }' &&
+	busy="WARNING: the machine was busy (load average $load0 at the start on $(nproc) CPUs): other work shares the cores and the timings are noisy."
+[ -n "$busy" ] && say "$busy"
 say "repeats: sewerrt $REPEAT, POV-Ray $POV_REPEAT, rays $RAY_REPEAT, builds $BUILD_REPEAT; primary rays ${SIDE}x$SIDE"
 say ""
 printf '  %-50s %-16s %-16s %-10s %s\n' "what" "sewerrt" "peer" "ratio" "note"
@@ -209,10 +215,12 @@ floor "scaling: $NT threads / 1 thread" "$scale" ">=" 1.8 &&
 
 if [ -n "$ACCEL" ]; then
 	# shellcheck disable=SC2086
-	lin=$(timed "$REPEAT" "$LOGS/linear.log" "$SRT" --width "$W" --height "$H" --depth $DEPTH \
-		--accel linear --threads 1 -o "$OUT/ours_linear.png") &&
-		row "default scene, 1 thread: --accel bvh vs linear (s)" "$ours1" "$lin" "$(ratio "$lin" "$ours1")x" "peer column: the thesis's linear walk" ||
+	if lin=$(timed "$REPEAT" "$LOGS/linear.log" "$SRT" --width "$W" --height "$H" --depth $DEPTH \
+		--accel linear --threads 1 -o "$OUT/ours_linear.png"); then
+		row "default scene, 1 thread: --accel bvh vs linear (s)" "${ours1:-?}" "$lin" "$(ratio "$lin" "$ours1")x" "peer column: the thesis's linear walk"
+	else
 		fail "default scene, --accel linear" "$(last_err "$LOGS/linear.log")"
+	fi
 else
 	skip "--accel bvh vs linear" "--accel not supported by this build ($(last_err "$LOGS/probe.log"))"
 fi
@@ -329,6 +337,7 @@ esac
 	say "# sewerrt benchmark results"
 	say ""
 	say "Run $(date -u '+%Y-%m-%d %H:%M UTC') on ${cpu:-unknown CPU} ($(nproc 2>/dev/null) online CPUs, $NT threads used); load average at the end: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)."
+	[ -n "$busy" ] && say "$busy"
 	say "Repeats: sewerrt $REPEAT, POV-Ray $POV_REPEAT, rays $RAY_REPEAT, builds $BUILD_REPEAT; ${SIDE}x$SIDE primary rays. Times are medians."
 	say ""
 	say "| what | sewerrt | peer | ratio | note |"
