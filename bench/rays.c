@@ -9,20 +9,12 @@
  * thread and on --threads (default: all cores). Writes the hit-or-miss
  * answers and the shadow rays to RAYFILE for bench/embree_rays.c. Prints
  * key=value lines; the medians are over --repeat runs. */
-#include <malloc.h>
-
+#include "alloc_count.h"
 #include "rays_common.h"
 
 #include "accel/query.h"
 #include "scene/surface.h"
 #include "sewerrt/sewerrt.h"
-
-/* Bytes in use on the heap (arena chunks and mmapped blocks). */
-static size_t heap_in_use(void)
-{
-	struct mallinfo2 mi = mallinfo2();
-	return mi.uordblks + mi.hblkhd;
-}
 
 /* What the committed world copy of a mesh takes (the commit makes it
  * before any acceleration structure). */
@@ -135,7 +127,8 @@ int main(int argc, char **argv)
 	struct srt_scene *scene = NULL;
 	double *build_s = calloc((size_t)o.build_repeat, sizeof *build_s);
 	double *load_s = calloc((size_t)o.build_repeat, sizeof *load_s);
-	size_t commit_bytes = 0, world_bytes = 0;
+	long long commit_bytes = 0;
+	size_t world_bytes = 0;
 	struct srt_error err = {0};
 	int status = 1;
 	if (!build_s || !load_s)
@@ -151,11 +144,11 @@ int main(int argc, char **argv)
 		if (mi < 0 || srt_scene_add_mesh_file(scene, o.mesh, mi, NULL, &err) < 0)
 			goto fail;
 		double t1 = bench_now();
-		size_t before = heap_in_use();
+		long long before = alloc_count_bytes();
 		if (!srt_scene_commit(scene, &err))
 			goto fail;
 		double t2 = bench_now();
-		commit_bytes = heap_in_use() - before;
+		commit_bytes = alloc_count_bytes() - before;
 		load_s[b] = t1 - t0;
 		build_s[b] = t2 - t1;
 	}
@@ -169,13 +162,14 @@ int main(int argc, char **argv)
 	world_bytes = world_mesh_bytes(scene->objects[0].w_mesh);
 	printf("load_s=%.4g\nbuild_s=%.4g\n", bench_median(load_s, o.build_repeat),
 	       bench_median(build_s, o.build_repeat));
-	/* Heap kept by the commit, whole and less the world copy of the mesh:
-	 * the rest is the acceleration structure (and the bounding sphere). */
+	/* Heap kept by the commit (bench/alloc_count.c), whole and less the
+	 * world copy of the mesh: the rest is the acceleration structure (and
+	 * the bounding sphere). */
+	double accel = (double)commit_bytes - (double)world_bytes;
 	printf("commit_bytes_per_tri=%.2f\nworld_mesh_bytes_per_tri=%.2f\n"
 	       "accel_bytes_per_tri=%.2f\n",
 	       (double)commit_bytes / mesh.ntri, (double)world_bytes / mesh.ntri,
-	       commit_bytes > world_bytes ? (double)(commit_bytes - world_bytes) / mesh.ntri
-					  : 0.0);
+	       (accel > 0.0 ? accel : 0.0) / mesh.ntri);
 
 	size_t np = bench_primary_count(&view);
 	struct bench_rayfile rf = {0};

@@ -13,9 +13,13 @@ BENCH_OUT := $(BUILD)/bench
 
 bench-tools: $(BENCH_OUT)/rays $(BENCH_OUT)/imgcmp
 
-$(BENCH_OUT)/rays: $(BUILD)/obj/bench/rays.o $(LIB_OBJ)
+# The allocation functions are wrapped, so that the harness can count the
+# heap the commit keeps (bench/alloc_count.c).
+BENCH_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=aligned_alloc,--wrap=posix_memalign
+
+$(BENCH_OUT)/rays: $(BUILD)/obj/bench/rays.o $(BUILD)/obj/bench/alloc_count.o $(LIB_OBJ)
 	@mkdir -p $(dir $@)
-	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
+	$(CC) $(OPT) $(BENCH_WRAP) $^ -o $@ $(LDLIBS_ALL)
 
 $(BENCH_OUT)/imgcmp: $(BUILD)/obj/bench/imgcmp.o
 	@mkdir -p $(dir $@)
@@ -33,4 +37,4 @@ bench: all bench-tools
 		rm -f $(BENCH_OUT)/embree_rays
 	BUILD=$(BUILD) sh bench/run.sh
 
--include $(BUILD)/obj/bench/rays.d $(BUILD)/obj/bench/imgcmp.d
+-include $(BUILD)/obj/bench/rays.d $(BUILD)/obj/bench/imgcmp.d $(BUILD)/obj/bench/alloc_count.d
