@@ -13,9 +13,9 @@
 //   48 degree horizontal angle and square pixels.
 // - lights: sewerrt's inverse_square light is colour * intensity / r^2.
 //   POV's fade_power 2 gives colour * 2 / (1 + (r / fade_distance)^2); with
-//   fade_distance D small against every distance in the scene (r >= 3 here)
+//   fade_distance D small against every distance in the scene (r >= 5 here)
 //   and the colour scaled by 1 / (2 D^2), that is the same to a relative
-//   (D / r)^2 (about 1e-5 for D = 0.01).
+//   (D / r)^2 (at most 4e-6 for D = 0.01).
 // - finish: ambient = r_a, diffuse = r_d, phong = r_z, phong_size = h,
 //   reflection = k_r. POV's phong highlight is light colour * phong *
 //   (v.r)^phong_size like sewerrt's eq. 20.

@@ -29,7 +29,7 @@ $(BENCH_OUT)/imgcmp: $(BUILD)/obj/bench/imgcmp.o
 # says so ("skipped: ...") instead of the build failing.
 $(BENCH_OUT)/embree_rays: bench/embree_rays.c bench/rays_common.h
 	@mkdir -p $(dir $@)
-	$(CC) -std=c11 -Wall -Wextra -Wpedantic $(OPT) -D_POSIX_C_SOURCE=200809L \
+	$(CC) $(WARN) $(OPT) -D_POSIX_C_SOURCE=200809L \
 		bench/embree_rays.c -o $@ -lembree3 -lpthread -lm
 
 bench: all bench-tools
