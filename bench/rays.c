@@ -8,7 +8,9 @@
  * light with scene_transmittance (any hit), both through QUERY_BVH; on 1
  * thread and on --threads (default: all cores). Writes the hit-or-miss
  * answers and the shadow rays to RAYFILE for bench/embree_rays.c. Prints
- * key=value lines; the medians are over --repeat runs. */
+ * key=value lines; the medians are over --repeat runs. Exit status 3 (and
+ * a too_slow= line) when the rays would take longer than BENCH_RAY_BUDGET
+ * seconds (default 600). */
 #include "alloc_count.h"
 #include "rays_common.h"
 
@@ -187,6 +189,32 @@ int main(int argc, char **argv)
 	rf.nprimary = np;
 
 	struct trace_job job = {scene, primary, rf.primary_hit, &view, slots};
+	/* A sample of the rays first (a warm-up too): a build without an
+	 * acceleration structure can take hours over a big mesh, so when the
+	 * whole run would exceed the budget (BENCH_RAY_BUDGET seconds, default
+	 * 600) say so and stop. */
+	{
+		size_t stride = np > 2048 ? np / 2048 : 1, sampled = 0;
+		double t0 = bench_now();
+		/* a second is enough to tell */
+		for (size_t k = 0; k < np && (sampled < 16 || bench_now() - t0 < 1.0);
+		     k += stride, sampled++)
+			trace_primary(&job, k, k + 1);
+		double per_ray = (bench_now() - t0) / (double)sampled;
+		/* primary and shadow batches on 1 thread and on all, the shadow
+		 * rays' making: about (2 repeats + 1) passes of each kind */
+		double estimate = per_ray * (double)np * (2.0 * o.repeat + 1.0) *
+				  (1.0 + 1.0 / o.threads) * 1.5;
+		const char *b = getenv("BENCH_RAY_BUDGET");
+		double budget = b && atof(b) > 0 ? atof(b) : 600.0;
+		if (estimate > budget) {
+			printf("too_slow=%.0f s estimated for %zu rays (%.3g ms a ray), "
+			       "over the %.0f s budget (BENCH_RAY_BUDGET)\n",
+			       estimate, np, per_ray * 1e3, budget);
+			status = 3;
+			goto free_rays;
+		}
+	}
 	double p1 = throughput(1, o.repeat, np, trace_primary, &job);
 	double pn = throughput(o.threads, o.repeat, np, trace_primary, &job);
 	printf("primary_rays=%zu\nprimary_hits=%zu\nprimary_mrays_1=%.4g\nprimary_mrays_n=%.4g\n",

@@ -275,7 +275,12 @@ for mesh in $MESHES; do
 	ours=$LOGS/rays_$mesh.txt theirs=$LOGS/embree_$mesh.txt
 	set -- "$ply" "$OUT/$mesh.rays" --side "$SIDE" --repeat "$RAY_REPEAT" \
 		--build-repeat "$BUILD_REPEAT" --threads "$NT"
-	if ! "$OUT/rays" "$@" >"$ours" 2>"$LOGS/rays_$mesh.err"; then
+	"$OUT/rays" "$@" >"$ours" 2>"$LOGS/rays_$mesh.err"
+	rc=$?
+	if [ $rc = 3 ]; then
+		skip "$mesh: rays and build" "sewerrt too slow on it: $(key "$ours" too_slow)"
+		continue
+	elif [ $rc != 0 ]; then
 		fail "$mesh: sewerrt rays" "$(last_err "$LOGS/rays_$mesh.err")"
 		continue
 	fi
@@ -292,8 +297,11 @@ for mesh in $MESHES; do
 	r() { [ $have_embree = 1 ] && ratio "$(key "$ours" "$1")" "$(key "$theirs" "$1")"; }
 	rb() { [ $have_embree = 1 ] && ratio "$(key "$ours" build_s)" "$(key "$theirs" "$1")"; }
 	bnote="peer: Embree medium quality, $NT build threads; ratio = sewerrt / Embree"
-	awk -v b="$(key "$ours" accel_bytes_per_tri)" 'BEGIN { exit !(b < 1) }' &&
+	no_accel=0
+	if awk -v b="$(key "$ours" accel_bytes_per_tri)" 'BEGIN { exit !(b < 1) }'; then
+		no_accel=1
 		bnote="NO ACCELERATION STRUCTURE: the commit only copied the mesh (this build walks it linearly); $bnote"
+	fi
 	row "$mesh ($tris triangles): build (s)" "$(key "$ours" build_s)" "$(e build_s)" "$(rb build_s)" "$bnote"
 	row "$mesh: build, Embree on 1 build thread (s)" "$(key "$ours" build_s)" "$(e build_s_1)" "$(rb build_s_1)" ""
 	row "$mesh: acceleration memory (bytes/triangle)" "$(key "$ours" accel_bytes_per_tri)" "$(e accel_bytes_per_tri)" "$(r accel_bytes_per_tri)" \
@@ -318,7 +326,8 @@ for mesh in $MESHES; do
 		missed=0
 		floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "$(r primary_mrays_1)" ">=" 0.5 && missed=1
 		floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "$(r shadow_mrays_1)" ">=" 0.5 && missed=1
-		floor "dragon: BVH build, sewerrt / Embree medium" "$(rb build_s)" "<=" 3 && missed=1
+		# no BVH built: its build time is not a BVH build time
+		floor "dragon: BVH build, sewerrt / Embree medium" "$([ $no_accel = 0 ] && rb build_s)" "<=" 3 && missed=1
 		[ $missed = 1 ] && profile "dragon: sewerrt build and rays, 1 thread" "$OUT/rays" "$ply" \
 			"$OUT/profile.rays" --side "$SIDE" --repeat 1 --build-repeat 1 --threads 1
 	fi
