@@ -261,7 +261,8 @@ if [ ! -x "$EMBREE" ]; then
 	if [ ! -f /usr/include/embree3/rtcore.h ]; then
 		embree_why="Embree 3 is not installed (Debian package libembree-dev)"
 	else
-		embree_why="bench/embree_rays.c did not build: $(grep -i error "$OUT/embree_build.log" | head -n 1)"
+		why=$(grep -i error "$OUT/embree_build.log" 2>/dev/null | head -n 1)
+		embree_why="bench/embree_rays.c did not build: ${why:-not attempted (make bench builds it)}"
 	fi
 fi
 # shellcheck disable=SC2086
