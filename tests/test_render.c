@@ -356,7 +356,29 @@ static void sizes_beyond_memory_or_png_are_refused(void)
 	CHECK(srt_image_check_outputs(&color, 1, 4, 4, &err));
 }
 
+static void srgb_levels_match_the_transfer_function(void)
+{
+	/* The table lookup against IEC 61966-2-1 written out: 12.92 c below
+	 * 0.0031308, else 1.055 c^(1/2.4) - 0.055, rounded to 8 bits; over
+	 * seeded values, dense near black, and the exact ends. */
+	struct test_rng r = {2026};
+	int bad = 0;
+	for (int k = 0; k < 400000; k++) {
+		double c = test_rand(&r);
+		if (k % 2)
+			c = c * c * c;
+		double e = c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+		bad += image_srgb8(c) != (int)(e * 255.0 + 0.5);
+	}
+	CHECK(bad == 0);
+	CHECK(image_srgb8(0.0) == 0 && image_srgb8(-1.0) == 0 && image_srgb8(NAN) == 0);
+	CHECK(image_srgb8(1.0) == 255 && image_srgb8(7.0) == 255);
+	CHECK(image_srgb8(0.5) == 188); /* 1.055 * 0.5^(1/2.4) - 0.055 = 0.7354 */
+	CHECK(image_srgb8(0.0031308) == 10); /* 12.92 * 0.0031308 * 255 = 10.3 */
+}
+
 const struct test_case tests_render[] = {
+	{"srgb_levels_match_the_transfer_function", srgb_levels_match_the_transfer_function},
 	{"outputs_are_all_or_nothing", outputs_are_all_or_nothing},
 	{"sizes_beyond_memory_or_png_are_refused", sizes_beyond_memory_or_png_are_refused},
 	{"plain_sphere_projected_area", plain_sphere_projected_area},

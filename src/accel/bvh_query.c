@@ -12,10 +12,14 @@
 /* False when no primitive can be hit: a non-finite origin or direction, a
  * zero direction, or an empty or NaN range (the linear walk misses these
  * too, primitive by primitive). */
-static bool ray_setup(const struct ray *r, struct bvh_ray *br)
+/* The watertight test's shear is set up only when the scene has
+ * triangles: its divisions were a tenth of a sphere scene's time. */
+static bool ray_setup(const struct bvh *b, const struct ray *r, struct bvh_ray *br)
 {
-	if (!v3_finite(r->origin) || !wt_ray_setup(r, &br->wt) ||
+	if (!v3_finite(r->origin) || !v3_finite(r->dir) || !(v3_maxabs(r->dir) > 0.0) ||
 	    !(r->tmin <= r->tmax))
+		return false;
+	if (b->ntriangles > 0 && !wt_ray_setup(r, &br->wt))
 		return false;
 	br->ray = r;
 	br->tmin = r->tmin;
@@ -39,7 +43,7 @@ bool bvh_intersect(const struct bvh *b, const struct srt_scene *s, struct ray *r
 		   struct hit *h)
 {
 	struct bvh_ray br;
-	if (b->nnodes == 0 || !ray_setup(r, &br))
+	if (b->nnodes == 0 || !ray_setup(b, r, &br))
 		return false;
 #ifdef BVH_HAVE_AVX2
 	if (b->simd)
@@ -52,7 +56,7 @@ struct rgb bvh_transmittance(const struct bvh *b, const struct srt_scene *s,
 			     const struct ray *r)
 {
 	struct bvh_ray br;
-	if (b->nnodes == 0 || !ray_setup(r, &br))
+	if (b->nnodes == 0 || !ray_setup(b, r, &br))
 		return rgb(1, 1, 1);
 	bool overflow = false;
 	struct rgb through;

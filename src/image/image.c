@@ -1,4 +1,5 @@
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -76,12 +77,45 @@ uint8_t srt_image_mask(const struct srt_image *img, int x, int y)
 	return img->mask[(size_t)y * img->width + x];
 }
 
+/* The encoded level k starts where the transfer function reaches
+ * (k - 1/2) / 255: 255 thresholds in linear light, found once, then a
+ * binary search per value instead of a pow (which was a twentieth of a
+ * render's time). */
+static double srgb_threshold[256];
+static pthread_once_t srgb_once = PTHREAD_ONCE_INIT;
+
+static double srgb_encode(double c)
+{
+	return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+}
+
+static void srgb_init(void)
+{
+	for (int k = 1; k < 256; k++) {
+		/* bisect the forward function for exactly the level the old
+		 * rounding (e * 255 + 0.5) gives */
+		double lo = 0.0, hi = 1.0;
+		for (int it = 0; it < 64; it++) {
+			double mid = 0.5 * (lo + hi);
+			if ((int)(srgb_encode(mid) * 255.0 + 0.5) >= k)
+				hi = mid;
+			else
+				lo = mid;
+		}
+		srgb_threshold[k] = hi;
+	}
+}
+
 uint8_t image_srgb8(double c)
 {
 	if (!(c > 0.0))
 		return 0; /* also NaN */
 	if (c >= 1.0)
 		return 255;
-	double e = c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
-	return (uint8_t)(e * 255.0 + 0.5);
+	pthread_once(&srgb_once, srgb_init);
+	int k = 0;
+	for (int step = 128; step > 0; step >>= 1)
+		if (k + step < 256 && c >= srgb_threshold[k + step])
+			k += step;
+	return (uint8_t)k;
 }
