@@ -113,6 +113,13 @@ bool options_apply(const struct options *o, struct srt_camera_desc *cam,
 			if (!(fresh.real_width > 0))
 				fresh.real_width = 2;
 		}
+		/* alpha 0 is the pinhole's limit of the sphere models, with no
+		 * field beyond 180 degrees: start from a true fisheye */
+		if (fresh.kind == SRT_CAMERA_UCM || fresh.kind == SRT_CAMERA_EUCM ||
+		    fresh.kind == SRT_CAMERA_DOUBLE_SPHERE)
+			fresh.alpha = CLI_SPHERE_ALPHA;
+		if (fresh.kind == SRT_CAMERA_EUCM)
+			fresh.beta = 1.0;
 		*cam = fresh;
 	}
 	if (k->has_position)

@@ -23,7 +23,6 @@ int main(int argc, char **argv)
 	struct srt_scene *scene = o.scene_path ? srt_scene_load_file(o.scene_path, &err)
 					       : srt_scene_create_default(&err);
 	struct srt_image *img = NULL;
-	struct srt_camera *camera = NULL;
 	rc = 1;
 	if (!scene)
 		goto fail;
@@ -31,15 +30,9 @@ int main(int argc, char **argv)
 	struct srt_render_settings st = srt_scene_settings(scene);
 	if (!options_apply(&o, &cam, &st))
 		goto done;
-	/* refuse an unwritable output or a bad camera now, not after a long
-	 * render */
+	/* refuse an unwritable output now, not after a long render */
 	if (!srt_image_check_outputs(o.outputs, o.noutputs, st.width, st.height, &err))
 		goto fail;
-	camera = srt_camera_create(&cam, st.width, st.height, &err);
-	if (!camera) {
-		fprintf(stderr, "sewerrt: camera: %s\n", err.message);
-		goto done;
-	}
 	if (!srt_scene_commit(scene, &err))
 		goto fail;
 	struct srt_render_stats stats;
@@ -54,8 +47,7 @@ int main(int argc, char **argv)
 	sigaddset(&stop, SIGTERM);
 	sigaddset(&stop, SIGHUP);
 	sigprocmask(SIG_BLOCK, &stop, &old);
-	bool written = srt_image_write_outputs(img, o.outputs, o.noutputs, &err) &&
-		       (!o.camera_file || srt_camera_write_json(camera, o.camera_file, &err));
+	bool written = srt_image_write_outputs(img, o.outputs, o.noutputs, &err);
 	sigprocmask(SIG_SETMASK, &old, NULL);
 	if (!written)
 		goto fail;
@@ -75,7 +67,6 @@ fail:
 	fprintf(stderr, "sewerrt: %s\n", err.message);
 done:
 	srt_image_destroy(img);
-	srt_camera_destroy(camera);
 	srt_scene_destroy(scene);
 	return rc;
 }

@@ -17,7 +17,7 @@ static const char usage[] =
 	"  -o, --output FILE        image to write (.png sRGB, .pfm linear; default sewerrt.png)\n"
 	"      --mask FILE          the validity mask (255 / 1 where the camera gives a ray)\n"
 	"      --aov KIND:FILE      ground truth of each pixel's centre ray, KIND one of\n"
-	"                           distance, depth, normal, id, position (.pfm exact, .png preview);\n"
+	"                           distance, depth, normal, id, position, mask (.pfm exact, .png preview);\n"
 	"                           may be repeated\n"
 	"      --camera-file FILE   the camera's intrinsics and extrinsics as JSON\n"
 	"Image and sampling:\n"
@@ -48,7 +48,8 @@ static const char usage[] =
 	"      --intrinsics FX,FY,CX,CY  focal lengths and principal point in pixels\n"
 	"      --distortion K1,K2,P1,P2[,K3]  pinhole: OpenCV radial-tangential, in OpenCV's order\n"
 	"                 K1,K2,K3,K4        kannala-brandt: the theta polynomial\n"
-	"      --xi X, --alpha A, --beta B  double-sphere (xi, alpha), ucm (alpha), eucm (alpha, beta)\n"
+	"      --xi X, --alpha A, --beta B  double-sphere (xi, alpha), ucm (alpha), eucm (alpha, beta);\n"
+	"                           --camera starts these at alpha 0.6 (eucm: beta 1)\n"
 	"      --aperture A         thin lens diameter (pinhole; 0 = pinhole)\n"
 	"      --focus-distance D   thin lens focus distance along the view axis\n"
 	"Tracing:\n"
@@ -275,7 +276,7 @@ static bool parse_one(struct options *o, int c, char *arg)
 	case 'o': o->outputs[0].path = arg; return true;
 	case OPT_MASK: return add_output(o, SRT_OUTPUT_MASK, arg);
 	case OPT_AOV: return parse_aov(o, arg);
-	case OPT_CAMERA_FILE: o->camera_file = arg; return true;
+	case OPT_CAMERA_FILE: return add_output(o, SRT_OUTPUT_CAMERA, arg);
 	case OPT_WIDTH: return parse_int("--width", arg, 1, SRT_MAX_IMAGE_SIDE, &o->width);
 	case OPT_HEIGHT: return parse_int("--height", arg, 1, SRT_MAX_IMAGE_SIDE, &o->height);
 	case OPT_SAMPLES: return parse_int("--samples", arg, 1, 4096, &o->samples);
@@ -362,7 +363,11 @@ int options_parse(int argc, char **argv, struct options *o)
 			fprintf(stderr, "sewerrt: %s needs a value (see --help)\n", argv[optind - 1]);
 			return 2;
 		case '?':
-			fprintf(stderr, "sewerrt: unknown option '%s' (see --help)\n", argv[optind - 1]);
+			if (optopt)
+				fprintf(stderr, "sewerrt: unknown option '-%c' (see --help)\n", optopt);
+			else
+				fprintf(stderr, "sewerrt: unknown option '%s' (see --help)\n",
+					argv[optind - 1]);
 			return 2;
 		default:
 			if (!parse_one(o, c, optarg))
@@ -372,6 +377,15 @@ int options_parse(int argc, char **argv, struct options *o)
 	if (o->cam.has_look_at && o->cam.has_direction) {
 		fprintf(stderr, "sewerrt: give either --look-at or --direction, not both\n");
 		return 2;
+	}
+	for (int k = optind; k < argc; k++) {
+		char *end;
+		strtod(argv[k], &end);
+		if (end != argv[k] && !*end) {
+			fprintf(stderr, "sewerrt: '%s' is a number, not a scene file (a value for "
+					"--adaptive is written --adaptive=%s)\n", argv[k], argv[k]);
+			return 2;
+		}
 	}
 	if (optind < argc)
 		o->scene_path = argv[optind++];

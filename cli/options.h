@@ -23,7 +23,6 @@ struct options {
 	const char *scene_path;
 	struct srt_output outputs[CLI_MAX_OUTPUTS];
 	size_t noutputs;
-	const char *camera_file;          /* the camera as JSON */
 	int width, height, depth, threads, samples; /* -1: not given */
 	int filter, accel;                /* -1: not given */
 	long long seed;                   /* -1: not given */
@@ -40,6 +39,9 @@ int options_parse(int argc, char **argv, struct options *o);
  * (said) when they do not fit together. */
 bool options_apply(const struct options *o, struct srt_camera_desc *cam,
 		   struct srt_render_settings *st);
+
+/* The alpha that --camera ucm, eucm or double-sphere starts from. */
+#define CLI_SPHERE_ALPHA 0.6
 
 /* The adaptive threshold --adaptive takes without a value. */
 #define CLI_ADAPTIVE_DEFAULT 0.03

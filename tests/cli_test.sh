@@ -269,9 +269,28 @@ bad_usage bad_accel "--accel" --accel kd
 begin pinhole_fov_180
 run 1 "$THESIS" --width 64 --height 48 -o "$out/img.png" --camera pinhole --fov 180
 one_error_line
-says "camera: fov:"
+says "sewerrt: camera: fov:"
+grep -q "camera: camera:" "$stderr" && bad "the field's prefix is doubled"
 nothing_written
 end
+
+begin camera_file_same_as_image
+run 1 --width 64 --height 48 -o "$out/img.png" --camera-file "$out/img.png"
+one_error_line
+says ".json"
+nothing_written
+end
+
+begin camera_file_unwritable_writes_nothing
+run 1 --width 64 --height 48 -o "$out/img.png" --camera-file "$out/none/cam.json"
+one_error_line
+says "none/cam.json"
+nothing_written
+end
+
+bad_usage number_for_a_scene "--adaptive=0.05" --adaptive 0.05
+bad_usage unknown_short_option "'-q'" --width 4 -qo x.png
+
 
 begin adaptive_with_samples
 run 1 "$THESIS" --width 64 --height 48 -o "$out/img.png" --adaptive --samples 4
@@ -383,6 +402,8 @@ ok_render model_ucm --camera ucm --alpha 0.6 --fov 190
 ok_render model_eucm --camera eucm --alpha 0.6 --beta 1.1 --fov 190
 ok_render model_equirectangular --camera equirectangular --position 0,2,6
 ok_render model_cylindrical --camera cylindrical --fov 270 --position 0,2,6
+ok_render model_ucm_default --camera ucm
+ok_render model_double_sphere_default --camera double-sphere
 ok_render model_fisheye_from_pinhole_scene "$THESIS" --camera fisheye180
 
 begin camera_file_written

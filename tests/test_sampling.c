@@ -182,10 +182,10 @@ static void adaptive_is_the_same_for_any_thread_count(void)
 
 static void adaptive_traces_only_block_corners_of_an_empty_scene(void)
 {
-	/* Nothing to see: every 8 x 8 block's corners agree, so each block
-	 * traces just the pixel it owns at its top-left corner: for 64 x 44
-	 * that is 8 x 6 = 48 of 2816 pixels; the rest are interpolated
-	 * background. */
+	/* Nothing to see: every 8 x 8 block's corners agree, so only the
+	 * corners are traced: columns 0, 8, ..., 56 and the last, 63; rows 0,
+	 * 8, ..., 40 and the last, 43: 9 x 7 = 63 of 2816 pixels (each keeps
+	 * its traced value), the rest interpolated background. */
 	struct srt_scene *s = srt_scene_create(NULL);
 	CHECK(srt_scene_commit(s, NULL));
 	struct srt_camera_desc c = srt_scene_camera(s);
@@ -197,8 +197,8 @@ static void adaptive_traces_only_block_corners_of_an_empty_scene(void)
 	struct srt_render_stats stats;
 	struct srt_image *img = srt_render(s, &c, &st, &stats, NULL);
 	if (CHECK(img != NULL)) {
-		CHECK(stats.pixels_traced == 48);
-		CHECK(stats.primary_rays == 9 * 7); /* 9 x 7 block corners */
+		CHECK(stats.pixels_traced == 63);
+		CHECK(stats.primary_rays == 63);
 		struct srt_color p = srt_image_pixel(img, 13, 29);
 		CHECK_NEAR(p.r, 0.2, 1e-6);
 		CHECK_NEAR(p.b, 0.4, 1e-6);
@@ -261,7 +261,179 @@ static void adaptive_refuses_samples_and_bad_thresholds(void)
 	srt_scene_destroy(s);
 }
 
+/* Inside a uniformly lit sphere every ray sees the same colour, 1. */
+static struct srt_scene *dome_scene(void)
+{
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material m = srt_material_default();
+	m.color = (struct srt_color){1, 1, 1};
+	m.ambient = 1.0;
+	m.diffuse = m.specular = 0.0;
+	int mi = srt_scene_add_material(s, &m, NULL);
+	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 100, mi, NULL, NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	return s;
+}
+
+static void tent_samples_beyond_the_edge_stay_in_the_image(void)
+{
+	/* A tent sample can fall a pixel outside the image, where the
+	 * equirectangular camera has no ray; mirrored back in, the edge
+	 * pixels stay as bright as the rest (1, not 1 - the share outside). */
+	struct srt_scene *s = dome_scene();
+	struct srt_camera_desc c = {.kind = SRT_CAMERA_EQUIRECTANGULAR, .look_at = {0, 0, -1},
+				    .up = {0, 1, 0}};
+	struct srt_render_settings st = {.width = 32, .height = 16, .ambient = {1, 1, 1},
+					 .samples = 16, .filter = SRT_FILTER_TENT, .threads = 2};
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	if (CHECK(img != NULL)) {
+		double lo = 1, hi = 1;
+		for (int y = 0; y < 16; y++)
+			for (int x = 0; x < 32; x++) {
+				double v = srt_image_pixel(img, x, y).r;
+				lo = fmin(lo, v);
+				hi = fmax(hi, v);
+			}
+		CHECK_NEAR(lo, 1.0, 1e-6);
+		CHECK_NEAR(hi, 1.0, 1e-6);
+	}
+	srt_image_destroy(img);
+	srt_scene_destroy(s);
+}
+
+static void adaptive_masks_equal_the_full_masks(void)
+{
+	/* A fisheye's circle can cross a block whose four corners all lie
+	 * outside it (9 x 9: the corners of the one block are the image's):
+	 * the pixels inside still get their rays and their mask. */
+	struct srt_scene *s = srt_scene_create_default(NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	struct srt_camera_desc c = srt_scene_camera(s);
+	c.kind = SRT_CAMERA_FISHEYE;
+	c.fov_deg = 0;
+	const int sizes[][2] = {{9, 9}, {7, 3}, {65, 129}, {40, 24}};
+	for (int k = 0; k < 4; k++) {
+		struct srt_render_settings st = srt_scene_settings(s);
+		st.width = sizes[k][0];
+		st.height = sizes[k][1];
+		struct srt_image *full = srt_render(s, &c, &st, NULL, NULL);
+		st.adaptive = 1e9; /* colours never differ enough */
+		struct srt_image *ad = srt_render(s, &c, &st, NULL, NULL);
+		if (CHECK(full && ad))
+			CHECK(!memcmp(full->mask, ad->mask, (size_t)st.width * st.height));
+		srt_image_destroy(full);
+		srt_image_destroy(ad);
+	}
+	srt_scene_destroy(s);
+}
+
+static void adaptive_splits_where_the_lights_differ(void)
+{
+	/* One board under one light; a small sphere above it casts a shadow.
+	 * With an infinite colour threshold only "the same object" and "the
+	 * same lights" can split a block: without the sphere's shadow every
+	 * block is interpolated (9 x 9 = 81 corners of a 64 x 64 image);
+	 * with it, the blocks across the shadow's edge split, and a pixel in
+	 * the shadow's core is as dark as when fully traced. The sphere is
+	 * hidden from the camera's direct view (no other object appears). */
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material m = srt_material_default();
+	int mi = srt_scene_add_material(s, &m, NULL);
+	srt_scene_add_board(s, 20, 20, mi, NULL, NULL);
+	struct srt_light L = {{0, 10, 0}, {1, 1, 1}, 1.0, SRT_FALLOFF_NONE};
+	srt_scene_add_light(s, &L, NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	struct srt_camera_desc c = {.kind = SRT_CAMERA_PLAIN, .position = {0, 5, 0},
+				    .look_at = {0, 0, 0}, .up = {0, 0, -1}, .real_width = 8};
+	struct srt_render_settings st = {.width = 64, .height = 64, .threads = 1,
+					 .adaptive = 1e9};
+	struct srt_render_stats lit, shadowed;
+	struct srt_image *a = srt_render(s, &c, &st, &lit, NULL);
+	CHECK(lit.pixels_traced == 81);
+	srt_image_destroy(a);
+	/* the occluder sits above the camera's rectangle (y = 7 > 5): the
+	 * plain camera's rays start at y = 5 going down, so it never sees
+	 * it, but it shades the board below */
+	srt_scene_add_sphere(s, (struct srt_vec3){0.3, 7, 0.2}, 0.9, mi, NULL, NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	a = srt_render(s, &c, &st, &shadowed, NULL);
+	st.adaptive = 0;
+	struct srt_image *full = srt_render(s, &c, &st, NULL, NULL);
+	CHECK(shadowed.pixels_traced > 81 + 16);
+	if (CHECK(a && full)) {
+		/* below the sphere's centre: the board in full shadow */
+		int x = 32 + (int)(0.3 / 8 * 64), y = 32 + (int)(0.2 / 8 * 64);
+		CHECK(srt_image_pixel(full, x, y).r < srt_image_pixel(full, 2, 2).r);
+		CHECK(srt_image_pixel(a, x, y).r == srt_image_pixel(full, x, y).r);
+	}
+	srt_image_destroy(a);
+	srt_image_destroy(full);
+	srt_scene_destroy(s);
+}
+
+/* A synthetic source: a colour ramp, two objects split by a diagonal, a
+ * disc of valid pixels. */
+struct ramp {
+	int w, h;
+};
+
+static struct adaptive_sample ramp_trace(void *ctx, int x, int y)
+{
+	struct ramp *r = ctx;
+	struct adaptive_sample s = {{x * 0.01, y * 0.02, 0.5}, x + 2 * y > r->w ? 1 : 0, 1,
+				    true};
+	double dx = x + 0.5 - r->w / 2.0, dy = y + 0.5 - r->h / 2.0;
+	s.valid = dx * dx + dy * dy <= 0.2 * r->w * r->w;
+	if (!s.valid)
+		s.object = -1;
+	return s;
+}
+
+static bool ramp_has_ray(void *ctx, int x, int y)
+{
+	return ramp_trace(ctx, x, y).valid;
+}
+
+static void adaptive_result_does_not_depend_on_the_tiling(void)
+{
+	/* The same 150 x 70 image rendered in tiles of 8, 32 and 64: blocks
+	 * lie on a grid fixed to the image, so every pixel comes out the
+	 * same, and so does the count of traced pixels. */
+	struct ramp r = {150, 70};
+	struct adaptive_source src = {&r, ramp_trace, ramp_has_ray, 150, 70, 0.05};
+	size_t n = 150 * 70;
+	float *rgb[3];
+	uint8_t *mask[3];
+	uint64_t traced[3] = {0};
+	const int sizes[3] = {8, 32, 64};
+	struct adaptive_tile *t = adaptive_tile_create();
+	for (int k = 0; k < 3; k++) {
+		rgb[k] = calloc(3 * n, sizeof(float));
+		mask[k] = calloc(n, 1);
+		for (int y0 = 0; y0 < 70; y0 += sizes[k])
+			for (int x0 = 0; x0 < 150; x0 += sizes[k])
+				traced[k] += adaptive_render(t, &src, x0, y0, sizes[k], rgb[k],
+							     mask[k]);
+	}
+	CHECK(!memcmp(rgb[0], rgb[1], 3 * n * sizeof(float)));
+	CHECK(!memcmp(rgb[0], rgb[2], 3 * n * sizeof(float)));
+	CHECK(!memcmp(mask[0], mask[2], n));
+	CHECK(traced[0] == traced[1] && traced[0] == traced[2]);
+	CHECK(traced[0] > 0 && traced[0] < n / 2);
+	for (int k = 0; k < 3; k++) {
+		free(rgb[k]);
+		free(mask[k]);
+	}
+	adaptive_tile_destroy(t);
+}
+
 const struct test_case tests_sampling[] = {
+	{"tent_samples_beyond_the_edge_stay_in_the_image",
+	 tent_samples_beyond_the_edge_stay_in_the_image},
+	{"adaptive_masks_equal_the_full_masks", adaptive_masks_equal_the_full_masks},
+	{"adaptive_splits_where_the_lights_differ", adaptive_splits_where_the_lights_differ},
+	{"adaptive_result_does_not_depend_on_the_tiling",
+	 adaptive_result_does_not_depend_on_the_tiling},
 	{"grid_samples_fill_every_stratum_once", grid_samples_fill_every_stratum_once},
 	{"rooks_samples_fill_every_row_and_column", rooks_samples_fill_every_row_and_column},
 	{"one_sample_is_the_centre", one_sample_is_the_centre},

@@ -174,11 +174,22 @@ static void pfm_holds_the_values_bottom_row_first(void)
 		CHECK(!strcmp(magic, "Pf") && w == 101 && h == 101 && scale == -1.0);
 		float *v = malloc(101 * 101 * sizeof *v);
 		CHECK(fread(v, sizeof *v, 101 * 101, f) == 101 * 101);
-		/* file row 0 is image row 100; the centre is the centre */
-		struct srt_ground_truth g = srt_image_ground_truth(img, 50, 50);
-		CHECK(v[50 * 101 + 50] == (float)g.depth);
-		g = srt_image_ground_truth(img, 50, 93);
-		CHECK(v[(100 - 93) * 101 + 50] == (float)g.depth);
+		/* file row 0 is image row 100. The small sphere up and to the
+		 * right breaks the image's up-down symmetry: find a pixel whose
+		 * mirror across the middle row holds another depth, and check
+		 * both land in their own rows. */
+		int found = 0;
+		for (int y = 0; y < 50 && !found; y++)
+			for (int x = 0; x < 101 && !found; x++) {
+				double up = srt_image_ground_truth(img, x, y).depth;
+				double down = srt_image_ground_truth(img, x, 100 - y).depth;
+				if (isfinite(up) && up != down) {
+					CHECK(v[(100 - y) * 101 + x] == (float)up);
+					CHECK(v[y * 101 + x] == (float)down);
+					found = 1;
+				}
+			}
+		CHECK(found);
 		CHECK(isinf(v[0])); /* corner: no hit */
 		free(v);
 		fclose(f);

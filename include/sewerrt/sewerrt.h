@@ -352,12 +352,17 @@ enum srt_output_kind {
 	SRT_OUTPUT_DEPTH,
 	SRT_OUTPUT_NORMAL,
 	SRT_OUTPUT_OBJECT_ID,
-	SRT_OUTPUT_POSITION
+	SRT_OUTPUT_POSITION,
+	/* The camera the image was rendered through, as JSON (.json), as
+	 * srt_camera_write_json writes it: written with the others, all or
+	 * nothing. */
+	SRT_OUTPUT_CAMERA
 };
 
 struct srt_output {
 	enum srt_output_kind kind;
-	const char *path; /* the format follows the extension: .png or .pfm */
+	const char *path; /* the format follows the extension: .png or .pfm
+			     (.json for the camera) */
 };
 
 /* Writes n outputs of img. Each goes to a temporary file beside its path;

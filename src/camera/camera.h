@@ -168,4 +168,8 @@ bool camera_radtan_undistort(const struct camera *cam, double xd, double yd, dou
 /* Shirley and Chiu's concentric map of [0,1)^2 onto the unit disc (1997). */
 void camera_concentric_disc(double u, double v, double *dx, double *dy);
 
+/* The camera file's text (docs/cameras.md), malloc'd; NULL when out of
+ * memory. d is the description cam was made from. */
+char *camera_json_text(const struct camera *cam, const struct srt_camera_desc *d);
+
 #endif

@@ -243,6 +243,14 @@ static cJSON *camera_document(const struct camera *cam, const struct srt_camera_
 	return root;
 }
 
+char *camera_json_text(const struct camera *cam, const struct srt_camera_desc *d)
+{
+	cJSON *root = camera_document(cam, d);
+	char *text = root ? cJSON_Print(root) : NULL;
+	cJSON_Delete(root);
+	return text;
+}
+
 bool srt_camera_write_json(const struct srt_camera *c, const char *path,
 			   struct srt_error *err)
 {
@@ -250,9 +258,7 @@ bool srt_camera_write_json(const struct srt_camera *c, const char *path,
 		return srt_fail(err, SRT_ERR_INVALID, "camera file: no camera or path given");
 	const struct srt_camera_desc *d;
 	const struct camera *cam = camera_of(c, &d);
-	cJSON *root = camera_document(cam, d);
-	char *text = root ? cJSON_Print(root) : NULL;
-	cJSON_Delete(root);
+	char *text = camera_json_text(cam, d);
 	if (!text)
 		return srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory writing the camera", path);
 

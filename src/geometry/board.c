@@ -10,14 +10,15 @@ bool board_intersect(const struct board_geom *b, const struct ray *r, double *t,
 	if (!(th > r->tmin && th < r->tmax))
 		return false;
 	struct vec3 d = v3_sub(ray_at(r, th), b->c);
-	double pa = v3_dot(d, b->u) / v3_dot(b->u, b->u);
-	double pb = v3_dot(d, b->w) / v3_dot(b->w, b->w);
-	if (!(fabs(pa) <= 1.0 && fabs(pb) <= 1.0))
+	/* |d.u / u.u| <= 1 without the divisions: u.u > 0 */
+	double du = v3_dot(d, b->u), uu = v3_dot(b->u, b->u);
+	double dw = v3_dot(d, b->w), ww = v3_dot(b->w, b->w);
+	if (!(fabs(du) <= uu && fabs(dw) <= ww))
 		return false;
 	*t = th;
 	if (a)
-		*a = pa;
+		*a = du / uu;
 	if (bb)
-		*bb = pb;
+		*bb = dw / ww;
 	return true;
 }

@@ -12,27 +12,31 @@ bool sphere_intersect(struct vec3 center, double radius, const struct ray *r,
 
 	if (!(disc >= 0.0) || !(a > 0.0))
 		return false;
+	/* Outside (c > 0) and moving away (h > 0): both roots are negative
+	 * (their product c/a > 0, their sum -2h/a < 0), no sqrt needed. */
+	if (c > 0.0 && h > 0.0 && r->tmin >= 0.0)
+		return false;
 	/* Roots (-h -+ sqrt(disc)) / a; q avoids cancellation between h and
 	 * the root (the product of the roots is c / a). */
 	double q = -(h + copysign(sqrt(disc), h));
-	double t0, t1;
 	if (q == 0.0) { /* h = 0 and disc = 0: tangent at the origin */
-		t0 = t1 = 0.0;
-	} else {
-		t0 = q / a;
-		t1 = c / q;
+		if (0.0 > r->tmin && 0.0 < r->tmax) {
+			*t = 0.0;
+			return true;
+		}
+		return false;
 	}
-	if (t0 > t1) {
-		double s = t0;
-		t0 = t1;
-		t1 = s;
-	}
-	if (t0 > r->tmin && t0 < r->tmax) {
-		*t = t0;
+	/* h < 0 makes q > 0, and then c / q <= q / a (their product is c / a
+	 * and q^2 >= a c): c / q is the near root; for h >= 0 it is q / a.
+	 * The far root is divided out only when the near one is not taken. */
+	double near = h < 0.0 ? c / q : q / a;
+	if (near > r->tmin && near < r->tmax) {
+		*t = near;
 		return true;
 	}
-	if (t1 > r->tmin && t1 < r->tmax) {
-		*t = t1;
+	double far = h < 0.0 ? q / a : c / q;
+	if (far > r->tmin && far < r->tmax) {
+		*t = far;
 		return true;
 	}
 	return false;

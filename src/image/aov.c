@@ -89,6 +89,8 @@ bool image_has_output(const struct srt_image *img, enum srt_output_kind kind)
 		return img->object_id != NULL;
 	case SRT_OUTPUT_POSITION:
 		return img->position != NULL;
+	case SRT_OUTPUT_CAMERA:
+		return img->camera_json != NULL;
 	}
 	return false;
 }
@@ -97,6 +99,12 @@ int image_output_channels(enum srt_output_kind kind)
 {
 	return kind == SRT_OUTPUT_COLOR || kind == SRT_OUTPUT_NORMAL ||
 	       kind == SRT_OUTPUT_POSITION ? 3 : 1;
+}
+
+int image_png_channels(enum srt_output_kind kind)
+{
+	/* previews of ids are in colour */
+	return kind == SRT_OUTPUT_OBJECT_ID ? 3 : image_output_channels(kind);
 }
 
 struct srt_ground_truth srt_image_ground_truth(const struct srt_image *img, int x, int y)
@@ -147,5 +155,7 @@ void image_output_values(const struct srt_image *img, enum srt_output_kind kind,
 		for (int c = 0; c < 3; c++)
 			v[c] = img->position[3 * k + c];
 		break;
+	case SRT_OUTPUT_CAMERA:
+		break; /* not pixels */
 	}
 }

@@ -21,6 +21,7 @@ struct srt_image {
 	float *normal;            /* 3 a pixel */
 	int32_t *object_id;       /* 1 a pixel */
 	double *position;         /* 3 a pixel */
+	char *camera_json;        /* the camera it was rendered through, or NULL */
 };
 
 /* Bytes a pixel the buffers of aovs take. */
@@ -57,8 +58,9 @@ bool image_write_mask_png(const struct srt_image *img, FILE *f, const char *path
 /* Does a width x height image of channels bytes a pixel fit libpng's
  * one-piece writer (at most 4 GiB of pixel data)? */
 bool image_png_fits(int width, int height, int channels);
-/* Channels of an output kind (1 or 3). */
+/* Channels of an output kind (1 or 3), and of its PNG. */
 int image_output_channels(enum srt_output_kind kind);
+int image_png_channels(enum srt_output_kind kind);
 
 /* Writers of the ground truth and the HDR colour. */
 bool image_write_pfm(const struct srt_image *img, enum srt_output_kind kind, FILE *f,

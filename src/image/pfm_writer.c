@@ -3,6 +3,7 @@
  * (the format's convention, as read by OpenCV's imread and netpbm).
  * Values are written as they are: linear colour, metres or ids, NaN for
  * no ray, +inf for no hit. */
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -39,6 +40,6 @@ bool image_write_pfm(const struct srt_image *img, enum srt_output_kind kind, FIL
 	}
 	free(row);
 	if (!ok)
-		return srt_fail(err, SRT_ERR_IO, "%s: write failed", path);
+		return srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path, strerror(errno));
 	return true;
 }

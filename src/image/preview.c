@@ -29,8 +29,7 @@ bool image_write_preview_png(const struct srt_image *img, enum srt_output_kind k
 			     FILE *f, const char *path, struct srt_error *err)
 {
 	size_t n = (size_t)img->width * img->height;
-	/* ids are shown in colour */
-	int ch = kind == SRT_OUTPUT_OBJECT_ID ? 3 : image_output_channels(kind);
+	int ch = image_png_channels(kind);
 	uint8_t *buf = malloc(n * ch);
 	if (!buf)
 		return srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory encoding PNG", path);

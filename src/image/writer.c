@@ -27,25 +27,39 @@ static bool write_png(const struct srt_image *img, enum srt_output_kind kind, FI
 	return image_write_preview_png(img, kind, f, path, err);
 }
 
-/* The formats, by extension: every kind can be written as either. */
+static bool write_camera(const struct srt_image *img, enum srt_output_kind kind,
+			 FILE *f, const char *path, struct srt_error *err)
+{
+	(void)kind;
+	if (fputs(img->camera_json, f) < 0 || fputc('\n', f) == EOF)
+		return srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path,
+				strerror(errno));
+	return true;
+}
+
+/* The formats, by extension: every pixel kind can be written as either
+ * image format; the camera only as JSON. */
 static const struct image_writer writers[] = {
 	{".png", write_png},
 	{".pfm", image_write_pfm},
 };
+static const struct image_writer camera_writer = {".json", write_camera};
 
 static const char *const kind_names[] = {
 	[SRT_OUTPUT_COLOR] = "colour", [SRT_OUTPUT_MASK] = "mask",
 	[SRT_OUTPUT_DISTANCE] = "distance", [SRT_OUTPUT_DEPTH] = "depth",
 	[SRT_OUTPUT_NORMAL] = "normal", [SRT_OUTPUT_OBJECT_ID] = "object id",
-	[SRT_OUTPUT_POSITION] = "position",
+	[SRT_OUTPUT_POSITION] = "position", [SRT_OUTPUT_CAMERA] = "camera",
 };
 
 static write_fn find_writer(enum srt_output_kind kind, const char *path)
 {
 	const char *dot = strrchr(path, '.');
 	const char *slash = strrchr(path, '/');
-	if ((unsigned)kind > SRT_OUTPUT_POSITION || !dot || (slash && dot < slash))
+	if ((unsigned)kind > SRT_OUTPUT_CAMERA || !dot || (slash && dot < slash))
 		return NULL;
+	if (kind == SRT_OUTPUT_CAMERA)
+		return strcasecmp(dot, camera_writer.extension) ? NULL : camera_writer.write;
 	for (size_t k = 0; k < sizeof writers / sizeof writers[0]; k++)
 		if (!strcasecmp(dot, writers[k].extension))
 			return writers[k].write;
@@ -153,13 +167,14 @@ static bool outputs_valid(const struct srt_output *out, size_t n, struct srt_err
 	for (size_t k = 0; k < n; k++) {
 		if (!out[k].path || !out[k].path[0])
 			return srt_fail(err, SRT_ERR_INVALID, "output %zu: no file name", k);
-		if ((unsigned)out[k].kind > SRT_OUTPUT_POSITION)
+		if ((unsigned)out[k].kind > SRT_OUTPUT_CAMERA)
 			return srt_fail(err, SRT_ERR_INVALID, "output %zu: unknown kind %d", k,
 					(int)out[k].kind);
 		if (!find_writer(out[k].kind, out[k].path))
-			return srt_fail(err, SRT_ERR_INVALID,
-					"%s: unknown image format (the name must end in .png "
-					"or .pfm)", out[k].path);
+			return srt_fail(err, SRT_ERR_INVALID, out[k].kind == SRT_OUTPUT_CAMERA
+					? "%s: the camera file's name must end in .json"
+					: "%s: unknown image format (the name must end in "
+					  ".png or .pfm)", out[k].path);
 		for (size_t j = 0; j < k; j++)
 			if (same_file(out[j].path, out[k].path))
 				return srt_fail(err, SRT_ERR_INVALID,
@@ -176,8 +191,10 @@ bool srt_image_write_outputs(const struct srt_image *img, const struct srt_outpu
 	for (size_t k = 0; k < n; k++)
 		if (!image_has_output(img, out[k].kind))
 			return srt_fail(err, SRT_ERR_STATE,
-					"%s: the render kept no %s (ask for it in the "
-					"settings' aovs)", out[k].path, kind_names[out[k].kind]);
+					out[k].kind == SRT_OUTPUT_CAMERA
+					? "%s: the image holds no %s (it was not rendered)"
+					: "%s: the render kept no %s (ask for it in the "
+					  "settings' aovs)", out[k].path, kind_names[out[k].kind]);
 	char **tmp = calloc(n ? n : 1, sizeof *tmp);
 	if (!tmp)
 		return srt_fail(err, SRT_ERR_NOMEM, "out of memory writing images");
@@ -224,8 +241,8 @@ bool srt_image_check_outputs(const struct srt_output *out, size_t n, int width,
 	if (!outputs_valid(out, n, err))
 		return false;
 	for (size_t k = 0; k < n; k++) {
-		if (!is_pfm(out[k].path) &&
-		    !image_png_fits(width, height, out[k].kind == SRT_OUTPUT_MASK ? 1 : 3))
+		if (out[k].kind != SRT_OUTPUT_CAMERA && !is_pfm(out[k].path) &&
+		    !image_png_fits(width, height, image_png_channels(out[k].kind)))
 			return srt_fail(err, SRT_ERR_INVALID,
 					"%s: %d x %d is too large for a PNG written in one "
 					"piece (over 4 GiB of pixels)", out[k].path, width,

@@ -13,9 +13,9 @@ struct adaptive_tile {
 	int x0, y0;
 	float *rgb;
 	uint8_t *mask;
-	uint64_t traced;
 	struct adaptive_sample s[(ADAPTIVE_TILE + 1) * (ADAPTIVE_TILE + 1)];
 	bool have[(ADAPTIVE_TILE + 1) * (ADAPTIVE_TILE + 1)];
+	uint64_t traced; /* pixels written with their own traced value */
 };
 
 static const struct adaptive_sample *corner(struct adaptive_tile *t, int x, int y)
@@ -28,8 +28,12 @@ static const struct adaptive_sample *corner(struct adaptive_tile *t, int x, int 
 	return &t->s[k];
 }
 
-static void put(struct adaptive_tile *t, int x, int y, struct rgb c, bool valid)
+/* traced: the value is the pixel's own trace (it is a corner of its
+ * block), not an interpolation. */
+static void put(struct adaptive_tile *t, int x, int y, struct rgb c, bool valid,
+		bool traced)
 {
+	t->traced += traced && valid;
 	size_t k = (size_t)y * t->src->width + x;
 	t->rgb[3 * k] = (float)c.r;
 	t->rgb[3 * k + 1] = (float)c.g;
@@ -74,8 +78,7 @@ static void block(struct adaptive_tile *t, int bx, int by, int size)
 		return;
 	if (size == 1) {
 		const struct adaptive_sample *c = corner(t, bx, by);
-		put(t, bx, by, c->color, c->valid);
-		t->traced++;
+		put(t, bx, by, c->color, c->valid, true);
 		return;
 	}
 	/* the far corners, clamped to the last row and column */
@@ -99,11 +102,11 @@ static void block(struct adaptive_tile *t, int bx, int by, int size)
 						 rgb_scale(c[1]->color, fx));
 			struct rgb bot = rgb_add(rgb_scale(c[2]->color, 1.0 - fx),
 						 rgb_scale(c[3]->color, fx));
+			bool at_corner = (x == bx || x == xr) && (y == by || y == yb);
 			put(t, x, y, rgb_add(rgb_scale(top, 1.0 - fy), rgb_scale(bot, fy)),
-			    c[0]->valid);
+			    c[0]->valid, at_corner);
 		}
 	}
-	t->traced++; /* (bx, by) itself was traced */
 }
 
 struct adaptive_tile *adaptive_tile_create(void)

@@ -43,6 +43,18 @@ static struct rgb background(const struct job *job)
 	return rgb(b.r, b.g, b.b);
 }
 
+/* A tent sample may fall up to a pixel beyond the image's edge, where
+ * panoramas and distorted lenses have no ray: it is mirrored back in,
+ * which keeps the filter's weights and the edge pixels' brightness. */
+static double reflect(double p, int size)
+{
+	if (p < 0.0)
+		return -p;
+	if (p > size)
+		return 2.0 * size - p;
+	return p;
+}
+
 /* One pixel from settings.samples samples, averaged (the tent's weights
  * are in where the samples fall). A sample that the camera gives no ray
  * sees the background; the mask tells whether the centre has a ray. */
@@ -58,7 +70,8 @@ static void render_pixel(struct worker *w, int x, int y)
 	bool centre_valid = false;
 	for (int k = 0; k < ps->n; k++) {
 		struct ray r;
-		bool valid = camera_generate(cam, x + 0.5 + ps->dx[k], y + 0.5 + ps->dy[k],
+		bool valid = camera_generate(cam, reflect(x + 0.5 + ps->dx[k], cam->width),
+					     reflect(y + 0.5 + ps->dy[k], cam->height),
 					     ps->lu[k], ps->lv[k], &r);
 		centre_valid |= valid; /* one sample is the centre */
 		if (!valid) {
@@ -164,7 +177,7 @@ static bool settings_valid(const struct srt_render_settings *st, struct srt_erro
 	if (st->accel != SRT_ACCEL_BVH && st->accel != SRT_ACCEL_LINEAR)
 		return srt_fail(err, SRT_ERR_INVALID, "accel: unknown method %d",
 				(int)st->accel);
-	if (!(st->adaptive >= 0.0 && st->adaptive <= 1e300))
+	if (!(st->adaptive >= 0.0 && isfinite(st->adaptive)))
 		return srt_fail(err, SRT_ERR_INVALID,
 				"adaptive: the threshold must be a finite number >= 0 "
 				"(0: off), got %g", st->adaptive);
@@ -231,6 +244,12 @@ struct srt_image *srt_render(const struct srt_scene *scene,
 		return NULL;
 	if (st->aovs && !image_alloc_aovs(img, st->aovs, err)) {
 		srt_image_destroy(img);
+		return NULL;
+	}
+	img->camera_json = camera_json_text(&cam, desc);
+	if (!img->camera_json) {
+		srt_image_destroy(img);
+		srt_fail(err, SRT_ERR_NOMEM, "render: out of memory");
 		return NULL;
 	}
 

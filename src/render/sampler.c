@@ -52,7 +52,7 @@ void sampler_pixel(int n, enum srt_filter filter, struct pixel_rng *rng,
 		out->lu[0] = out->lv[0] = 0.5;
 		return;
 	}
-	int perm[SAMPLER_MAX];
+	int *perm = out->perm;
 	strata(n, rng, perm, out->dx, out->dy);
 	for (int k = 0; k < n; k++) {
 		if (filter == SRT_FILTER_TENT) {
@@ -64,7 +64,7 @@ void sampler_pixel(int n, enum srt_filter filter, struct pixel_rng *rng,
 		}
 	}
 	/* the lens gets its own strata, paired with the pixel's at random */
-	double lu[SAMPLER_MAX], lv[SAMPLER_MAX];
+	double *lu = out->su, *lv = out->sv;
 	strata(n, rng, perm, lu, lv);
 	shuffle(perm, n, rng);
 	for (int k = 0; k < n; k++) {

@@ -48,6 +48,10 @@ static inline double pixel_rng_next(struct pixel_rng *r)
 struct pixel_samples {
 	int n;
 	double dx[SAMPLER_MAX], dy[SAMPLER_MAX], lu[SAMPLER_MAX], lv[SAMPLER_MAX];
+	/* scratch space, kept here (on the heap) rather than on a worker's
+	 * stack */
+	double su[SAMPLER_MAX], sv[SAMPLER_MAX];
+	int perm[SAMPLER_MAX];
 };
 
 void sampler_pixel(int n, enum srt_filter filter, struct pixel_rng *rng,
