@@ -84,7 +84,8 @@ bool bvh_simd_available(void);
 /* The queries of accel/query.h through the hierarchy. */
 bool bvh_intersect(const struct bvh *b, const struct srt_scene *s, struct ray *r,
 		   struct hit *h);
+/* blocker (may be NULL): the opaque object that stopped the ray, or -1. */
 struct rgb bvh_transmittance(const struct bvh *b, const struct srt_scene *s,
-			     const struct ray *r);
+			     const struct ray *r, int *blocker);
 
 #endif

@@ -101,6 +101,22 @@ static size_t count(const struct range *r)
 	return r->end - r->begin;
 }
 
+/* A leaf holds up to four triangles, tested together in one block, but
+ * one sphere or board: those are tested one by one, so four of them cost
+ * four times what a node's four boxes do (and in the thesis's scene every
+ * shadow ray met the board's leaf and its neighbours). */
+static bool is_leaf(const struct builder *bd, const struct range *r)
+{
+	if (count(r) <= 1)
+		return true;
+	if (count(r) > BVH_LEAF_MAX)
+		return false;
+	for (size_t i = r->begin; i < r->end; i++)
+		if (bd->s->objects[ref_object(&bd->refs[i])].kind != SHAPE_MESH)
+			return false;
+	return true;
+}
+
 static uint32_t make_leaf(struct builder *bd, const struct range *r)
 {
 	struct bvh *b = bd->bvh;
@@ -223,7 +239,7 @@ static int split_children(struct builder *bd, const struct range *r,
 		double area = -1.0;
 		for (int k = 0; k < n; k++) {
 			double a = half_area(&c[k].box, 1.0);
-			if (count(&c[k]) > BVH_LEAF_MAX && (best < 0 || a > area)) {
+			if (!is_leaf(bd, &c[k]) && (best < 0 || a > area)) {
 				best = k;
 				area = a;
 			}
@@ -250,8 +266,7 @@ static uint32_t build_node(struct builder *bd, const struct range *r)
 	for (int k = 0; k < n; k++)
 		set_child_box(node, k, &c[k].box);
 	for (int k = 0; k < n; k++) {
-		uint32_t ref = count(&c[k]) <= BVH_LEAF_MAX ? make_leaf(bd, &c[k])
-							     : build_node(bd, &c[k]);
+		uint32_t ref = is_leaf(bd, &c[k]) ? make_leaf(bd, &c[k]) : build_node(bd, &c[k]);
 		if (!bd->ok)
 			return 0;
 		bd->bvh->nodes[idx].child[k] = ref; /* nodes may have moved */
@@ -375,7 +390,7 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 	struct subtree st[BVH_WIDTH];
 	memset(st, 0, sizeof st);
 	for (int k = 0; k < n && bd->ok; k++) {
-		if (count(&c[k]) <= BVH_LEAF_MAX) {
+		if (is_leaf(bd, &c[k])) {
 			b->nodes[0].child[k] = make_leaf(bd, &c[k]);
 			continue;
 		}
@@ -468,7 +483,7 @@ struct bvh *bvh_build(const struct srt_scene *s, struct srt_error *err)
 			box_grow_point(&all.cbox, c);
 		}
 	}
-	if (n <= BVH_LEAF_MAX) { /* the root is always a node */
+	if (is_leaf(&bd, &all)) { /* the root is always a node */
 		size_t idx;
 		if (alloc_node(&bd, &idx)) {
 			b->nodes[0].nchild = 1;

@@ -61,13 +61,15 @@ struct rgb shadow_product(const struct shadow_set *set, const struct srt_scene *
 bool bvh_closest_scalar(const struct bvh *b, const struct srt_scene *s,
 			const struct bvh_ray *br, struct ray *r, struct hit *h);
 struct rgb bvh_transmit_scalar(const struct bvh *b, const struct srt_scene *s,
-			       const struct bvh_ray *br, bool *overflow);
+			       const struct bvh_ray *br, bool *overflow,
+			       uint32_t *blocker);
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
 #define BVH_HAVE_AVX2 1
 bool bvh_closest_avx2(const struct bvh *b, const struct srt_scene *s,
 		      const struct bvh_ray *br, struct ray *r, struct hit *h);
 struct rgb bvh_transmit_avx2(const struct bvh *b, const struct srt_scene *s,
-			     const struct bvh_ray *br, bool *overflow);
+			     const struct bvh_ray *br, bool *overflow,
+			       uint32_t *blocker);
 #endif
 
 #endif

@@ -16,8 +16,8 @@
  * triangles: its divisions were a tenth of a sphere scene's time. */
 static bool ray_setup(const struct bvh *b, const struct ray *r, struct bvh_ray *br)
 {
-	if (!v3_finite(r->origin) || !v3_finite(r->dir) || !(v3_maxabs(r->dir) > 0.0) ||
-	    !(r->tmin <= r->tmax))
+	if (!v3_finite(r->origin) || !v3_finite(r->dir) ||
+	    (r->dir.x == 0.0 && r->dir.y == 0.0 && r->dir.z == 0.0) || !(r->tmin <= r->tmax))
 		return false;
 	if (b->ntriangles > 0 && !wt_ray_setup(r, &br->wt))
 		return false;
@@ -53,8 +53,9 @@ bool bvh_intersect(const struct bvh *b, const struct srt_scene *s, struct ray *r
 }
 
 struct rgb bvh_transmittance(const struct bvh *b, const struct srt_scene *s,
-			     const struct ray *r)
+			     const struct ray *r, int *blocker)
 {
+	uint32_t who = UINT32_MAX;
 	struct bvh_ray br;
 	if (b->nnodes == 0 || !ray_setup(b, r, &br))
 		return rgb(1, 1, 1);
@@ -62,14 +63,16 @@ struct rgb bvh_transmittance(const struct bvh *b, const struct srt_scene *s,
 	struct rgb through;
 #ifdef BVH_HAVE_AVX2
 	if (b->simd)
-		through = bvh_transmit_avx2(b, s, &br, &overflow);
+		through = bvh_transmit_avx2(b, s, &br, &overflow, &who);
 	else
 #endif
-		through = bvh_transmit_scalar(b, s, &br, &overflow);
+		through = bvh_transmit_scalar(b, s, &br, &overflow, &who);
 	/* a segment through more transparent objects than the set holds:
 	 * the linear walk has no such limit */
 	if (overflow)
 		return linear_transmittance(s, r, true);
+	if (blocker)
+		*blocker = who == UINT32_MAX ? -1 : (int)who;
 	return through;
 }
 

@@ -127,7 +127,8 @@ done:
 /* Shadow rays: every box over [tmin, tmax] in no particular order, out at
  * the first opaque primitive. */
 BVH_TARGET struct rgb BVH_FN(bvh_transmit)(const struct bvh *b, const struct srt_scene *s,
-					   const struct bvh_ray *br, bool *overflow)
+					   const struct bvh_ray *br, bool *overflow,
+					   uint32_t *blocker)
 {
 	uint32_t stack[BVH_STACK];
 	int sp = 0;
@@ -156,16 +157,20 @@ BVH_TARGET struct rgb BVH_FN(bvh_transmit)(const struct bvh *b, const struct srt
 			for (uint32_t i = first; i < first + cnt; i++) {
 				struct tri_hit th;
 				if (bvh_prim_intersect(s, &b->prims[i], br, tmax, &th) &&
-				    !shadow_add(&set, s, b->prims[i].object, b->prims[i].prim, th.t))
+				    !shadow_add(&set, s, b->prims[i].object, b->prims[i].prim, th.t)) {
+					*blocker = b->prims[i].object;
 					return rgb(0, 0, 0);
+				}
 			}
 		} else {
 			const struct bvh_tri4 *q = &b->tris[cur & ~BVH_LEAF];
 			double t[BVH_WIDTH], al[BVH_WIDTH], be[BVH_WIDTH];
 			unsigned mask = tri4_hits(q, br, tmax, t, al, be);
 			for (int l = 0; l < BVH_WIDTH; l++)
-				if ((mask >> l & 1u) && !shadow_add(&set, s, q->object[l], q->prim[l], t[l]))
+				if ((mask >> l & 1u) && !shadow_add(&set, s, q->object[l], q->prim[l], t[l])) {
+					*blocker = q->object[l];
 					return rgb(0, 0, 0);
+				}
 		}
 		if (sp == 0)
 			break;

@@ -33,4 +33,9 @@ bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
 struct rgb scene_transmittance(const struct srt_scene *s, const struct ray *r,
 			       enum query_mode mode);
 
+/* scene_transmittance that also names, in *blocker, an opaque object that
+ * stopped the ray (-1: none named; the linear walk names none). */
+struct rgb scene_shadow(const struct srt_scene *s, const struct ray *r,
+			enum query_mode mode, int *blocker);
+
 #endif

@@ -1,6 +1,7 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "core/error.h"
@@ -79,10 +80,20 @@ uint8_t srt_image_mask(const struct srt_image *img, int x, int y)
 }
 
 /* The encoded level k starts where the transfer function reaches
- * (k - 1/2) / 255: 255 thresholds in linear light, found once, then a
- * binary search per value instead of a pow (which was a twentieth of a
- * render's time). */
+ * (k - 1/2) / 255: 255 thresholds in linear light, found once by
+ * bisecting the formula itself (so the levels are exactly the formula's).
+ * A value is then looked up by its exponent and top 8 mantissa bits:
+ * each such bucket (0.4 % wide) holds at most one threshold, since
+ * neighbouring thresholds are at least 0.9 % apart, so the bucket's first
+ * level and that threshold decide. This replaced a pow per channel, a
+ * twentieth of a render's time. */
+#define SRGB_MIN_EXP (-14) /* below 2^-14 < the first threshold: level 0 */
+#define SRGB_BUCKETS ((-SRGB_MIN_EXP) * 256)
 static double srgb_threshold[256];
+static struct {
+	double next;  /* the threshold inside the bucket, or +inf */
+	uint8_t level; /* the level at the bucket's start */
+} srgb_bucket[SRGB_BUCKETS];
 static pthread_once_t srgb_once = PTHREAD_ONCE_INIT;
 
 static double srgb_encode(double c)
@@ -90,11 +101,27 @@ static double srgb_encode(double c)
 	return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
 }
 
+/* The level of c by the thresholds: the last k with threshold[k] <= c. */
+static int srgb_search(double c)
+{
+	int k = 0;
+	for (int step = 128; step > 0; step >>= 1)
+		if (k + step < 256 && c >= srgb_threshold[k + step])
+			k += step;
+	return k;
+}
+
+static int srgb_index(double c)
+{
+	uint64_t bits;
+	memcpy(&bits, &c, sizeof bits);
+	int e = (int)(bits >> 52) - 1023; /* c in [2^e, 2^(e+1)) */
+	return (e - SRGB_MIN_EXP) * 256 + (int)(bits >> 44 & 0xff);
+}
+
 static void srgb_init(void)
 {
 	for (int k = 1; k < 256; k++) {
-		/* bisect the forward function for exactly the level the old
-		 * rounding (e * 255 + 0.5) gives */
 		double lo = 0.0, hi = 1.0;
 		for (int it = 0; it < 64; it++) {
 			double mid = 0.5 * (lo + hi);
@@ -105,18 +132,35 @@ static void srgb_init(void)
 		}
 		srgb_threshold[k] = hi;
 	}
+	for (int b = 0; b < SRGB_BUCKETS; b++) {
+		int e = b / 256 + SRGB_MIN_EXP, m = b % 256;
+		double start = ldexp(1.0 + m / 256.0, e), end = ldexp(1.0 + (m + 1) / 256.0, e);
+		int level = srgb_search(start);
+		srgb_bucket[b].level = (uint8_t)level;
+		srgb_bucket[b].next = level < 255 && srgb_threshold[level + 1] < end
+					      ? srgb_threshold[level + 1] : INFINITY;
+	}
+}
+
+static inline uint8_t srgb_lookup(double c)
+{
+	if (!(c >= 0x1p-14))
+		return 0; /* also NaN and negatives */
+	if (c >= 1.0)
+		return 255;
+	int b = srgb_index(c);
+	return (uint8_t)(srgb_bucket[b].level + (c >= srgb_bucket[b].next));
 }
 
 uint8_t image_srgb8(double c)
 {
-	if (!(c > 0.0))
-		return 0; /* also NaN */
-	if (c >= 1.0)
-		return 255;
 	pthread_once(&srgb_once, srgb_init);
-	int k = 0;
-	for (int step = 128; step > 0; step >>= 1)
-		if (k + step < 256 && c >= srgb_threshold[k + step])
-			k += step;
-	return (uint8_t)k;
+	return srgb_lookup(c);
+}
+
+void image_srgb8_encode(const float *in, uint8_t *out, size_t n)
+{
+	pthread_once(&srgb_once, srgb_init);
+	for (size_t k = 0; k < n; k++)
+		out[k] = srgb_lookup(in[k]);
 }

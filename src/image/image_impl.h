@@ -41,6 +41,8 @@ bool image_png_encode(FILE *f, const char *path, int width, int height, int chan
 
 /* sRGB transfer function (IEC 61966-2-1) of a linear value, to 0..255. */
 uint8_t image_srgb8(double linear);
+/* The same for n values at once (a whole image). */
+void image_srgb8_encode(const float *in, uint8_t *out, size_t n);
 
 /* An image writer: encodes the output kind of img to the open file f. */
 struct image_writer {

@@ -47,13 +47,11 @@ static bool write_gray_or_rgb(const struct srt_image *img, FILE *f, const char *
 	uint8_t *buf = malloc(n * channels);
 	if (!buf)
 		return srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory encoding PNG", path);
-	for (size_t k = 0; k < n; k++) {
-		if (mask)
+	if (mask)
+		for (size_t k = 0; k < n; k++)
 			buf[k] = img->mask[k] ? 255 : 0;
-		else
-			for (int c = 0; c < 3; c++)
-				buf[3 * k + c] = image_srgb8(img->rgb[3 * k + c]);
-	}
+	else
+		image_srgb8_encode(img->rgb, buf, 3 * n);
 	bool ok = image_png_encode(f, path, img->width, img->height, channels, buf, err);
 	free(buf);
 	return ok;

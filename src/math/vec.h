@@ -67,7 +67,10 @@ static inline double v3_maxabs(struct vec3 a)
 }
 static inline bool v3_finite(struct vec3 a)
 {
-	return isfinite(a.x) && isfinite(a.y) && isfinite(a.z);
+	/* x - x is 0 for a finite x and NaN for an infinite or NaN one: one
+	 * compare for all three, where isfinite branches per component (on
+	 * every ray of the hierarchy's set-up) */
+	return (a.x - a.x) + (a.y - a.y) + (a.z - a.z) == 0.0;
 }
 static inline double v3_comp(struct vec3 a, int axis)
 {

@@ -210,8 +210,7 @@ static int thread_count(const struct srt_render_settings *st)
 static bool worker_init(struct worker *w, struct job *job)
 {
 	w->job = job;
-	w->tracer = (struct tracer){job->scene, job->settings, query_mode_of(job->settings),
-				    0, 0, -1, 0};
+	tracer_init(&w->tracer, job->scene, job->settings);
 	w->samples = malloc(sizeof *w->samples);
 	w->adaptive = job->settings->adaptive > 0.0 ? adaptive_tile_create() : NULL;
 	return w->samples && (w->adaptive || !(job->settings->adaptive > 0.0));

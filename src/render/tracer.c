@@ -1,6 +1,8 @@
 #include "render/tracer.h"
 
 #include "accel/query.h"
+#include "geometry/board.h"
+#include "geometry/sphere.h"
 #include "scene/surface.h"
 #include "shade/optics.h"
 #include "shade/phong.h"
@@ -8,6 +10,34 @@
 static struct rgb to_rgb(struct srt_color c)
 {
 	return rgb(c.r, c.g, c.b);
+}
+
+/* Does the opaque sphere or board that last stopped a shadow ray to this
+ * light stop this one too? Neighbouring points are mostly shadowed by the
+ * same object, and one exact test then replaces a walk of the hierarchy.
+ * The answer is the hierarchy's own (any opaque crossing gives 0), so the
+ * image does not depend on what the cache held. */
+static bool cached_blocker_stops(const struct tracer *t, size_t light, const struct ray *sr)
+{
+	if (light >= TRACER_SHADOW_CACHE || t->blocker[light] < 0)
+		return false;
+	const struct object *o = &t->scene->objects[t->blocker[light]];
+	double th;
+	if (o->kind == SHAPE_SPHERE)
+		return sphere_intersect(o->w_center, o->w_radius, sr, &th);
+	if (o->kind == SHAPE_BOARD)
+		return board_intersect(&o->w_board, sr, &th, NULL, NULL);
+	return false;
+}
+
+/* Remembers an opaque sphere or board that stopped a shadow ray. */
+static void cache_blocker(struct tracer *t, size_t light, int object)
+{
+	if (light >= TRACER_SHADOW_CACHE)
+		return;
+	const struct object *o = object >= 0 ? &t->scene->objects[object] : NULL;
+	t->blocker[light] = o && o->kind != SHAPE_MESH &&
+			    t->scene->materials[o->material].transparency <= 0.0 ? object : -1;
 }
 
 /* Steps 3-4: one shadow ray per light, Phong from the unoccluded ones. */
@@ -31,9 +61,14 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 		/* the segment ends at the light: occluders beyond it do not count */
 		struct ray sr = {ray_offset_origin(sf->point, ng, l, eps), l, 0.0, dist};
 		t->shadow_rays++;
-		struct rgb pass = scene_transmittance(s, &sr, t->mode);
-		if (pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0)
+		if (cached_blocker_stops(t, k, &sr))
 			continue;
+		int blocker;
+		struct rgb pass = scene_shadow(s, &sr, t->mode, &blocker);
+		if (pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0) {
+			cache_blocker(t, k, blocker);
+			continue;
+		}
 		*lit |= (uint64_t)1 << (k < 63 ? k : 63);
 		double k_int = L->intensity;
 		if (L->falloff == SRT_FALLOFF_INVERSE_SQUARE)
@@ -124,4 +159,13 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 				 k_reflect);
 	}
 	return color;
+}
+
+void tracer_init(struct tracer *t, const struct srt_scene *s,
+		 const struct srt_render_settings *st)
+{
+	*t = (struct tracer){.scene = s, .settings = st, .mode = query_mode_of(st),
+			     .first_object = -1};
+	for (int k = 0; k < TRACER_SHADOW_CACHE; k++)
+		t->blocker[k] = -1;
 }

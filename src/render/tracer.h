@@ -8,6 +8,8 @@
 #include "math/ray.h"
 #include "scene/scene_impl.h"
 
+#define TRACER_SHADOW_CACHE 16 /* lights with a remembered blocker */
+
 struct tracer {
 	const struct srt_scene *scene;
 	const struct srt_render_settings *settings;
@@ -19,7 +21,13 @@ struct tracer {
 	 * bit per light that lit the hit (lights past 64 share bit 63). */
 	int first_object;
 	uint64_t first_lights;
+	/* per light, the opaque sphere or board that last stopped a shadow
+	 * ray to it (-1: none); starts all -1 (tracer_init) */
+	int blocker[TRACER_SHADOW_CACHE];
 };
+
+void tracer_init(struct tracer *t, const struct srt_scene *s,
+		 const struct srt_render_settings *st);
 
 /* The colour seen along r (unit direction) at recursion depth depth, for
  * a ray that carries weight of the pixel's colour (1 for primary rays). */
