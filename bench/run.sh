@@ -116,6 +116,25 @@ timed() {
 	median $times
 }
 
+# render_time N LOG CMD...: runs the sewerrt command N times, prints the
+# median of the render time it reports (its summary line ends "..., T s"):
+# the renderer's own time, without start-up, scene set-up and the PNG.
+render_time() {
+	n=$1 log=$2
+	shift 2
+	times=""
+	k=0
+	while [ "$k" -lt "$n" ]; do
+		"$@" >"$log" 2>&1 || return 1
+		t=$(sed -n 's/.*rays (.*), \([0-9.][0-9.]*\) s$/\1/p' "$log" | tail -n 1)
+		[ -n "$t" ] || return 1
+		times="$times $t"
+		k=$((k + 1))
+	done
+	# shellcheck disable=SC2086
+	median $times
+}
+
 # supports OPTION...: does this sewerrt build take these options?
 supports() {
 	"$SRT" "$@" --width 16 --height 16 --threads 1 -o "$OUT/probe.png" >"$LOGS/probe.log" 2>&1
@@ -198,8 +217,19 @@ scale=""
 if [ "$NT" -lt 2 ]; then
 	skip "scaling, 1 to all threads" "one thread on this machine"
 elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
-	scale=$(ratio "$ours1" "$oursn")
-	row "scaling, default scene, 1 -> $NT threads" "${scale}x" "" "" "time 1 thread / time $NT threads"
+	row "scaling, whole process, 1 -> $NT threads" "$(ratio "$ours1" "$oursn")x" "" "" \
+		"whole-process time 1 thread / $NT threads (start-up, set-up and the PNG stay serial)"
+	# shellcheck disable=SC2086
+	r1=$(render_time "$REPEAT" "$LOGS/render1.log" "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/ours.png") || r1=""
+	# shellcheck disable=SC2086
+	rn=$(render_time "$REPEAT" "$LOGS/rendern.log" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/ours_n.png") || rn=""
+	if [ -n "$r1" ] && [ -n "$rn" ]; then
+		scale=$(ratio "$r1" "$rn")
+		row "scaling, render, 1 -> $NT threads" "${scale}x" "" "" \
+			"render time (as the program reports it) $r1 s / $rn s, medians"
+	else
+		fail "scaling, render" "no render time in $(last_err "$LOGS/render1.log")"
+	fi
 	if cmp=$("$OUT/imgcmp" "$OUT/ours.png" "$OUT/ours_n.png" 2>&1); then
 		case $cmp in
 		psnr=inf*) ;;
@@ -208,7 +238,7 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 	fi
 fi
 # shellcheck disable=SC2086
-floor "scaling: $NT threads / 1 thread" "$scale" ">=" 1.8 &&
+floor "scaling (render): $NT threads / 1 thread" "$scale" ">=" 1.8 &&
 	profile "default scene, $NT threads" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/profile.png"
 
 # ---- BVH against the thesis's linear walk (when the build has --accel) ----

@@ -16,25 +16,29 @@
  * triangles: its divisions were a tenth of a sphere scene's time. */
 static bool ray_setup(const struct bvh *b, const struct ray *r, struct bvh_ray *br)
 {
-	if (!v3_finite(r->origin) || !v3_finite(r->dir) ||
-	    (r->dir.x == 0.0 && r->dir.y == 0.0 && r->dir.z == 0.0) || !(r->tmin <= r->tmax))
+	const double o[3] = {r->origin.x, r->origin.y, r->origin.z};
+	const double d[3] = {r->dir.x, r->dir.y, r->dir.z};
+	/* x - x is NaN exactly for an infinite or NaN x: one test for all six */
+	double finite = (o[0] - o[0]) + (o[1] - o[1]) + (o[2] - o[2]) + (d[0] - d[0]) +
+			(d[1] - d[1]) + (d[2] - d[2]);
+	if (!(finite == 0.0) || (d[0] == 0.0 && d[1] == 0.0 && d[2] == 0.0) ||
+	    !(r->tmin <= r->tmax))
 		return false;
 	if (b->ntriangles > 0 && !wt_ray_setup(r, &br->wt))
 		return false;
 	br->ray = r;
 	br->tmin = r->tmin;
-	double o[3] = {r->origin.x, r->origin.y, r->origin.z};
-	double d[3] = {r->dir.x, r->dir.y, r->dir.z};
 	for (int a = 0; a < 3; a++) {
 		double inv = 1.0 / d[a];
-		if (!isfinite(inv)) /* a zero or subnormal component */
+		if (!(fabs(inv) <= DBL_MAX)) /* a zero or subnormal component */
 			inv = copysign(DBL_MAX, d[a]);
 		br->org[a] = o[a];
 		br->inv[a] = inv;
 		size_t lo = offsetof(struct bvh_node, lo) + (size_t)a * sizeof(float[BVH_WIDTH]);
 		size_t hi = offsetof(struct bvh_node, hi) + (size_t)a * sizeof(float[BVH_WIDTH]);
-		br->near_off[a] = signbit(inv) ? hi : lo;
-		br->far_off[a] = signbit(inv) ? lo : hi;
+		bool neg = signbit(inv);
+		br->near_off[a] = neg ? hi : lo;
+		br->far_off[a] = neg ? lo : hi;
 	}
 	return true;
 }

@@ -5,6 +5,7 @@
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -27,8 +28,11 @@ struct job {
 	atomic_int next_tile;
 };
 
+/* Each worker on cache lines of its own: its counters change on every
+ * ray, and sharing a line with another worker's made two threads barely
+ * faster than one. */
 struct worker {
-	struct job *job;
+	_Alignas(64) struct job *job;
 	pthread_t thread;
 	struct tracer tracer;
 	struct pixel_samples *samples;
@@ -259,7 +263,9 @@ struct srt_image *srt_render(const struct srt_scene *scene,
 	int n = thread_count(st);
 	if (n > job.tiles)
 		n = job.tiles;
-	struct worker *w = calloc((size_t)n, sizeof *w);
+	struct worker *w = aligned_alloc(_Alignof(struct worker), (size_t)n * sizeof *w);
+	if (w)
+		memset(w, 0, (size_t)n * sizeof *w);
 	bool ok = w != NULL;
 	for (int k = 0; ok && k < n; k++)
 		ok = worker_init(&w[k], &job);
