@@ -38,15 +38,15 @@ bool image_alloc_aovs(struct srt_image *img, unsigned aovs, struct srt_error *er
 				img->height, need / (1 << 30), have / (1 << 30));
 	bool ok = true;
 	if (aovs & SRT_AOV_DISTANCE)
-		ok &= (img->distance = malloc(n * sizeof(double))) != NULL;
+		ok &= (img->distance = image_buffer(n * sizeof(double))) != NULL;
 	if (aovs & SRT_AOV_DEPTH)
-		ok &= (img->depth = malloc(n * sizeof(double))) != NULL;
+		ok &= (img->depth = image_buffer(n * sizeof(double))) != NULL;
 	if (aovs & SRT_AOV_NORMAL)
-		ok &= (img->normal = malloc(3 * n * sizeof(float))) != NULL;
+		ok &= (img->normal = image_buffer(3 * n * sizeof(float))) != NULL;
 	if (aovs & SRT_AOV_OBJECT_ID)
-		ok &= (img->object_id = malloc(n * sizeof(int32_t))) != NULL;
+		ok &= (img->object_id = image_buffer(n * sizeof(int32_t))) != NULL;
 	if (aovs & SRT_AOV_POSITION)
-		ok &= (img->position = malloc(3 * n * sizeof(double))) != NULL;
+		ok &= (img->position = image_buffer(3 * n * sizeof(double))) != NULL;
 	if (!ok)
 		return srt_fail(err, SRT_ERR_NOMEM, "out of memory for the ground truth of a "
 				"%d x %d image", img->width, img->height);

@@ -24,6 +24,9 @@ struct srt_image {
 	char *camera_json;        /* the camera it was rendered through, or NULL */
 };
 
+/* A zeroed buffer for pixels (huge pages when large); free() frees it. */
+void *image_buffer(size_t bytes);
+
 /* Bytes a pixel the buffers of aovs take. */
 size_t image_aov_bytes(unsigned aovs);
 /* Allocates the buffers of aovs, filled with "no ray". */
