@@ -335,6 +335,9 @@ for mesh in $MESHES; do
 	fi
 	row "$mesh ($tris triangles): build (s)" "$(key "$ours" build_s)" "$(e build_s)" "$(rb build_s)" "$bnote"
 	row "$mesh: build, Embree on 1 build thread (s)" "$(key "$ours" build_s)" "$(e build_s_1)" "$(rb build_s_1)" ""
+	row "$mesh: load + build, sewerrt (s)" \
+		"$(awk -v a="$(key "$ours" load_s)" -v b="$(key "$ours" build_s)" 'BEGIN { printf "%.4g", a + b }')" \
+		"" "" "the PLY read through assimp ($(key "$ours" load_s) s), then srt_scene_commit"
 	row "$mesh: acceleration memory (bytes/triangle)" "$(key "$ours" accel_bytes_per_tri)" "$(e accel_bytes_per_tri)" "$(r accel_bytes_per_tri)" \
 		"sewerrt: heap kept by commit less the mesh copy ($(key "$ours" commit_bytes_per_tri) in all)"
 	for kind in primary shadow; do

@@ -23,6 +23,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 
 #include <assimp/cimport.h>
@@ -40,8 +41,19 @@
 /* far beyond the largest scanned models (the dragon PLY is ~30 MB) */
 #define MAX_MESH_FILE_BYTES (8ull << 30)
 
-#define IMPORT_FLAGS (aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | \
-		      aiProcess_SortByPType | aiProcess_ValidateDataStructure)
+#define IMPORT_FLAGS (aiProcess_Triangulate | aiProcess_SortByPType | \
+		      aiProcess_ValidateDataStructure)
+
+/* Files whose faces index shared vertices already: joining identical
+ * vertices, which hashes every vertex, would find nothing to join and
+ * took two thirds of loading the 871k-triangle dragon. Every other format
+ * is joined, so that a mesh's triangles share their corners. */
+static unsigned import_flags(const char *path)
+{
+	const char *dot = strrchr(path, '.');
+	bool indexed = dot && (!strcasecmp(dot, ".ply") || !strcasecmp(dot, ".off"));
+	return IMPORT_FLAGS | (indexed ? 0u : (unsigned)aiProcess_JoinIdenticalVertices);
+}
 
 /* assimp 5 keeps the last error in one process-wide string; imports from
  * several threads must not interleave between the failure and reading it. */
@@ -417,7 +429,7 @@ struct mesh *mesh_import_file(struct srt_scene *scene, const char *path,
 	 * stays silent. */
 	char why[512];
 	pthread_mutex_lock(&import_lock);
-	const struct aiScene *ai = aiImportFileExWithProperties(path, IMPORT_FLAGS,
+	const struct aiScene *ai = aiImportFileExWithProperties(path, import_flags(path),
 								NULL, props);
 	if (!ai)
 		copy_trimmed(why, sizeof why, aiGetErrorString());
