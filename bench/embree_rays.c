@@ -186,18 +186,6 @@ static int make_shadow(RTCScene scene, const struct bench_view *v,
 	return 0;
 }
 
-static double throughput(int nthreads, int repeat, size_t n, bench_range_fn fn,
-			 struct trace_job *job)
-{
-	double *mr = malloc((size_t)repeat * sizeof *mr);
-	if (!mr)
-		return 0.0;
-	for (int k = 0; k < repeat; k++)
-		mr[k] = (double)n / bench_parallel(nthreads, n, fn, job) * 1e-6;
-	double m = bench_median(mr, repeat);
-	free(mr);
-	return m;
-}
 
 /* Answers equal to sewerrt's; prints the counts. */
 static void agreement(const char *what, const uint8_t *ours, const uint8_t *theirs,
@@ -271,8 +259,8 @@ int main(int argc, char **argv)
 	for (size_t k = 0; k < np; k++)
 		bench_primary_ray(&view, k, &primary[k]);
 	struct trace_job job = {scene, primary, &view, answer};
-	double p1 = throughput(1, o.repeat, np, trace_primary, &job);
-	double pn = throughput(o.threads, o.repeat, np, trace_primary, &job);
+	double p1 = bench_throughput(1, o.repeat, np, trace_primary, &job);
+	double pn = bench_throughput(o.threads, o.repeat, np, trace_primary, &job);
 	printf("primary_rays=%zu\nprimary_mrays_1=%.4g\nprimary_mrays_n=%.4g\n", np, p1, pn);
 	if (!alone)
 		agreement("primary", rf.primary_hit, answer, np);
@@ -280,8 +268,8 @@ int main(int argc, char **argv)
 		goto done;
 
 	job.rays = rf.shadow;
-	double s1 = throughput(1, o.repeat, rf.nshadow, trace_shadow, &job);
-	double sn = throughput(o.threads, o.repeat, rf.nshadow, trace_shadow, &job);
+	double s1 = bench_throughput(1, o.repeat, rf.nshadow, trace_shadow, &job);
+	double sn = bench_throughput(o.threads, o.repeat, rf.nshadow, trace_shadow, &job);
 	printf("shadow_rays=%zu\nshadow_mrays_1=%.4g\nshadow_mrays_n=%.4g\n",
 	       (size_t)rf.nshadow, s1, sn);
 	if (!alone)

@@ -89,19 +89,6 @@ static void make_shadow(void *ctx, size_t b, size_t e)
 	}
 }
 
-/* Median Mrays/s of opts->repeat runs of fn over n rays on nthreads. */
-static double throughput(int nthreads, int repeat, size_t n, bench_range_fn fn,
-			 struct trace_job *job)
-{
-	double *mr = malloc((size_t)repeat * sizeof *mr);
-	if (!mr)
-		return 0.0;
-	for (int k = 0; k < repeat; k++)
-		mr[k] = (double)n / bench_parallel(nthreads, n, fn, job) * 1e-6;
-	double m = bench_median(mr, repeat);
-	free(mr);
-	return m;
-}
 
 static size_t count_set(const uint8_t *a, size_t n)
 {
@@ -215,8 +202,8 @@ int main(int argc, char **argv)
 			goto free_rays;
 		}
 	}
-	double p1 = throughput(1, o.repeat, np, trace_primary, &job);
-	double pn = throughput(o.threads, o.repeat, np, trace_primary, &job);
+	double p1 = bench_throughput(1, o.repeat, np, trace_primary, &job);
+	double pn = bench_throughput(o.threads, o.repeat, np, trace_primary, &job);
 	printf("primary_rays=%zu\nprimary_hits=%zu\nprimary_mrays_1=%.4g\nprimary_mrays_n=%.4g\n",
 	       np, count_set(rf.primary_hit, np), p1, pn);
 
@@ -226,8 +213,8 @@ int main(int argc, char **argv)
 			rf.shadow[rf.nshadow++] = slots[k];
 	job.rays = rf.shadow;
 	job.answer = rf.occluded;
-	double s1 = throughput(1, o.repeat, rf.nshadow, trace_shadow, &job);
-	double sn = throughput(o.threads, o.repeat, rf.nshadow, trace_shadow, &job);
+	double s1 = bench_throughput(1, o.repeat, rf.nshadow, trace_shadow, &job);
+	double sn = bench_throughput(o.threads, o.repeat, rf.nshadow, trace_shadow, &job);
 	printf("shadow_rays=%zu\nshadow_occluded=%zu\nshadow_mrays_1=%.4g\nshadow_mrays_n=%.4g\n",
 	       (size_t)rf.nshadow, count_set(rf.occluded, rf.nshadow), s1, sn);
 	if (bench_rayfile_write(o.rayfile, &rf) == 0)

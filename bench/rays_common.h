@@ -435,4 +435,18 @@ static inline int bench_parse(int argc, char **argv, struct bench_options *o)
 	return 0;
 }
 
+/* Median Mrays/s of repeat runs of fn over n rays on nthreads. */
+static inline double bench_throughput(int nthreads, int repeat, size_t n,
+				      bench_range_fn fn, void *ctx)
+{
+	double *mr = malloc((size_t)repeat * sizeof *mr);
+	if (!mr)
+		return 0.0;
+	for (int k = 0; k < repeat; k++)
+		mr[k] = (double)n / bench_parallel(nthreads, n, fn, ctx) * 1e-6;
+	double m = bench_median(mr, repeat);
+	free(mr);
+	return m;
+}
+
 #endif

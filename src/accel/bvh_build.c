@@ -76,6 +76,22 @@ static void *big_alloc(size_t size)
 	return p;
 }
 
+/* Grows a 32-byte aligned array to exactly cap elements. */
+static bool resize(void **arr, size_t n, size_t *cap, size_t want, size_t elem)
+{
+	if (want <= *cap)
+		return true;
+	void *p = big_alloc(want * elem);
+	if (!p)
+		return false;
+	if (*arr)
+		memcpy(p, *arr, n * elem);
+	free(*arr);
+	*arr = p;
+	*cap = want;
+	return true;
+}
+
 /* Room for one more element of size elem (a multiple of 32) in a 32-byte
  * aligned array; the vector kernels load the boxes aligned. */
 static bool grow_aligned(void **arr, size_t *cap, size_t n, size_t elem)
@@ -83,17 +99,7 @@ static bool grow_aligned(void **arr, size_t *cap, size_t n, size_t elem)
 	if (n < *cap)
 		return true;
 	size_t nc = *cap + *cap / 2 + 16;
-	if (nc > SIZE_MAX / elem)
-		return false;
-	void *p = big_alloc(nc * elem);
-	if (!p)
-		return false;
-	if (*arr)
-		memcpy(p, *arr, n * elem);
-	free(*arr);
-	*arr = p;
-	*cap = nc;
-	return true;
+	return nc <= SIZE_MAX / elem && resize(arr, n, cap, nc, elem);
 }
 
 static size_t count(const struct range *r)
@@ -312,21 +318,6 @@ static uint32_t relocate(uint32_t ref, size_t node_off, size_t tri_off, size_t p
 	return BVH_LEAF | BVH_GENERIC | (first + (uint32_t)prim_off) << 2 | (ref & 3u);
 }
 
-/* Grows a 32-byte aligned array to exactly cap elements. */
-static bool resize(void **arr, size_t n, size_t *cap, size_t want, size_t elem)
-{
-	if (want <= *cap)
-		return true;
-	void *p = big_alloc(want * elem);
-	if (!p)
-		return false;
-	if (*arr)
-		memcpy(p, *arr, n * elem);
-	free(*arr);
-	*arr = p;
-	*cap = want;
-	return true;
-}
 
 /* Appends the parts' arrays to b in order, their references moved. */
 static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
