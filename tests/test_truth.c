@@ -35,14 +35,25 @@ static struct srt_render_settings settings(int w, int h)
 					    .threads = 2, .aovs = SRT_AOV_ALL};
 }
 
+/* The sphere scene through the pinhole at w x h with every buffer kept
+ * (aovs: which); *id is the unit sphere's object id. */
+static struct srt_image *render_spheres(int w, int h, unsigned aovs, int *id)
+{
+	struct srt_scene *s = sphere_scene(id);
+	struct srt_camera_desc c = pinhole();
+	struct srt_render_settings st = settings(w, h);
+	st.aovs = aovs;
+	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
+	srt_scene_destroy(s);
+	CHECK(img != NULL);
+	return img;
+}
+
 static void centre_pixel_hits_the_sphere_front(void)
 {
 	int id;
-	struct srt_scene *s = sphere_scene(&id);
-	struct srt_camera_desc c = pinhole();
-	struct srt_render_settings st = settings(101, 101);
-	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
-	if (!CHECK(img != NULL))
+	struct srt_image *img = render_spheres(101, 101, SRT_AOV_ALL, &id);
+	if (!img)
 		return;
 	CHECK(srt_image_aovs(img) == SRT_AOV_ALL);
 	/* pixel 50's centre is the image centre: the ray down the axis */
@@ -61,7 +72,6 @@ static void centre_pixel_hits_the_sphere_front(void)
 	CHECK(g.object_id == -1);
 	CHECK(g.normal.x == 0 && g.normal.y == 0 && g.normal.z == 0);
 	srt_image_destroy(img);
-	srt_scene_destroy(s);
 }
 
 static void depth_is_along_the_axis_distance_along_the_ray(void)
@@ -69,11 +79,8 @@ static void depth_is_along_the_axis_distance_along_the_ray(void)
 	/* Off-centre: distance = depth / cos(angle to the axis), the angle
 	 * of the ray through the pixel centre. */
 	int id;
-	struct srt_scene *s = sphere_scene(&id);
-	struct srt_camera_desc c = pinhole();
-	struct srt_render_settings st = settings(101, 101);
-	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
-	if (!CHECK(img != NULL))
+	struct srt_image *img = render_spheres(101, 101, SRT_AOV_ALL, &id);
+	if (!img)
 		return;
 	double ds = 0.5 / tan(20 * PI / 180);
 	int checked = 0;
@@ -96,7 +103,6 @@ static void depth_is_along_the_axis_distance_along_the_ray(void)
 		}
 	CHECK(checked > 150); /* about pi 15.4^2 / 4 = 186 */
 	srt_image_destroy(img);
-	srt_scene_destroy(s);
 }
 
 static void no_ray_is_nan_not_a_fake_depth(void)
@@ -152,12 +158,8 @@ static void truth_ignores_samples_and_adaptive(void)
 static void pfm_holds_the_values_bottom_row_first(void)
 {
 	int id;
-	struct srt_scene *s = sphere_scene(&id);
-	struct srt_camera_desc c = pinhole();
-	struct srt_render_settings st = settings(101, 101);
-	struct srt_image *img = srt_render(s, &c, &st, NULL, NULL);
-	srt_scene_destroy(s);
-	if (!CHECK(img != NULL))
+	struct srt_image *img = render_spheres(101, 101, SRT_AOV_ALL, &id);
+	if (!img)
 		return;
 	char dpath[512], npath[512];
 	snprintf(dpath, sizeof dpath, "%s/truth-depth.pfm", test_build_dir());
