@@ -53,8 +53,9 @@ int main(int argc, char **argv)
 		goto fail;
 	if (st.adaptive > 0)
 		printf("adaptive subsampling (threshold %g): %.1f%% of pixels traced\n",
-		       st.adaptive, 100.0 * (double)stats.pixels_traced /
-				    ((double)st.width * st.height));
+		       st.adaptive, stats.pixels_with_ray ? 100.0 * (double)stats.pixels_traced /
+							     (double)stats.pixels_with_ray
+							   : 0.0);
 	printf("%s: %dx%d, %llu rays (%llu primary, %llu secondary, %llu shadow), %.3f s\n",
 	       o.outputs[0].path, st.width, st.height,
 	       (unsigned long long)(stats.primary_rays + stats.secondary_rays + stats.shadow_rays),

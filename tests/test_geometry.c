@@ -137,6 +137,14 @@ static void sphere_interval(void)
 	r = mkray(o, d, 4.5, 6.5);
 	CHECK(sphere_intersect(c, 1.0, &r, &t));
 	CHECK_NEAR(t, 6.0, TOL);
+	/* from the centre at -0 with the interval reaching back: the
+	 * smallest root in (tmin, tmax) is -1 (h = -0 must count as h < 0) */
+	r = mkray(v3(-0.0, -0.0, -0.0), v3(0, 0, 1), -10.0, INFINITY);
+	CHECK(sphere_intersect(c, 1.0, &r, &t));
+	CHECK_NEAR(t, -1.0, TOL);
+	r = mkray(v3(0.0, 0.0, 0.0), v3(0, 0, 1), -10.0, INFINITY);
+	CHECK(sphere_intersect(c, 1.0, &r, &t));
+	CHECK_NEAR(t, -1.0, TOL);
 }
 
 static void sphere_nan_ray(void)

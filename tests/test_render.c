@@ -306,6 +306,16 @@ static void outputs_are_all_or_nothing(void)
 	CHECK(err.code == SRT_ERR_IO && strstr(err.message, "mask.png") != NULL);
 	CHECK(file_holds(img_path, "old"));
 	CHECK(files_in(dir) == 1);
+	/* a folder where the second output goes: refused before the first
+	 * replaces its file (the rename would fail only after it) */
+	char folder[600];
+	snprintf(folder, sizeof folder, "%s/taken.png", dir);
+	mkdir(folder, 0755);
+	struct srt_output blocked[2] = {{SRT_OUTPUT_COLOR, img_path}, {SRT_OUTPUT_MASK, folder}};
+	CHECK(!srt_image_write_outputs(img, blocked, 2, &err));
+	CHECK(strstr(err.message, "is a folder") != NULL);
+	CHECK(file_holds(img_path, "old"));
+	rmdir(folder);
 	/* two outputs naming one file are refused before anything is written */
 	outs[1].path = img_path;
 	CHECK(!srt_image_write_outputs(img, outs, 2, &err));

@@ -240,7 +240,8 @@ struct srt_render_settings {
 	int max_depth;            /* recursion limit; 0 = primary rays only */
 	struct srt_color background;
 	struct srt_color ambient; /* I_A of eq. 18 */
-	bool bounding_spheres;    /* test each object's bounding sphere first */
+	bool bounding_spheres;    /* SRT_ACCEL_LINEAR: test each object's bounding
+				     sphere first */
 	int threads;              /* worker threads; 0 = one per online core */
 	/* A secondary ray whose weight in the pixel (the product of the
 	 * reflection and transparency weights above it) is below this is not
@@ -310,8 +311,9 @@ SRT_API struct srt_render_settings srt_scene_settings(const struct srt_scene *sc
 SRT_API void srt_scene_set_settings(struct srt_scene *scene,
 			    const struct srt_render_settings *settings);
 
-/* Freeze the scene: apply pivots, compute bounds, validate. Adding to a
- * committed scene un-commits it. */
+/* Freeze the scene: apply pivots, compute bounds, validate, build the
+ * BVH (which can fail for memory). Adding to a committed scene un-commits
+ * it. */
 SRT_API bool srt_scene_commit(struct srt_scene *scene, struct srt_error *err);
 
 /* ---- images and rendering ---------------------------------------------- */
@@ -346,7 +348,8 @@ enum srt_output_kind {
 	SRT_OUTPUT_MASK,      /* the validity mask, 8-bit grey: 255 ray, 0 none */
 	/* Ground truth (needs the matching SRT_AOV_ in the render). PFM holds
 	 * the values as 32-bit floats; pixels with no ray hold NaN, rays that
-	 * hit nothing +inf (distance, depth, position) or -1 (object id).
+	 * hit nothing +inf (distance, depth, position), 0 (normal) or -1
+	 * (object id).
 	 * PNG holds a preview for people. */
 	SRT_OUTPUT_DISTANCE,
 	SRT_OUTPUT_DEPTH,
@@ -390,7 +393,9 @@ struct srt_render_stats {
 	uint64_t primary_rays;
 	uint64_t secondary_rays; /* reflected + refracted */
 	uint64_t shadow_rays;
-	uint64_t pixels_traced;  /* pixels whose colour was traced, not interpolated */
+	uint64_t pixels_traced;  /* pixels with a ray whose colour was traced, not
+				    interpolated (adaptive subsampling) */
+	uint64_t pixels_with_ray; /* pixels whose centre the camera gives a ray */
 	double seconds;          /* wall time of srt_render */
 };
 

@@ -32,15 +32,16 @@ static inline bool sphere_intersect(struct vec3 center, double radius,
 		}
 		return false;
 	}
-	/* h < 0 makes q > 0, and then c / q <= q / a (their product is c / a
-	 * and q^2 >= a c): c / q is the near root; for h >= 0 it is q / a.
+	/* q > 0 (h < 0, or h = -0) makes c / q <= q / a (their product is
+	 * c / a and q^2 >= a c): c / q is the near root; for q < 0 it is q / a.
+	 * (q's sign, not h's: copysign gives -0 a negative root.)
 	 * The far root is divided out only when the near one is not taken. */
-	double near = h < 0.0 ? c / q : q / a;
+	double near = q > 0.0 ? c / q : q / a;
 	if (near > r->tmin && near < r->tmax) {
 		*t = near;
 		return true;
 	}
-	double far = h < 0.0 ? q / a : c / q;
+	double far = q > 0.0 ? q / a : c / q;
 	if (far > r->tmin && far < r->tmax) {
 		*t = far;
 		return true;

@@ -179,6 +179,12 @@ static bool outputs_valid(const struct srt_output *out, size_t n, struct srt_err
 			if (same_file(out[j].path, out[k].path))
 				return srt_fail(err, SRT_ERR_INVALID,
 						"%s: named for two outputs", out[k].path);
+		/* a folder in the way would fail its rename only after the
+		 * outputs before it had replaced their files */
+		struct stat st;
+		if (stat(out[k].path, &st) == 0 && S_ISDIR(st.st_mode))
+			return srt_fail(err, SRT_ERR_IO, "%s: is a folder, not a file",
+					out[k].path);
 	}
 	return true;
 }
@@ -247,10 +253,6 @@ bool srt_image_check_outputs(const struct srt_output *out, size_t n, int width,
 					"%s: %d x %d is too large for a PNG written in one "
 					"piece (over 4 GiB of pixels)", out[k].path, width,
 					height);
-		struct stat st;
-		if (stat(out[k].path, &st) == 0 && S_ISDIR(st.st_mode))
-			return srt_fail(err, SRT_ERR_IO, "%s: is a folder, not a file",
-					out[k].path);
 		char *tmp = NULL;
 		int fd = open_temp(out[k].path, &tmp);
 		if (fd < 0)

@@ -37,7 +37,7 @@ struct worker {
 	struct tracer tracer;
 	struct pixel_samples *samples;
 	struct adaptive_tile *adaptive;
-	uint64_t primary, traced;
+	uint64_t primary, traced, with_ray;
 	bool failed; /* out of memory for its scratch space */
 };
 
@@ -95,7 +95,8 @@ static void render_pixel(struct worker *w, int x, int y)
 	if (ps->n > 1)
 		centre_valid = camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre);
 	job->img->mask[k] = centre_valid;
-	w->traced++;
+	w->traced += centre_valid;
+	w->with_ray += centre_valid;
 }
 
 static struct adaptive_sample adaptive_trace(void *ctx, int x, int y)
@@ -116,8 +117,13 @@ static struct adaptive_sample adaptive_trace(void *ctx, int x, int y)
 static bool adaptive_has_ray(void *ctx, int x, int y)
 {
 	struct worker *w = ctx;
+	const struct camera *cam = w->job->cam;
+	/* the plain camera and the undistorted pinhole give every image
+	 * point a ray: no need to build one to ask */
+	if (cam->kind == SRT_CAMERA_PLAIN || (cam->kind == SRT_CAMERA_PINHOLE && !cam->distorted))
+		return true;
 	struct ray r;
-	return camera_generate(w->job->cam, x + 0.5, y + 0.5, 0.5, 0.5, &r);
+	return camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &r);
 }
 
 static void render_tile(struct worker *w, int tile)
@@ -133,6 +139,9 @@ static void render_tile(struct worker *w, int tile)
 					      job->settings->adaptive};
 		w->traced += adaptive_render(w->adaptive, &src, x0, y0, TILE, job->img->rgb,
 					     job->img->mask);
+		for (int y = y0; y < y1; y++)
+			for (int x = x0; x < x1; x++)
+				w->with_ray += job->img->mask[(size_t)y * cam->width + x];
 	} else {
 		for (int y = y0; y < y1; y++)
 			for (int x = x0; x < x1; x++)
@@ -294,6 +303,7 @@ struct srt_image *srt_render(const struct srt_scene *scene,
 			stats->secondary_rays += w[k].tracer.secondary_rays;
 			stats->shadow_rays += w[k].tracer.shadow_rays;
 			stats->pixels_traced += w[k].traced;
+			stats->pixels_with_ray += w[k].with_ray;
 		}
 		stats->seconds = now_seconds() - t0;
 	}
