@@ -4,8 +4,6 @@
  * files". Written to a temporary file beside the path, then renamed. */
 #include <cJSON.h>
 #include <errno.h>
-#include <fcntl.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +11,7 @@
 
 #include "camera/camera.h"
 #include "core/error.h"
+#include "core/temp_file.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -251,6 +250,13 @@ char *camera_json_text(const struct camera *cam, const struct srt_camera_desc *d
 	return text;
 }
 
+static bool write_text(FILE *f, const char *path, void *ctx, struct srt_error *err)
+{
+	if (fputs(ctx, f) < 0 || fputc('\n', f) == EOF)
+		return srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path, strerror(errno));
+	return true;
+}
+
 bool srt_camera_write_json(const struct srt_camera *c, const char *path,
 			   struct srt_error *err)
 {
@@ -261,60 +267,16 @@ bool srt_camera_write_json(const struct srt_camera *c, const char *path,
 	char *text = camera_json_text(cam, d);
 	if (!text)
 		return srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory writing the camera", path);
-
-	/* a new temporary file beside path: O_EXCL keeps it ours, the counter
-	 * keeps writers in other threads apart */
-	static atomic_uint counter;
-	size_t n = strlen(path) + 48;
-	char *tmp = malloc(n);
-	bool ok = false;
-	if (!tmp) {
-		srt_fail(err, SRT_ERR_NOMEM, "%s: out of memory", path);
-		goto free_text;
-	}
-	int fd = -1;
-	for (int attempt = 0; attempt < 100 && fd < 0; attempt++) {
-		snprintf(tmp, n, "%s.tmp-%ld-%u", path, (long)getpid(),
-			 atomic_fetch_add(&counter, 1));
-		fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-		if (fd < 0 && errno != EEXIST)
-			break;
-	}
-	if (fd < 0) {
-		srt_fail(err, SRT_ERR_IO, "%s: cannot create the camera file: %s", path,
-			 strerror(errno));
-		goto free_tmp;
-	}
-	FILE *f = fdopen(fd, "w");
-	if (!f) {
-		srt_fail(err, SRT_ERR_IO, "%s: cannot open the camera file: %s", path,
-			 strerror(errno));
-		close(fd);
-		goto remove_tmp;
-	}
-	bool written = fputs(text, f) >= 0 && fputc('\n', f) != EOF;
-	written = fflush(f) == 0 && written;
-	int saved = errno;
-	if (fclose(f) != 0 && written) {
-		written = false;
-		saved = errno;
-	}
-	if (!written) {
-		srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path, strerror(saved));
-		goto remove_tmp;
-	}
-	if (rename(tmp, path) != 0) {
-		srt_fail(err, SRT_ERR_IO, "%s: cannot replace the camera file: %s", path,
-			 strerror(errno));
-		goto remove_tmp;
-	}
-	ok = true;
-	goto free_tmp;
-remove_tmp:
-	unlink(tmp);
-free_tmp:
-	free(tmp);
-free_text:
+	char *tmp = NULL;
+	bool ok = temp_write(path, write_text, text, &tmp, err);
 	free(text);
+	if (!ok)
+		return false;
+	if (rename(tmp, path) != 0) {
+		ok = srt_fail(err, SRT_ERR_IO, "%s: cannot replace the camera file: %s", path,
+			      strerror(errno));
+		unlink(tmp);
+	}
+	free(tmp);
 	return ok;
 }

@@ -2,8 +2,6 @@
  * keeps a failed write from leaving a partial file, or replacing a good
  * one. */
 #include <errno.h>
-#include <fcntl.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +10,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/temp_file.h"
 #include "image/image_impl.h"
 
 typedef bool (*write_fn)(const struct srt_image *, enum srt_output_kind, FILE *,
@@ -72,66 +71,16 @@ static bool is_pfm(const char *path)
 	return dot && !strcasecmp(dot, ".pfm");
 }
 
-/* Opens a new temporary file beside path. O_EXCL keeps it ours; mode
- * 0666 lets the umask decide the image's permissions as for any file. */
-static int open_temp(const char *path, char **tmp_out)
-{
-	static atomic_uint counter;
-	size_t len = strlen(path) + 48;
-	char *tmp = malloc(len);
-	if (!tmp)
-		return -1;
-	for (int attempt = 0; attempt < 100; attempt++) {
-		snprintf(tmp, len, "%s.tmp-%ld-%u", path, (long)getpid(),
-			 atomic_fetch_add(&counter, 1));
-		int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-		if (fd >= 0) {
-			*tmp_out = tmp;
-			return fd;
-		}
-		if (errno != EEXIST)
-			break;
-	}
-	int saved = errno;
-	free(tmp);
-	errno = saved;
-	return -1;
-}
+struct output_ctx {
+	const struct srt_image *img;
+	enum srt_output_kind kind;
+	write_fn fn;
+};
 
-/* Writes img with fn into a new temporary file beside path; its name in
- * *tmp_out (to rename or unlink). */
-static bool write_temp(const struct srt_image *img, enum srt_output_kind kind,
-		       const char *path, write_fn fn, char **tmp_out,
-		       struct srt_error *err)
+static bool write_output(FILE *f, const char *path, void *ctx, struct srt_error *err)
 {
-	char *tmp = NULL;
-	int fd = open_temp(path, &tmp);
-	if (fd < 0)
-		return srt_fail(err, SRT_ERR_IO, "%s: cannot create output file: %s",
-				path, strerror(errno));
-	FILE *f = fdopen(fd, "wb");
-	bool ok;
-	if (!f) {
-		ok = srt_fail(err, SRT_ERR_IO, "%s: cannot open output file: %s", path,
-			      strerror(errno));
-		close(fd);
-	} else {
-		ok = fn(img, kind, f, path, err);
-		/* fflush and fclose report a full disk that fwrite buffered */
-		if (fflush(f) != 0 && ok)
-			ok = srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path,
-				      strerror(errno));
-		if (fclose(f) != 0 && ok)
-			ok = srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path,
-				      strerror(errno));
-	}
-	if (!ok) {
-		unlink(tmp);
-		free(tmp);
-		return false;
-	}
-	*tmp_out = tmp;
-	return true;
+	const struct output_ctx *o = ctx;
+	return o->fn(o->img, o->kind, f, path, err);
 }
 
 /* The folder (device and inode) and the last name of path; false when
@@ -207,8 +156,10 @@ bool srt_image_write_outputs(const struct srt_image *img, const struct srt_outpu
 	bool ok = true;
 	/* every file is written before any is renamed into place */
 	for (size_t k = 0; ok && k < n; k++)
-		ok = write_temp(img, out[k].kind, out[k].path,
-				find_writer(out[k].kind, out[k].path), &tmp[k], err);
+		ok = temp_write(out[k].path, write_output,
+				&(struct output_ctx){img, out[k].kind,
+						     find_writer(out[k].kind, out[k].path)},
+				&tmp[k], err);
 	for (size_t k = 0; ok && k < n; k++) {
 		if (rename(tmp[k], out[k].path) != 0)
 			ok = srt_fail(err, SRT_ERR_IO, "%s: cannot rename output into place: %s",
@@ -254,7 +205,7 @@ bool srt_image_check_outputs(const struct srt_output *out, size_t n, int width,
 					"piece (over 4 GiB of pixels)", out[k].path, width,
 					height);
 		char *tmp = NULL;
-		int fd = open_temp(out[k].path, &tmp);
+		int fd = temp_open(out[k].path, &tmp);
 		if (fd < 0)
 			return srt_fail(err, SRT_ERR_IO, "%s: cannot create output file: %s",
 					out[k].path, strerror(errno));

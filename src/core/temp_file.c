@@ -1,0 +1,68 @@
+#include "core/temp_file.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "core/error.h"
+
+int temp_open(const char *path, char **tmp_out)
+{
+	/* the counter keeps writers in other threads apart */
+	static atomic_uint counter;
+	size_t len = strlen(path) + 48;
+	char *tmp = malloc(len);
+	if (!tmp)
+		return -1;
+	for (int attempt = 0; attempt < 100; attempt++) {
+		snprintf(tmp, len, "%s.tmp-%ld-%u", path, (long)getpid(),
+			 atomic_fetch_add(&counter, 1));
+		int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+		if (fd >= 0) {
+			*tmp_out = tmp;
+			return fd;
+		}
+		if (errno != EEXIST)
+			break;
+	}
+	int saved = errno;
+	free(tmp);
+	errno = saved;
+	return -1;
+}
+
+bool temp_write(const char *path, temp_write_fn fn, void *ctx, char **tmp_out,
+		struct srt_error *err)
+{
+	char *tmp = NULL;
+	int fd = temp_open(path, &tmp);
+	if (fd < 0)
+		return srt_fail(err, SRT_ERR_IO, "%s: cannot create output file: %s",
+				path, strerror(errno));
+	FILE *f = fdopen(fd, "wb");
+	bool ok;
+	if (!f) {
+		ok = srt_fail(err, SRT_ERR_IO, "%s: cannot open output file: %s", path,
+			      strerror(errno));
+		close(fd);
+	} else {
+		ok = fn(f, path, ctx, err);
+		/* fflush and fclose report a full disk that fwrite buffered */
+		if (fflush(f) != 0 && ok)
+			ok = srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path,
+				      strerror(errno));
+		if (fclose(f) != 0 && ok)
+			ok = srt_fail(err, SRT_ERR_IO, "%s: write failed: %s", path,
+				      strerror(errno));
+	}
+	if (!ok) {
+		unlink(tmp);
+		free(tmp);
+		return false;
+	}
+	*tmp_out = tmp;
+	return true;
+}
