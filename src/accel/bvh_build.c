@@ -2,16 +2,15 @@
  * split the set by the SAH (accel/bvh_sah.c), then split the child with
  * the largest surface again, until there are four. Leaves of up to four
  * primitives; big scenes build the root's subtrees on threads. */
-#define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE (Linux) */
 #include <stdlib.h>
 #include <string.h>
 #include <float.h>
 #include <pthread.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include "accel/bvh.h"
 #include "accel/bvh_sah.h"
+#include "core/big_alloc.h"
 #include "core/error.h"
 
 /* One build (or one subtree of a parallel build): the scene, the shared
@@ -58,23 +57,6 @@ static struct box prim_box(const struct srt_scene *s, uint32_t object, uint32_t 
 	return b;
 }
 
-/* 64-byte aligned memory: nodes on cache lines, vector loads aligned. A big block is asked for
- * in transparent huge pages where the system has them: a million
- * triangles need some 200 MB, and faulting that in 4 KB pages costs a
- * quarter of the build. */
-static void *big_alloc(size_t size)
-{
-	const size_t huge = (size_t)2 << 20;
-	if (size < 2 * huge)
-		return aligned_alloc(64, (size + 63) / 64 * 64);
-	size = (size + huge - 1) / huge * huge;
-	void *p = aligned_alloc(huge, size);
-#ifdef MADV_HUGEPAGE
-	if (p)
-		madvise(p, size, MADV_HUGEPAGE); /* only a hint: failure is fine */
-#endif
-	return p;
-}
 
 /* Grows a 32-byte aligned array to exactly cap elements. */
 static bool resize(void **arr, size_t n, size_t *cap, size_t want, size_t elem)

@@ -1,31 +1,20 @@
-#define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE (Linux) */
 #include <math.h>
-#include <sys/mman.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "core/big_alloc.h"
 #include "core/error.h"
 #include "image/image_impl.h"
 
 void *image_buffer(size_t bytes)
 {
-	/* Large buffers on 2 MB boundaries, marked for huge pages: a frame
-	 * is first touched by every worker at once, and 4 KB page faults (six
-	 * thousand for a 1080p image) were a serial tenth of a render.
-	 * Zeroed, as calloc's. */
-	const size_t huge = (size_t)2 << 20;
-	if (bytes < huge)
-		return calloc(bytes ? bytes : 1, 1);
-	size_t size = (bytes + huge - 1) / huge * huge;
-	void *p = aligned_alloc(huge, size);
-	if (!p)
-		return NULL;
-#ifdef MADV_HUGEPAGE
-	madvise(p, size, MADV_HUGEPAGE); /* only a hint: failure is fine */
-#endif
-	memset(p, 0, bytes);
+	/* huge pages for a frame that every worker first touches at once;
+	 * zeroed, as calloc's */
+	void *p = big_alloc(bytes);
+	if (p)
+		memset(p, 0, bytes);
 	return p;
 }
 
