@@ -1,7 +1,8 @@
 /* BVH4 construction: a node of four children is made as Embree does,
  * split the set by the SAH (accel/bvh_sah.c), then split the child with
  * the largest surface again, until there are four. Leaves of up to four
- * primitives; big scenes build the root's subtrees on threads. */
+ * triangles, or one sphere or board; big scenes build the root's subtrees
+ * on threads. */
 #include <stdlib.h>
 #include <string.h>
 #include <float.h>
