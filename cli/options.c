@@ -279,7 +279,7 @@ static bool parse_one(struct options *o, int c, char *arg)
 	case OPT_CAMERA_FILE: return add_output(o, SRT_OUTPUT_CAMERA, arg);
 	case OPT_WIDTH: return parse_int("--width", arg, 1, SRT_MAX_IMAGE_SIDE, &o->width);
 	case OPT_HEIGHT: return parse_int("--height", arg, 1, SRT_MAX_IMAGE_SIDE, &o->height);
-	case OPT_SAMPLES: return parse_int("--samples", arg, 1, 4096, &o->samples);
+	case OPT_SAMPLES: return parse_int("--samples", arg, 1, SRT_MAX_SAMPLES, &o->samples);
 	case OPT_FILTER: return (o->filter = parse_name("--filter", arg, NAMES(filters))) >= 0;
 	case OPT_SEED: {
 		char *end;

@@ -263,6 +263,7 @@ struct srt_render_settings {
  * products) stay finite in double precision. */
 #define SRT_MAX_COORD 1e150
 #define SRT_MAX_DEPTH 64
+#define SRT_MAX_SAMPLES 4096 /* samples a pixel */
 
 /* ---- scene ------------------------------------------------------------- */
 

@@ -110,9 +110,9 @@ static uint32_t make_leaf(struct builder *bd, const struct range *r)
 {
 	struct bvh *b = bd->bvh;
 	const struct srt_scene *s = bd->s;
-	bool all_tri = true;
-	for (size_t i = r->begin; i < r->end; i++)
-		all_tri = all_tri && s->objects[ref_object(&bd->refs[i])].kind == SHAPE_MESH;
+	/* is_leaf made it four triangles at most, or one sphere or board */
+	bool all_tri = count(r) == 0 ||
+		       s->objects[ref_object(&bd->refs[r->begin])].kind == SHAPE_MESH;
 	if (!all_tri) {
 		size_t first = b->nprims;
 		for (size_t i = r->begin; i < r->end; i++) {

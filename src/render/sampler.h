@@ -36,7 +36,7 @@ static inline double pixel_rng_next(struct pixel_rng *r)
 	return (double)(sampler_mix(r->state) >> 11) * 0x1.0p-53;
 }
 
-#define SAMPLER_MAX 4096
+#define SAMPLER_MAX SRT_MAX_SAMPLES
 
 /* The N samples of one pixel: image offsets (dx, dy) from the pixel's
  * centre, in pixels, and lens points (lu, lv) in [0, 1)^2. A perfect

@@ -263,7 +263,7 @@ static bool read_render(struct loader *ld, const cJSON *node,
 	    !get_color(ld, &m[AMBIENT], &st->ambient) ||
 	    !get_bool(ld, &m[BOUNDS], &st->bounding_spheres) ||
 	    !get_range(ld, &m[MIN_WEIGHT], 0, false, 1, false, &st->min_weight) ||
-	    !get_int(ld, &m[SAMPLES], 0, 4096, &st->samples) ||
+	    !get_int(ld, &m[SAMPLES], 0, SRT_MAX_SAMPLES, &st->samples) ||
 	    !get_choice(ld, &m[FILTER], "filter", filters, 2, &filter) ||
 	    !get_u64(ld, &m[SEED], &st->seed) ||
 	    !get_range(ld, &m[ADAPTIVE], 0, false, INFINITY, false, &st->adaptive) ||
