@@ -313,7 +313,7 @@ static bool add_output(struct options *o, enum srt_output_kind kind, const char 
 		fprintf(stderr, "sewerrt: at most %d output files\n", CLI_MAX_OUTPUTS);
 		return false;
 	}
-	o->outputs[o->noutputs++] = (struct srt_output){kind, path};
+	o->outputs[o->noutputs++] = (struct srt_output){.kind = kind, .path = path};
 	return true;
 }
 
@@ -413,7 +413,7 @@ static bool parse_one(struct options *o, int c, char *arg)
 int options_parse(int argc, char **argv, struct options *o)
 {
 	*o = (struct options){
-		.outputs = {{SRT_OUTPUT_COLOR, "sewerrt.png"}}, .noutputs = 1,
+		.outputs = {{.kind = SRT_OUTPUT_COLOR, .path = "sewerrt.png"}}, .noutputs = 1,
 		.width = -1, .height = -1, .depth = -1, .threads = -1, .samples = -1,
 		.filter = -1, .accel = -1, .seed = -1, .adaptive = NAN, .min_weight = NAN,
 		.cam = {.kind = -1},

@@ -470,7 +470,7 @@ static void outputs_are_all_or_nothing(void)
 	fputs("old", f);
 	fclose(f);
 	struct srt_image *img = srt_image_create(4, 4, NULL);
-	struct srt_output outs[2] = {{SRT_OUTPUT_COLOR, img_path}, {SRT_OUTPUT_MASK, mask_path}};
+	struct srt_output outs[2] = {{.kind = SRT_OUTPUT_COLOR, .path = img_path}, {.kind = SRT_OUTPUT_MASK, .path = mask_path}};
 	struct srt_error err = {0};
 	CHECK(!srt_image_write_outputs(img, outs, 2, &err));
 	CHECK(err.code == SRT_ERR_IO && strstr(err.message, "mask.png") != NULL);
@@ -481,7 +481,7 @@ static void outputs_are_all_or_nothing(void)
 	char folder[600];
 	snprintf(folder, sizeof folder, "%s/taken.png", dir);
 	mkdir(folder, 0755);
-	struct srt_output blocked[2] = {{SRT_OUTPUT_COLOR, img_path}, {SRT_OUTPUT_MASK, folder}};
+	struct srt_output blocked[2] = {{.kind = SRT_OUTPUT_COLOR, .path = img_path}, {.kind = SRT_OUTPUT_MASK, .path = folder}};
 	CHECK(!srt_image_write_outputs(img, blocked, 2, &err));
 	CHECK(strstr(err.message, "is a folder") != NULL);
 	CHECK(file_holds(img_path, "old"));
@@ -495,7 +495,7 @@ static void outputs_are_all_or_nothing(void)
 	char a[600], b[600];
 	snprintf(a, sizeof a, "%s/a.png", dir);
 	snprintf(b, sizeof b, "%s/./a.png", dir);
-	struct srt_output twins[2] = {{SRT_OUTPUT_COLOR, a}, {SRT_OUTPUT_MASK, b}};
+	struct srt_output twins[2] = {{.kind = SRT_OUTPUT_COLOR, .path = a}, {.kind = SRT_OUTPUT_MASK, .path = b}};
 	CHECK(!srt_image_check_outputs(twins, 2, 4, 4, &err));
 	CHECK(strstr(err.message, "named for two outputs") != NULL);
 	/* both written: a PNG and a mask PNG */
@@ -530,7 +530,7 @@ static void sizes_beyond_memory_or_png_are_refused(void)
 	 * (4.8e9 bytes) is refused, its mask (1.6e9) is not */
 	char path[512];
 	snprintf(path, sizeof path, "%s/x.png", test_build_dir());
-	struct srt_output color = {SRT_OUTPUT_COLOR, path};
+	struct srt_output color = {.kind = SRT_OUTPUT_COLOR, .path = path};
 	CHECK(!srt_image_check_outputs(&color, 1, 40000, 40000, &err));
 	CHECK(strstr(err.message, "too large for a PNG") != NULL);
 	CHECK(srt_image_check_outputs(&color, 1, 4, 4, &err));
@@ -584,7 +584,7 @@ static void the_camera_renders_and_writes_itself(void)
 		goto done;
 	snprintf(png, sizeof png, "%s/a.png", dir);
 	snprintf(json, sizeof json, "%s/a.json", dir);
-	const struct srt_output out[] = {{SRT_OUTPUT_COLOR, png}, {SRT_OUTPUT_CAMERA, json}};
+	const struct srt_output out[] = {{.kind = SRT_OUTPUT_COLOR, .path = png}, {.kind = SRT_OUTPUT_CAMERA, .path = json}};
 	/* the image alone cannot write a camera file: nothing is written */
 	CHECK(!srt_image_write_outputs(img, out, 2, &err) && err.code == SRT_ERR_STATE);
 	CHECK(access(png, F_OK) != 0 && access(json, F_OK) != 0);

@@ -165,7 +165,7 @@ static void pfm_holds_the_values_bottom_row_first(void)
 	char dpath[512], npath[512];
 	snprintf(dpath, sizeof dpath, "%s/truth-depth.pfm", test_build_dir());
 	snprintf(npath, sizeof npath, "%s/truth-normal.pfm", test_build_dir());
-	struct srt_output out[2] = {{SRT_OUTPUT_DEPTH, dpath}, {SRT_OUTPUT_NORMAL, npath}};
+	struct srt_output out[2] = {{.kind = SRT_OUTPUT_DEPTH, .path = dpath}, {.kind = SRT_OUTPUT_NORMAL, .path = npath}};
 	CHECK(srt_image_write_outputs(img, out, 2, NULL));
 	FILE *f = fopen(dpath, "rb");
 	if (CHECK(f != NULL)) {
@@ -225,7 +225,7 @@ static void truth_not_kept_is_not_written(void)
 	snprintf(cpath, sizeof cpath, "%s/truth-colour.png", test_build_dir());
 	snprintf(ipath, sizeof ipath, "%s/truth-id.pfm", test_build_dir());
 	unlink(cpath);
-	struct srt_output out[2] = {{SRT_OUTPUT_COLOR, cpath}, {SRT_OUTPUT_OBJECT_ID, ipath}};
+	struct srt_output out[2] = {{.kind = SRT_OUTPUT_COLOR, .path = cpath}, {.kind = SRT_OUTPUT_OBJECT_ID, .path = ipath}};
 	struct srt_error e;
 	CHECK(!srt_image_write_outputs(img, out, 2, &e));
 	CHECK(e.code == SRT_ERR_STATE && strstr(e.message, "truth-id.pfm") &&

@@ -158,6 +158,15 @@ enum srt_image_circle {
 
 #define SRT_CAMERA_MAX_PARAMS 48
 
+/* What a camera description's position is. The thesis puts the pinhole's
+ * position at the centre of its projection rectangle and the pinhole
+ * (the centre of projection) pinhole_distance ahead of it; every vision
+ * tool means a camera's pose to be its centre of projection. */
+enum srt_camera_anchor {
+	SRT_ANCHOR_RECTANGLE = 0, /* the thesis's: position is the rectangle's centre */
+	SRT_ANCHOR_CENTER         /* position is the centre of projection */
+};
+
 /* Camera description. position is P_k, the centre of the projection
  * rectangle; look_at fixes the view direction s_k; up need only be
  * non-parallel to s_k. real_height <= 0 means "real_width * height / width"
@@ -193,6 +202,9 @@ struct srt_camera_desc {
 	struct srt_vec3 position;
 	struct srt_vec3 look_at;
 	struct srt_vec3 up;
+	/* What position places (the pinhole's; the other models' position is
+	 * their centre of projection either way). */
+	enum srt_camera_anchor anchor;
 	double real_width;
 	double real_height;
 	double pinhole_distance;
@@ -240,6 +252,44 @@ SRT_API bool srt_camera_write_json(const struct srt_camera *cam, const char *pat
  * look_at = position + dir / max|component|. false for a zero or
  * non-finite dir, cam unchanged. */
 SRT_API bool srt_camera_set_direction(struct srt_camera_desc *cam, struct srt_vec3 dir);
+
+/* ---- poses ------------------------------------------------------------- */
+
+/* A rigid transform, named by what it maps: a pose "a_from_b" maps a
+ * point's coordinates in frame b to frame a, p_a = R(q) p_b + t. q is a
+ * unit quaternion in (x, y, z, w) order, TUM's and Eigen's storage order
+ * (Hamilton convention: R(q) v = q v q*). docs/datasets.md states the
+ * frames. */
+struct srt_pose {
+	struct srt_vec3 t;
+	double q[4]; /* x, y, z, w */
+};
+
+SRT_API struct srt_pose srt_pose_identity(void);
+/* a_from_c = a_from_b * b_from_c. */
+SRT_API struct srt_pose srt_pose_compose(struct srt_pose a_from_b, struct srt_pose b_from_c);
+SRT_API struct srt_pose srt_pose_inverse(struct srt_pose a_from_b);
+SRT_API struct srt_vec3 srt_pose_apply(struct srt_pose a_from_b, struct srt_vec3 p_b);
+/* The rotation matrix R(q) and the homogeneous 4 x 4 [R t; 0 0 0 1]. */
+SRT_API void srt_pose_rotation(struct srt_pose pose, double r[3][3]);
+SRT_API void srt_pose_matrix(struct srt_pose pose, double m[4][4]);
+/* From a 4 x 4 matrix, its 16 elements row by row: its top-left 3 x 3
+ * must be a rotation (orthonormal to 1e-6, determinant +1) and its last
+ * row 0 0 0 1; false (with err) otherwise. */
+SRT_API bool srt_pose_from_matrix(const double rows[16], struct srt_pose *pose,
+				  struct srt_error *err);
+/* Places d by its centre of projection: world_from_camera maps the
+ * camera frame (OpenCV's: x right, y down, z forward) to the world. Sets
+ * position (the centre), look_at, up and anchor (SRT_ANCHOR_CENTER); the
+ * model's parameters stay. false for a non-finite pose or one whose
+ * quaternion is zero. */
+SRT_API bool srt_camera_desc_place(struct srt_camera_desc *d, struct srt_pose world_from_camera);
+/* A made camera's pose: world_from_camera at its centre of projection
+ * (for the plain camera, the centre of its rectangle). */
+SRT_API struct srt_pose srt_camera_pose(const struct srt_camera *cam);
+SRT_API int srt_camera_width(const struct srt_camera *cam);
+SRT_API int srt_camera_height(const struct srt_camera *cam);
+SRT_API enum srt_camera_kind srt_camera_kind_of(const struct srt_camera *cam);
 
 /* ---- the camera-model registry ---------------------------------------- */
 
@@ -460,6 +510,79 @@ SRT_API struct srt_render_settings srt_scene_settings(const struct srt_scene *sc
 SRT_API void srt_scene_set_settings(struct srt_scene *scene,
 			    const struct srt_render_settings *settings);
 
+/* ---- rigs --------------------------------------------------------------- */
+
+/* A scene holds a rig of named cameras, each any model, each placed in
+ * the rig's body frame. A scene file's single "camera" is a one-camera
+ * rig named "cam0" whose camera frame is the body frame, the body placed
+ * where the camera is; a "rig" holds several (docs/datasets.md). */
+#define SRT_RIG_MAX_CAMERAS 16
+#define SRT_RIG_NAME_MAX 64
+
+struct srt_rig_camera {
+	char name[SRT_RIG_NAME_MAX]; /* [A-Za-z0-9_-]+, unique in the rig */
+	/* The model and its parameters; the pose fields (position, look_at,
+	 * up, anchor) are ignored: body_from_camera places it. */
+	struct srt_camera_desc desc;
+	struct srt_pose body_from_camera; /* at the centre of projection */
+	int width, height;                /* pixels; 0: the scene's settings */
+};
+
+SRT_API int srt_scene_rig_count(const struct srt_scene *scene);
+/* The index-th rig camera, 0 .. count - 1 (of a scene without a rig, the
+ * one-camera rig of its camera). false out of range. */
+SRT_API bool srt_scene_rig_camera(const struct srt_scene *scene, int index,
+				  struct srt_rig_camera *out);
+/* Where the body is without a trajectory: world_from_body. */
+SRT_API struct srt_pose srt_scene_rig_body(const struct srt_scene *scene);
+/* Replaces the scene's rig: n cameras (names checked for form and
+ * repeats), the body at world_from_body. */
+SRT_API bool srt_scene_set_rig(struct srt_scene *scene, const struct srt_rig_camera *cameras,
+			       int n, struct srt_pose world_from_body, struct srt_error *err);
+/* The description of rig camera index at body pose world_from_body,
+ * ready for srt_camera_create (with the camera's width and height). */
+SRT_API bool srt_scene_rig_camera_at(const struct srt_scene *scene, int index,
+				     struct srt_pose world_from_body,
+				     struct srt_camera_desc *desc, int *width, int *height,
+				     struct srt_error *err);
+
+/* ---- trajectories ------------------------------------------------------ */
+
+/* A sequence of timed body poses, world_from_body. */
+struct srt_trajectory;
+
+/* Reads a trajectory file: TUM ("timestamp tx ty tz qx qy qz qw", one
+ * pose a line, '#' comments, blank lines) or EuRoC's ground-truth CSV
+ * ("#timestamp [ns], p_RS_R_x [m], ..., q_RS_w [], q_RS_x [], ...": w
+ * first), told apart by its content. A malformed line is refused with
+ * the file and line. A quaternion whose norm is off 1 by more than 1e-6
+ * is refused, or with SRT_TRAJECTORY_NORMALISE normalised and counted
+ * (srt_trajectory_normalised). Timestamps must increase. */
+#define SRT_TRAJECTORY_NORMALISE 1u
+SRT_API struct srt_trajectory *srt_trajectory_load(const char *path, unsigned flags,
+						   struct srt_error *err);
+/* n body poses on a circle of radius about center in the plane normal to
+ * up, at height above it, each looking at center (the body frame is a
+ * camera frame: z forward, y down = -up), one every 1/fps seconds. */
+SRT_API struct srt_trajectory *srt_trajectory_orbit(struct srt_vec3 center, double radius,
+						    double height, struct srt_vec3 up, int n,
+						    double fps, struct srt_error *err);
+/* n poses from a to b evenly (n >= 2: a and b included), looking along
+ * b - a, up as above. */
+SRT_API struct srt_trajectory *srt_trajectory_line(struct srt_vec3 a, struct srt_vec3 b,
+						   struct srt_vec3 up, int n, double fps,
+						   struct srt_error *err);
+SRT_API void srt_trajectory_destroy(struct srt_trajectory *traj);
+SRT_API size_t srt_trajectory_count(const struct srt_trajectory *traj);
+/* Pose i: its time in seconds, its timestamp as the file wrote it (EuRoC:
+ * integer nanoseconds; generated: seconds with 9 decimals), and
+ * world_from_body. false out of range. */
+SRT_API bool srt_trajectory_pose(const struct srt_trajectory *traj, size_t i, double *seconds,
+				 const char **stamp, struct srt_pose *world_from_body);
+/* How many quaternions SRT_TRAJECTORY_NORMALISE normalised, and the line
+ * of the first (0: none). */
+SRT_API size_t srt_trajectory_normalised(const struct srt_trajectory *traj, int *first_line);
+
 /* Freeze the scene: apply pivots, compute bounds, validate, build the
  * BVH (which can fail for memory). Adding to a committed scene un-commits
  * it. */
@@ -508,13 +631,28 @@ enum srt_output_kind {
 	/* The camera's file, as JSON (.json), as srt_camera_write_json
 	 * writes it: with srt_write_outputs, written with the image's, all
 	 * or nothing. */
-	SRT_OUTPUT_CAMERA
+	SRT_OUTPUT_CAMERA,
+	/* Depth in the TUM RGB-D convention: a 16-bit grey PNG holding depth
+	 * x depth_scale (default 5000 a scene unit, TUM's 5000 per metre),
+	 * rounded, 0 where there is no ray, no hit, or the value passes
+	 * 65535. Needs SRT_AOV_DEPTH. */
+	SRT_OUTPUT_DEPTH16
 };
 
+/* srt_output.flags */
+#define SRT_OUTPUT_HALF 1u /* OpenEXR: 16-bit half floats, not 32-bit floats */
+
+/* The format follows the path's extension: .png, .pfm, .exr (OpenEXR),
+ * .json for the camera. An .exr of SRT_OUTPUT_COLOR is the whole frame in
+ * one file: channels R, G, B, mask, and each ground truth the render
+ * kept (Z depth, distance, N.x N.y N.z, P.x P.y P.z, id), the camera in
+ * its header (docs/datasets.md lists them); an .exr of one ground truth
+ * holds that alone. */
 struct srt_output {
 	enum srt_output_kind kind;
-	const char *path; /* the format follows the extension: .png or .pfm
-			     (.json for the camera) */
+	const char *path;
+	unsigned flags;     /* SRT_OUTPUT_* */
+	double depth_scale; /* SRT_OUTPUT_DEPTH16; 0: 5000 */
 };
 
 /* Writes n outputs of img. Each goes to a temporary file beside its path;
@@ -562,6 +700,54 @@ SRT_API bool srt_image_check_outputs(const struct srt_output *outputs, size_t n,
 SRT_API bool srt_image_check_outputs_flags(const struct srt_output *outputs, size_t n,
 					   int width, int height, unsigned flags,
 					   struct srt_error *err);
+
+/* ---- calibration and pose exports -------------------------------------- */
+
+/* The files vision tools read a camera rig and its poses from. Each
+ * writes only models its format expresses exactly; any other is refused,
+ * naming the model and the format. docs/datasets.md gives each file. */
+enum srt_export_format {
+	SRT_EXPORT_OPENCV = 0, /* OpenCV FileStorage YAML: camera_matrix, distortion_coefficients */
+	SRT_EXPORT_KALIBR,     /* Kalibr's camchain YAML */
+	SRT_EXPORT_BASALT,     /* basalt's calibration JSON */
+	SRT_EXPORT_COLMAP,     /* COLMAP's text model: cameras, images, points3D */
+	SRT_EXPORT_NERFSTUDIO, /* nerfstudio's transforms.json */
+	SRT_EXPORT_TUM         /* each camera's trajectory, TUM format */
+};
+#define SRT_EXPORT_COUNT 6
+
+/* "opencv", "kalibr", ...; NULL out of range. */
+SRT_API const char *srt_export_name(enum srt_export_format format);
+SRT_API bool srt_export_find(const char *name, enum srt_export_format *format);
+
+/* One camera of the rig: its intrinsics are cam's (its own pose is not
+ * read), its place in the body frame body_from_camera. */
+struct srt_export_camera {
+	const char *name;
+	const struct srt_camera *cam;
+	struct srt_pose body_from_camera;
+};
+/* One time step: the body's pose, and each camera's image path relative
+ * to the dataset's folder (images[c] for camera c; NULL entries where a
+ * format needs no images). */
+struct srt_export_frame {
+	const char *stamp; /* as the trajectory wrote it */
+	double seconds;
+	struct srt_pose world_from_body;
+	const char *const *images;
+};
+
+/* Can format express every camera exactly? false (err names the camera,
+ * its model and the format) when not. */
+SRT_API bool srt_export_check(enum srt_export_format format,
+			      const struct srt_export_camera *cameras, size_t ncameras,
+			      struct srt_error *err);
+/* Writes format's files into folder dir (which must exist), each all or
+ * nothing; their names are the format's (docs/datasets.md). */
+SRT_API bool srt_export_write(enum srt_export_format format, const char *dir,
+			      const struct srt_export_camera *cameras, size_t ncameras,
+			      const struct srt_export_frame *frames, size_t nframes,
+			      struct srt_error *err);
 
 struct srt_render_stats {
 	uint64_t primary_rays;

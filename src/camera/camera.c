@@ -9,6 +9,7 @@
 #include "camera/camera.h"
 #include "camera/model.h"
 #include "core/error.h"
+#include "math/pose.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -279,6 +280,48 @@ bool srt_camera_project(const struct srt_camera *cam, struct srt_vec3 point, dou
 	if (py)
 		*py = y;
 	return true;
+}
+
+bool srt_camera_desc_place(struct srt_camera_desc *d, struct srt_pose world_from_camera)
+{
+	if (!pose_finite(world_from_camera))
+		return false;
+	double r[3][3];
+	srt_pose_rotation(world_from_camera, r);
+	/* the camera frame's z is the view direction, its y down (-up) */
+	struct srt_vec3 fwd = {r[0][2], r[1][2], r[2][2]};
+	d->position = world_from_camera.t;
+	d->up = (struct srt_vec3){-r[0][1], -r[1][1], -r[2][1]};
+	d->anchor = SRT_ANCHOR_CENTER;
+	return srt_camera_set_direction(d, fwd);
+}
+
+struct srt_pose srt_camera_pose(const struct srt_camera *c)
+{
+	const struct camera *cam = &c->cam;
+	/* columns: the camera's axes x right, y down, z forward in the world */
+	struct vec3 down = v3_neg(cam->up);
+	double r[3][3] = {{cam->right.x, down.x, cam->forward.x},
+				{cam->right.y, down.y, cam->forward.y},
+				{cam->right.z, down.z, cam->forward.z}};
+	struct srt_pose p = {.t = {cam->center.x, cam->center.y, cam->center.z}};
+	pose_quat_from_rotation(r, p.q);
+	return p;
+}
+
+int srt_camera_width(const struct srt_camera *c)
+{
+	return c->cam.width;
+}
+
+int srt_camera_height(const struct srt_camera *c)
+{
+	return c->cam.height;
+}
+
+enum srt_camera_kind srt_camera_kind_of(const struct srt_camera *c)
+{
+	return c->cam.kind;
 }
 
 bool srt_camera_set_direction(struct srt_camera_desc *cam, struct srt_vec3 dir)

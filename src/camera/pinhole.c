@@ -180,7 +180,13 @@ static bool pinhole_setup(struct camera *cam, const struct srt_camera_desc *d,
 	} else {
 		cam->pinhole_distance = d->pinhole_distance;
 	}
-	cam->center = v3_madd(cam->position, cam->forward, cam->pinhole_distance);
+	if (d->anchor == SRT_ANCHOR_CENTER) {
+		/* placed by its centre of projection: the rectangle behind it */
+		cam->center = cam->position;
+		cam->position = v3_madd(cam->center, cam->forward, -cam->pinhole_distance);
+	} else {
+		cam->center = v3_madd(cam->position, cam->forward, cam->pinhole_distance);
+	}
 
 	bool derive;
 	if (!camera_read_intrinsics(cam, d, &derive, err))

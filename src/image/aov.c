@@ -82,6 +82,7 @@ bool image_has_output(const struct srt_image *img, enum srt_output_kind kind)
 	case SRT_OUTPUT_DISTANCE:
 		return img->distance != NULL;
 	case SRT_OUTPUT_DEPTH:
+	case SRT_OUTPUT_DEPTH16:
 		return img->depth != NULL;
 	case SRT_OUTPUT_NORMAL:
 		return img->normal != NULL;
@@ -142,6 +143,7 @@ void image_output_values(const struct srt_image *img, enum srt_output_kind kind,
 		v[0] = img->distance[k];
 		break;
 	case SRT_OUTPUT_DEPTH:
+	case SRT_OUTPUT_DEPTH16:
 		v[0] = img->depth[k];
 		break;
 	case SRT_OUTPUT_NORMAL:

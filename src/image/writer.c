@@ -198,14 +198,14 @@ bool srt_image_write_outputs(const struct srt_image *img, const struct srt_outpu
 bool srt_image_write(const struct srt_image *img, const char *path,
 		     struct srt_error *err)
 {
-	struct srt_output o = {SRT_OUTPUT_COLOR, path};
+	struct srt_output o = {.kind = SRT_OUTPUT_COLOR, .path = path};
 	return srt_image_write_outputs(img, &o, 1, err);
 }
 
 bool srt_image_write_mask(const struct srt_image *img, const char *path,
 			  struct srt_error *err)
 {
-	struct srt_output o = {SRT_OUTPUT_MASK, path};
+	struct srt_output o = {.kind = SRT_OUTPUT_MASK, .path = path};
 	return srt_image_write_outputs(img, &o, 1, err);
 }
 
