@@ -75,6 +75,7 @@ $(BUILD)/header-check.o: include/sewerrt/sewerrt.h
 test-fast: all $(BUILD)/header-check.o
 	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) $(BUILD)/run_tests
 	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) sh tests/cli_test.sh
+	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) sh tests/cli_dataset.sh
 	/usr/bin/python3 tests/layering.py $(BUILD)
 
 test-san:

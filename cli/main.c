@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "dataset.h"
 #include "options.h"
 #include "sewerrt/sewerrt.h"
 
@@ -76,6 +77,8 @@ int main(int argc, char **argv)
 	int rc = options_parse(argc, argv, &o);
 	if (rc)
 		return rc == 1 ? 0 : 2;
+	if (o.dataset)
+		return dataset_main(&o);
 
 	/* past a file-size limit, fail the write (EFBIG, temporaries removed)
 	 * rather than die with a temporary file left behind */

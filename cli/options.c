@@ -38,6 +38,33 @@ static const char usage_head[] =
 	"      --direction X,Y,Z    view direction instead (kept when --position moves)\n"
 	"      --up X,Y,Z           camera up vector\n";
 
+static const char usage_dataset[] =
+	"\n"
+	"usage: sewerrt dataset [SCENE.json] -o FOLDER [options]\n"
+	"Renders every frame of a trajectory through every camera of SCENE's rig (its\n"
+	"camera, when it has no rig) into FOLDER, with the calibration and poses vision\n"
+	"tools read (docs/datasets.md). The options above, but --output names the\n"
+	"folder and the image options (--mask, --aov, --camera-file) are not taken;\n"
+	"the camera options apply to a scene without a rig. Without a trajectory: one\n"
+	"frame, the body where the scene puts it.\n"
+	"      --trajectory FILE    body poses: TUM (stamp tx ty tz qx qy qz qw) or EuRoC CSV\n"
+	"      --normalise-quaternions  normalise a pose's quaternion off unit length by\n"
+	"                           more than 1e-6 (with a warning) instead of refusing it\n"
+	"      --orbit CX,CY,CZ,R[,H]  --frames poses circling (CX,CY,CZ) at radius R,\n"
+	"                           height H above it, looking at it\n"
+	"      --line X0,Y0,Z0,X1,Y1,Z1  --frames poses from one point to the other\n"
+	"      --frames N           poses of --orbit and --line (default 24)\n"
+	"      --fps F              their rate, for the timestamps (default 30)\n"
+	"      --files LIST         what each image writes: png, exr, depth16, mask\n"
+	"                           (default png,exr,depth16)\n"
+	"      --export LIST        opencv, kalibr, basalt, colmap, nerfstudio, tum, all or none\n"
+	"                           (default: every format that expresses every camera;\n"
+	"                           one asked for that cannot is refused)\n"
+	"      --half               OpenEXR colour and normals as half floats\n"
+	"      --depth-scale S      depth16 units a scene unit (default 5000, TUM's)\n"
+	"      --overwrite          replace the dataset FOLDER holds\n"
+	"      --resume             go on with it: render the images it lacks\n";
+
 static const char usage_tracing[] =
 	"Tracing:\n"
 	"      --depth N            recursion depth limit (0 = primary rays only)\n"
@@ -55,6 +82,9 @@ enum {
 	OPT_FILTER, OPT_SEED, OPT_ADAPTIVE, OPT_CAMERA, OPT_POSITION, OPT_LOOK_AT,
 	OPT_DIRECTION, OPT_UP, OPT_DEPTH, OPT_THREADS, OPT_MIN_WEIGHT, OPT_ACCEL,
 	OPT_NO_BOUNDS, OPT_VERSION, OPT_FORCE, OPT_ALLOW_LONG, OPT_QUIET,
+	/* sewerrt dataset */
+	OPT_TRAJECTORY, OPT_ORBIT, OPT_LINE, OPT_FRAMES, OPT_FPS, OPT_NORMALISE, OPT_FILES,
+	OPT_EXPORT, OPT_OVERWRITE, OPT_RESUME, OPT_HALF, OPT_DEPTH_SCALE,
 	OPT_PARAM /* + the index of a camera model option */
 };
 
@@ -84,7 +114,29 @@ static const struct option fixed_options[] = {
 	{"quiet", no_argument, NULL, OPT_QUIET},
 	{"help", no_argument, NULL, 'h'},
 	{"version", no_argument, NULL, OPT_VERSION},
+	{"trajectory", required_argument, NULL, OPT_TRAJECTORY},
+	{"orbit", required_argument, NULL, OPT_ORBIT},
+	{"line", required_argument, NULL, OPT_LINE},
+	{"frames", required_argument, NULL, OPT_FRAMES},
+	{"fps", required_argument, NULL, OPT_FPS},
+	{"normalise-quaternions", no_argument, NULL, OPT_NORMALISE},
+	{"normalize-quaternions", no_argument, NULL, OPT_NORMALISE},
+	{"files", required_argument, NULL, OPT_FILES},
+	{"export", required_argument, NULL, OPT_EXPORT},
+	{"overwrite", no_argument, NULL, OPT_OVERWRITE},
+	{"resume", no_argument, NULL, OPT_RESUME},
+	{"half", no_argument, NULL, OPT_HALF},
+	{"depth-scale", required_argument, NULL, OPT_DEPTH_SCALE},
 };
+/* The options only `sewerrt dataset` takes, and those it does not. */
+static bool dataset_only(int c)
+{
+	return c >= OPT_TRAJECTORY && c <= OPT_DEPTH_SCALE;
+}
+static bool image_only(int c)
+{
+	return c == OPT_MASK || c == OPT_AOV || c == OPT_CAMERA_FILE;
+}
 #define NFIXED (sizeof fixed_options / sizeof fixed_options[0])
 
 /* The camera models' options, from the registry: a parameter's key, or
@@ -194,6 +246,7 @@ static void print_usage(void)
 		}
 	}
 	fputs(usage_tracing, stdout);
+	fputs(usage_dataset, stdout);
 }
 
 static bool parse_int(const char *opt, const char *s, long lo, long hi, int *out)
@@ -331,6 +384,47 @@ static bool parse_aov(struct options *o, char *arg)
 	return kind >= 0 && add_output(o, (enum srt_output_kind)kind, colon + 1);
 }
 
+static const struct name dataset_files[] = {
+	{"png", SRT_DATASET_PNG}, {"exr", SRT_DATASET_EXR},
+	{"depth16", SRT_DATASET_DEPTH16}, {"mask", SRT_DATASET_MASK},
+};
+
+/* "a,b,c": each a name of names (a bit each) into *bits. */
+static bool parse_name_list(const char *opt, const char *arg, const struct name *names, size_t n,
+			    unsigned *bits)
+{
+	char buf[256];
+	if (snprintf(buf, sizeof buf, "%s", arg) >= (int)sizeof buf || !buf[0]) {
+		fprintf(stderr, "sewerrt: %s: '%s' is not a list of names\n", opt, arg);
+		return false;
+	}
+	for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+		int v = parse_name(opt, tok, names, n);
+		if (v < 0)
+			return false;
+		*bits |= (unsigned)v;
+	}
+	return true;
+}
+
+static bool parse_files(struct options *o, const char *arg)
+{
+	o->ds.files = 0;
+	return parse_name_list("--files", arg, NAMES(dataset_files), &o->ds.files);
+}
+
+static bool parse_exports(struct options *o, const char *arg)
+{
+	struct name formats[SRT_EXPORT_COUNT + 1];
+	for (int f = 0; f < SRT_EXPORT_COUNT; f++)
+		formats[f] = (struct name){srt_export_name(f), 1 << f};
+	formats[SRT_EXPORT_COUNT] = (struct name){"all", (1 << SRT_EXPORT_COUNT) - 1};
+	o->ds.exports = 0;
+	o->ds.no_exports = !strcmp(arg, "none");
+	return o->ds.no_exports ||
+	       parse_name_list("--export", arg, formats, SRT_EXPORT_COUNT + 1, &o->ds.exports);
+}
+
 static bool parse_one(struct options *o, int c, char *arg)
 {
 	struct cli_camera *k = &o->cam;
@@ -398,6 +492,25 @@ static bool parse_one(struct options *o, int c, char *arg)
 	case OPT_FORCE: o->force = true; return true;
 	case OPT_ALLOW_LONG: o->allow_long = true; return true;
 	case OPT_QUIET: o->quiet = true; return true;
+	case OPT_TRAJECTORY: o->ds.trajectory = arg; return true;
+	case OPT_ORBIT:
+		o->ds.has_orbit = (o->ds.norbit = cli_parse_list("--orbit", arg, o->ds.orbit, 4, 5)) > 0;
+		if (o->ds.has_orbit && !(o->ds.orbit[3] > 0)) {
+			fprintf(stderr, "sewerrt: --orbit: the radius must be > 0, got %g\n",
+				o->ds.orbit[3]);
+			return false;
+		}
+		return o->ds.has_orbit;
+	case OPT_LINE: return o->ds.has_line = cli_parse_list("--line", arg, o->ds.line, 6, 6) > 0;
+	case OPT_FRAMES: return parse_int("--frames", arg, 1, 10000000, &o->ds.frames);
+	case OPT_FPS: return parse_positive("--fps", arg, false, &o->ds.fps);
+	case OPT_NORMALISE: o->ds.normalise = true; return true;
+	case OPT_FILES: return parse_files(o, arg);
+	case OPT_EXPORT: return parse_exports(o, arg);
+	case OPT_OVERWRITE: o->ds.overwrite = true; return true;
+	case OPT_RESUME: o->ds.resume = true; return true;
+	case OPT_HALF: o->ds.half = true; return true;
+	case OPT_DEPTH_SCALE: return parse_positive("--depth-scale", arg, false, &o->ds.depth_scale);
 	}
 	if (c >= OPT_PARAM && (size_t)(c - OPT_PARAM) < nparam_options) {
 		if (k->nparams == CLI_MAX_CAMERA_OPTIONS) {
@@ -410,9 +523,42 @@ static bool parse_one(struct options *o, int c, char *arg)
 	return false;
 }
 
+/* The dataset options that do not go together. */
+static bool dataset_options_fit(const struct options *o)
+{
+	const struct cli_dataset *d = &o->ds;
+	if (!o->outputs[0].path) {
+		fprintf(stderr, "sewerrt: dataset: give the folder to write with -o FOLDER\n");
+		return false;
+	}
+	if ((d->trajectory != NULL) + d->has_orbit + d->has_line > 1) {
+		fprintf(stderr, "sewerrt: dataset: give one of --trajectory, --orbit, --line\n");
+		return false;
+	}
+	if ((d->frames >= 0 || !isnan(d->fps)) && !d->has_orbit && !d->has_line) {
+		fprintf(stderr, "sewerrt: dataset: --frames and --fps are for --orbit and --line "
+				"(a trajectory file has its own)\n");
+		return false;
+	}
+	if (d->has_line && d->frames == 1) {
+		fprintf(stderr, "sewerrt: dataset: --line needs --frames 2 or more\n");
+		return false;
+	}
+	if (d->normalise && !d->trajectory) {
+		fprintf(stderr, "sewerrt: dataset: --normalise-quaternions is for --trajectory\n");
+		return false;
+	}
+	if (d->overwrite && d->resume) {
+		fprintf(stderr, "sewerrt: dataset: --overwrite or --resume, not both\n");
+		return false;
+	}
+	return true;
+}
+
 int options_parse(int argc, char **argv, struct options *o)
 {
 	*o = (struct options){
+		.ds = {.frames = -1, .fps = NAN, .depth_scale = NAN},
 		.outputs = {{.kind = SRT_OUTPUT_COLOR, .path = "sewerrt.png"}}, .noutputs = 1,
 		.width = -1, .height = -1, .depth = -1, .threads = -1, .samples = -1,
 		.filter = -1, .accel = -1, .seed = -1, .adaptive = NAN, .min_weight = NAN,
@@ -426,8 +572,16 @@ int options_parse(int argc, char **argv, struct options *o)
 		long_options[NFIXED + j] = (struct option){param_options[j], required_argument, NULL,
 							   OPT_PARAM + (int)j};
 	long_options[NFIXED + nparam_options] = (struct option){NULL, 0, NULL, 0};
+	/* `sewerrt dataset ...`: the verb, then the same options */
+	if (argc > 1 && !strcmp(argv[1], "dataset")) {
+		o->dataset = true;
+		o->outputs[0].path = NULL;
+		argv++;
+		argc--;
+	}
 	int c;
 	opterr = 0;
+	optind = 1;
 	while ((c = getopt_long(argc, argv, ":o:h", long_options, NULL)) != -1) {
 		switch (c) {
 		case 'h': print_usage(); return 1;
@@ -443,10 +597,23 @@ int options_parse(int argc, char **argv, struct options *o)
 					argv[optind - 1]);
 			return 2;
 		default:
+			if (o->dataset && image_only(c)) {
+				fprintf(stderr, "sewerrt: %s: not for `sewerrt dataset`, which writes "
+						"the files --files names for each image\n",
+					argv[optind - 1]);
+				return 2;
+			}
+			if (!o->dataset && dataset_only(c)) {
+				fprintf(stderr, "sewerrt: %s: only for `sewerrt dataset` (see --help)\n",
+					argv[optind - 1]);
+				return 2;
+			}
 			if (!parse_one(o, c, optarg))
 				return 2;
 		}
 	}
+	if (o->dataset && !dataset_options_fit(o))
+		return 2;
 	if (o->cam.has_look_at && o->cam.has_direction) {
 		fprintf(stderr, "sewerrt: give either --look-at or --direction, not both\n");
 		return 2;

@@ -24,7 +24,26 @@ struct cli_camera {
 	} params[CLI_MAX_CAMERA_OPTIONS];
 };
 
+/* `sewerrt dataset`: where the body goes and what is written. */
+struct cli_dataset {
+	const char *trajectory;           /* --trajectory FILE */
+	bool has_orbit, has_line;
+	double orbit[5];                  /* --orbit CX,CY,CZ,R[,H] */
+	int norbit;
+	double line[6];                   /* --line X0,Y0,Z0,X1,Y1,Z1 */
+	int frames;                       /* --frames N; -1: not given */
+	double fps;                       /* --fps F; NAN: not given */
+	bool normalise;                   /* --normalise-quaternions */
+	unsigned files;                   /* --files LIST; 0: not given */
+	unsigned exports;                 /* --export LIST; 0: not given */
+	bool no_exports;                  /* --export none */
+	bool overwrite, resume, half;
+	double depth_scale;               /* --depth-scale; NAN: not given */
+};
+
 struct options {
+	bool dataset;                     /* `sewerrt dataset SCENE -o DIR` */
+	struct cli_dataset ds;
 	const char *scene_path;
 	struct srt_output outputs[CLI_MAX_OUTPUTS];
 	size_t noutputs;

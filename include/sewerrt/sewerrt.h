@@ -784,6 +784,87 @@ SRT_API struct srt_image *srt_render(const struct srt_scene *scene,
 				     const struct srt_render_settings *settings,
 				     struct srt_render_stats *stats, struct srt_error *err);
 
+/* ---- datasets ---------------------------------------------------------- */
+
+/* A dataset: every frame of a trajectory through every camera of the
+ * scene's rig, written into one folder with the calibration and poses the
+ * vision tools read. docs/datasets.md gives the layout:
+ *   dataset.json                       what the folder holds (written first)
+ *   CAMERA/color/INDEX_STAMP.png       colour, 8-bit sRGB
+ *   CAMERA/exr/INDEX_STAMP.exr         colour and ground truth, OpenEXR
+ *   CAMERA/depth/INDEX_STAMP.png       TUM 16-bit depth
+ *   CAMERA/mask/INDEX_STAMP.png        where the camera gives a ray
+ *   and the exports (srt_export_write) at their places.
+ * INDEX is the frame's, from 000000; STAMP the trajectory's timestamp. */
+
+/* What each image of a dataset writes (srt_dataset_settings.files). */
+enum srt_dataset_file {
+	SRT_DATASET_PNG = 1,
+	SRT_DATASET_EXR = 2,
+	SRT_DATASET_DEPTH16 = 4,
+	SRT_DATASET_MASK = 8
+};
+#define SRT_DATASET_FILES_DEFAULT (SRT_DATASET_PNG | SRT_DATASET_EXR | SRT_DATASET_DEPTH16)
+
+/* srt_dataset_settings.exports: 1u << SRT_EXPORT_*; or this, for every
+ * format that expresses every camera of the rig (the others are left out
+ * and dataset.json says why). */
+#define SRT_DATASET_EXPORTS_AUTO (1u << 31)
+
+/* srt_dataset_settings.flags */
+#define SRT_DATASET_OVERWRITE 1u /* replace the dataset the folder holds */
+#define SRT_DATASET_RESUME 2u    /* go on with it: render the images missing */
+#define SRT_DATASET_HALF 4u      /* OpenEXR colour and normals as half floats */
+
+struct srt_dataset_progress {
+	size_t images_done, images; /* images (frames x cameras) finished, of all */
+	size_t images_kept;         /* of those, found complete by a resume */
+	double image_share;         /* how far the image being rendered is, 0..1 */
+	uint64_t rays;              /* rays traced in this run */
+	double seconds;             /* since the run started */
+};
+
+struct srt_dataset_settings {
+	const char *dir;     /* the dataset's folder; made if missing */
+	unsigned files;      /* SRT_DATASET_* for each image; 0: SRT_DATASET_FILES_DEFAULT */
+	unsigned exports;    /* see SRT_DATASET_EXPORTS_AUTO; 0: none */
+	unsigned flags;      /* SRT_DATASET_OVERWRITE, _RESUME, _HALF */
+	double depth_scale;  /* TUM depth units a scene unit; 0: 5000 */
+	/* Recorded in dataset.json, so a resume can tell the same dataset
+	 * from another: what the caller made it from (the program writes
+	 * the scene's and the trajectory's paths and checksums). */
+	const char *source;
+	/* Called after each 64 x 64 tile and each image (serialised, as the
+	 * render's); false stops the run, which then fails (SRT_ERR_STATE,
+	 * "cancelled") leaving the images finished so far, each complete. */
+	bool (*progress)(void *ctx, const struct srt_dataset_progress *progress);
+	void *progress_ctx;
+};
+
+struct srt_dataset_stats {
+	size_t frames, cameras, images;
+	size_t images_rendered, images_kept;
+	unsigned exports;       /* the formats written, 1u << SRT_EXPORT_* */
+	uint64_t rays;
+	double seconds;         /* the whole run */
+	double render_seconds;  /* inside srt_render */
+	double write_seconds;   /* encoding and writing the images */
+};
+
+/* Renders the dataset of a committed scene along traj (NULL: one frame,
+ * the body where srt_scene_rig_body puts it) with settings st (each rig
+ * camera's width and height where it gives them). Refused before anything
+ * is written: an export format that cannot express a camera, a folder
+ * holding another dataset without SRT_DATASET_OVERWRITE, a non-empty
+ * folder holding none without it, a resume of a folder with no dataset or
+ * a different one (its dataset.json differs). Each image's files are
+ * written together, all or nothing; a resumed run writes the same bytes
+ * an uninterrupted one would. */
+SRT_API bool srt_dataset_write(const struct srt_scene *scene, const struct srt_trajectory *traj,
+			       const struct srt_render_settings *st,
+			       const struct srt_dataset_settings *ds,
+			       struct srt_dataset_stats *stats, struct srt_error *err);
+
 #ifdef __cplusplus
 }
 #endif
