@@ -374,6 +374,10 @@ case " $MESHES " in
 	floor "dragon: BVH build, sewerrt / Embree medium" "" "<=" 3 ;;
 esac
 
+# ---- a dataset: many frames in one process ----------------------------------
+
+. "$HERE/dataset.sh"
+
 # ---- the report ----------------------------------------------------------------
 
 {

@@ -49,6 +49,7 @@ background { rgb <0.08, 0.08, 0.12> }
 #declare D_s = 1 / tan(Half_fov);
 #declare Pinhole = P_k + D_s * vnormalize(Look - P_k);
 
+#ifndef (Orbit_frames)
 camera {
 	perspective
 	location Pinhole
@@ -57,6 +58,21 @@ camera {
 	angle 48
 	look_at Look
 }
+#else
+// The dataset row of make bench (bench/dataset.sh): frame clock of an
+// orbit of Orbit_frames poses, radius 15 about (0, 7, 1) in sewerrt's
+// coordinates, each looking at (0, 0, 1): the poses of the TUM file the
+// script writes for sewerrt (z negated here, as everywhere in this file).
+#declare Orbit_angle = 2 * pi * clock / Orbit_frames;
+camera {
+	perspective
+	location <15 * sin(Orbit_angle), 7, -(1 + 15 * cos(Orbit_angle))>
+	up y
+	right x * image_width / image_height
+	angle 48
+	look_at <0, 0, -1>
+}
+#end
 
 // sewerrt: intensity 35, falloff inverse_square.
 #declare Fade_d = 0.01;

@@ -6,7 +6,8 @@
 # BENCH_BUILD_REPEAT (BVH builds, 3), BENCH_SIDE (primary rays per side,
 # 1024), BENCH_MESHES (bunny dragon), BENCH_WIDTH / BENCH_HEIGHT (1920 x
 # 1080), BENCH_THREADS (all cores), BENCH_RAY_BUDGET (600 s: a mesh whose
-# rays would take longer is skipped, saying so), BENCH_PROFILE (1).
+# rays would take longer is skipped, saying so), BENCH_PROFILE (1),
+# BENCH_DATASET_FRAMES (the dataset row's frames, 100).
 
 BENCH_OUT := $(BUILD)/bench
 
