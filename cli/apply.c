@@ -219,8 +219,16 @@ bool options_apply(const struct options *o, struct srt_camera_desc *cam,
 		}
 		*cam = fresh;
 	}
-	if (k->has_position)
+	/* --position is the thesis's P_k (a pinhole's projection rectangle),
+	 * --center the centre of projection, whatever the scene's said */
+	if (k->has_position) {
 		cam->position = k->position;
+		cam->anchor = SRT_ANCHOR_RECTANGLE;
+	}
+	if (k->has_center) {
+		cam->position = k->center;
+		cam->anchor = SRT_ANCHOR_CENTER;
+	}
 	if (k->has_look_at)
 		cam->look_at = k->look_at;
 	if (k->has_direction)

@@ -33,7 +33,8 @@ static const char usage_head[] =
 	"                           (default 0.03); prints the share of pixels traced\n"
 	"Camera (docs/cameras.md gives every model's formula):\n"
 	"      --camera MODEL       the camera model (below; '-' and '_' alike)\n"
-	"      --position X,Y,Z     camera position P_k\n"
+	"      --position X,Y,Z     camera position P_k (the pinhole's: its projection rectangle)\n"
+	"      --center X,Y,Z       camera placed by its centre of projection instead\n"
 	"      --look-at X,Y,Z      point the camera looks at\n"
 	"      --direction X,Y,Z    view direction instead (kept when --position moves)\n"
 	"      --up X,Y,Z           camera up vector\n";
@@ -52,7 +53,7 @@ static const char usage_tracing[] =
 
 enum {
 	OPT_MASK = 256, OPT_AOV, OPT_CAMERA_FILE, OPT_WIDTH, OPT_HEIGHT, OPT_SAMPLES,
-	OPT_FILTER, OPT_SEED, OPT_ADAPTIVE, OPT_CAMERA, OPT_POSITION, OPT_LOOK_AT,
+	OPT_FILTER, OPT_SEED, OPT_ADAPTIVE, OPT_CAMERA, OPT_POSITION, OPT_CENTER, OPT_LOOK_AT,
 	OPT_DIRECTION, OPT_UP, OPT_DEPTH, OPT_THREADS, OPT_MIN_WEIGHT, OPT_ACCEL,
 	OPT_NO_BOUNDS, OPT_VERSION, OPT_FORCE, OPT_ALLOW_LONG, OPT_QUIET,
 	OPT_PARAM /* + the index of a camera model option */
@@ -71,6 +72,7 @@ static const struct option fixed_options[] = {
 	{"adaptive", optional_argument, NULL, OPT_ADAPTIVE},
 	{"camera", required_argument, NULL, OPT_CAMERA},
 	{"position", required_argument, NULL, OPT_POSITION},
+	{"center", required_argument, NULL, OPT_CENTER},
 	{"look-at", required_argument, NULL, OPT_LOOK_AT},
 	{"direction", required_argument, NULL, OPT_DIRECTION},
 	{"up", required_argument, NULL, OPT_UP},
@@ -373,6 +375,7 @@ static bool parse_one(struct options *o, int c, char *arg)
 		return true;
 	}
 	case OPT_POSITION: return k->has_position = parse_vec3("--position", arg, &k->position);
+	case OPT_CENTER: return k->has_center = parse_vec3("--center", arg, &k->center);
 	case OPT_LOOK_AT: return k->has_look_at = parse_vec3("--look-at", arg, &k->look_at);
 	case OPT_UP: return k->has_up = parse_vec3("--up", arg, &k->up);
 	case OPT_DIRECTION:
@@ -446,6 +449,10 @@ int options_parse(int argc, char **argv, struct options *o)
 			if (!parse_one(o, c, optarg))
 				return 2;
 		}
+	}
+	if (o->cam.has_position && o->cam.has_center) {
+		fprintf(stderr, "sewerrt: give either --position or --center, not both\n");
+		return 2;
 	}
 	if (o->cam.has_look_at && o->cam.has_direction) {
 		fprintf(stderr, "sewerrt: give either --look-at or --direction, not both\n");

@@ -15,8 +15,8 @@
  * given, applied once the model is known. */
 struct cli_camera {
 	int kind;                         /* -1: not given */
-	bool has_position, has_look_at, has_direction, has_up;
-	struct srt_vec3 position, look_at, direction, up;
+	bool has_position, has_center, has_look_at, has_direction, has_up;
+	struct srt_vec3 position, center, look_at, direction, up;
 	size_t nparams;
 	struct cli_param {
 		const char *option;       /* "fov", "intrinsics", "focus-distance" */

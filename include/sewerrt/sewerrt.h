@@ -368,7 +368,7 @@ SRT_API bool srt_camera_param_check_explicit(const struct srt_camera_param *p, d
 					     struct srt_error *err);
 
 /* Makes d a fresh description of model kind: its pose (position, look_at,
- * up) kept, every model parameter at its model's default. */
+ * up, anchor) kept, every model parameter at its model's default. */
 SRT_API void srt_camera_desc_reset(struct srt_camera_desc *d, enum srt_camera_kind kind);
 /* Sets parameter key of d's model: n values (1 for a NUMBER; a LIST's
  * length; a CHOICE's index as a number), stored where the table says. The
@@ -503,7 +503,11 @@ SRT_API int srt_scene_add_light(struct srt_scene *scene, const struct srt_light 
 SRT_API size_t srt_scene_object_count(const struct srt_scene *scene);
 SRT_API size_t srt_scene_light_count(const struct srt_scene *scene);
 
-/* The scene's own camera and settings (from its file, or defaults). */
+/* The scene's own camera and settings (from its file, or defaults): the
+ * single image's camera. A scene file with a "rig" and no "camera" has
+ * rig camera 0 at the rig's body pose (srt_scene_rig_camera_at), and,
+ * when that camera gives its size and "render" does not, its width and
+ * height. */
 SRT_API struct srt_camera_desc srt_scene_camera(const struct srt_scene *scene);
 SRT_API void srt_scene_set_camera(struct srt_scene *scene, const struct srt_camera_desc *cam);
 SRT_API struct srt_render_settings srt_scene_settings(const struct srt_scene *scene);
@@ -533,10 +537,16 @@ SRT_API int srt_scene_rig_count(const struct srt_scene *scene);
  * one-camera rig of its camera). false out of range. */
 SRT_API bool srt_scene_rig_camera(const struct srt_scene *scene, int index,
 				  struct srt_rig_camera *out);
-/* Where the body is without a trajectory: world_from_body. */
+/* Where the body is without a trajectory: world_from_body. Without a rig,
+ * the scene camera's srt_camera_pose at the settings' size (the thesis's
+ * pinhole: its pinhole, not its position); of a camera that cannot be
+ * made, its position unrotated. */
 SRT_API struct srt_pose srt_scene_rig_body(const struct srt_scene *scene);
-/* Replaces the scene's rig: n cameras (names checked for form and
- * repeats), the body at world_from_body. */
+/* Replaces the scene's rig: n cameras (1 .. SRT_RIG_MAX_CAMERAS, names
+ * checked for form and repeats, each camera as srt_camera_create checks
+ * it, quaternions of norm 1 to 1e-6), the body at world_from_body. n 0
+ * removes the rig: the scene's camera is its rig again. Errors name the
+ * field ("name", "body_from_camera", "world_from_body", a model's). */
 SRT_API bool srt_scene_set_rig(struct srt_scene *scene, const struct srt_rig_camera *cameras,
 			       int n, struct srt_pose world_from_body, struct srt_error *err);
 /* The description of rig camera index at body pose world_from_body,

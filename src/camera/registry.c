@@ -260,6 +260,7 @@ void srt_camera_desc_reset(struct srt_camera_desc *d, enum srt_camera_kind kind)
 {
 	*d = (struct srt_camera_desc){
 		.kind = kind, .position = d->position, .look_at = d->look_at, .up = d->up,
+		.anchor = d->anchor, /* what position means is part of the pose */
 	};
 	const struct camera_model *m = camera_model_of(kind);
 	for (int k = 0; m && k < m->nparams; k++) {

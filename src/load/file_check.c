@@ -204,3 +204,60 @@ bool mesh_header_plausible(const char *path, size_t size, struct srt_error *err)
 			      path, kind, need, size);
 	return ok;
 }
+
+char *file_read_text(const char *path, const char *what, size_t max_bytes, size_t *len,
+		     struct srt_error *err)
+{
+	size_t size;
+	if (!file_check_regular(path, what, max_bytes, &size, err))
+		return NULL;
+	FILE *f = fopen(path, "rb");
+	if (!f) {
+		error_fail(err, SRT_ERR_IO, "%s: cannot open %s: %s", path, what,
+			 strerror(errno));
+		return NULL;
+	}
+	size_t n = 0, cap = 0;
+	char *buf = NULL;
+	for (;;) {
+		if (cap - n < 4096 && cap <= max_bytes) {
+			/* up to max_bytes and the terminating NUL */
+			size_t nc = cap ? cap * 2 : 65536;
+			if (nc > max_bytes + 1)
+				nc = max_bytes + 1;
+			char *p = realloc(buf, nc);
+			if (!p) {
+				error_fail(err, SRT_ERR_NOMEM, "%s: %s is too large", path, what);
+				goto fail;
+			}
+			buf = p;
+			cap = nc;
+		}
+		if (n + 1 == cap) {
+			/* full: the file grew past the limit since it was checked */
+			char extra;
+			if (fread(&extra, 1, 1, f) == 0)
+				break;
+			error_fail(err, SRT_ERR_IO, "%s: cannot open %s: over the limit of %zu bytes",
+				   path, what, max_bytes);
+			goto fail;
+		}
+		size_t got = fread(buf + n, 1, cap - n - 1, f);
+		n += got;
+		if (got == 0)
+			break;
+	}
+	if (ferror(f)) {
+		error_fail(err, SRT_ERR_IO, "%s: cannot read %s: %s", path, what,
+			 strerror(errno));
+		goto fail;
+	}
+	fclose(f);
+	buf[n] = '\0';
+	*len = n;
+	return buf;
+fail:
+	free(buf);
+	fclose(f);
+	return NULL;
+}

@@ -1,8 +1,11 @@
-/* The scene file's camera, read through the camera-model registry
+/* The scene file's cameras, read through the camera-model registry
  * (src/camera/model.h): the pose, then the model's own keys, groups,
  * choices and lists from its parameter table; another model's key is
  * refused by name, and an error of the model's set-up is pointed at the
- * key it names. docs/scene-format.md, "camera". */
+ * key it names. The scene's camera is placed by position (the thesis's:
+ * for the pinhole, its projection rectangle) or center (its centre of
+ * projection), a rig camera by its pose in the body frame; each refuses
+ * the other's keys. docs/scene-format.md, "camera" and "rig". */
 #include <cJSON.h>
 #include <stdio.h>
 #include <string.h>
@@ -10,19 +13,24 @@
 #include "camera/camera.h"
 #include "camera/model.h"
 #include "load/json_internal.h"
+#include "scene/scene_impl.h"
 
-/* Every camera has its pose; the rest are its model's parameters
+/* Every camera has its placement (the scene camera's pose keys, a rig
+ * camera's name, size and pose; "model", a likely slip for "type", is
+ * known so that it is answered); the rest are its model's parameters
  * (src/camera/model.h), a key of its own or a group object of keys. */
-enum { C_TYPE, C_POSITION, C_LOOK_AT, C_UP, C_DIRECTION, C_NPOSE };
+enum { C_TYPE, C_POSITION, C_CENTER, C_LOOK_AT, C_UP, C_DIRECTION, C_NAME, C_WIDTH,
+       C_HEIGHT, C_POSE, C_MODEL, C_NPOSE };
 #define C_MAX_KEYS CAMERA_MAX_KEYS
 
-/* The pose keys and every model's top-level keys (a parameter's own, or
- * its group), each once: any of them is a known word, so that a key of
+/* The placement keys and every model's top-level keys (a parameter's own,
+ * or its group), each once: any of them is a known word, so that a key of
  * another model is told apart from a typo. */
 static size_t camera_keys(const char **keys)
 {
-	static const char *const pose[C_NPOSE] = {"type", "position", "look_at", "up",
-						  "direction"};
+	static const char *const pose[C_NPOSE] = {"type", "position", "center", "look_at",
+						  "up", "direction", "name", "width",
+						  "height", "pose", "model"};
 	size_t n = 0;
 	for (; n < C_NPOSE; n++)
 		keys[n] = pose[n];
@@ -229,9 +237,61 @@ static bool fail_at_camera_field(struct loader *ld, const struct srt_error *e,
 	return loader_fail_at_field(ld, e, cm->top, cm->nkeys);
 }
 
+/* The keys of the other kind of camera, each refused with what to write
+ * instead. */
+static bool refuse_placement_keys(struct loader *ld, struct camera_members *c, bool rig)
+{
+	for (int k = C_POSITION; k < C_NPOSE; k++) {
+		if (!c->top[k].node)
+			continue;
+		bool rig_key = k == C_NAME || k == C_WIDTH || k == C_HEIGHT || k == C_POSE;
+		const char *why = NULL;
+		if (k == C_MODEL)
+			why = "the camera's model is its \"type\"";
+		else if (rig && !rig_key)
+			why = "a rig camera is placed by its \"pose\" in the rig's body frame "
+			      "(body_from_camera), not by position, center, look_at, up or "
+			      "direction";
+		else if (!rig && (k == C_WIDTH || k == C_HEIGHT))
+			why = "the image's size is render.width and render.height (a rig camera "
+			      "may give its own)";
+		else if (!rig && rig_key)
+			why = "a camera of a \"rig\" has a name and a pose; this camera is "
+			      "placed by position (or center), look_at and up";
+		if (why) {
+			loader_push_member(ld, &c->top[k]);
+			return loader_fail(ld, true, SRT_ERR_INVALID, "%s", why);
+		}
+	}
+	return true;
+}
+
+/* A rig camera's name, size and pose. */
+static bool read_rig_keys(struct loader *ld, struct camera_members *c,
+			  struct loader_rig_camera *rig)
+{
+	struct srt_rig_camera *rc = &rig->cam;
+	if (!loader_require(ld, &c->top[C_NAME], "a rig camera"))
+		return false;
+	loader_push_member(ld, &c->top[C_NAME]);
+	const cJSON *name = c->top[C_NAME].node;
+	if (!cJSON_IsString(name))
+		return loader_fail_type(ld, name, "a string");
+	if (strlen(name->valuestring) >= SRT_RIG_NAME_MAX)
+		return loader_fail(ld, false, SRT_ERR_INVALID, "is longer than %d characters",
+				   SRT_RIG_NAME_MAX - 1);
+	snprintf(rc->name, sizeof rc->name, "%s", name->valuestring);
+	rig->name_ordinal = c->top[C_NAME].ordinal;
+	loader_pop(ld);
+	return loader_get_int(ld, &c->top[C_WIDTH], 1, SRT_MAX_IMAGE_SIDE, &rc->width) &&
+	       loader_get_int(ld, &c->top[C_HEIGHT], 1, SRT_MAX_IMAGE_SIDE, &rc->height) &&
+	       loader_get_pose(ld, &c->top[C_POSE], "a pose (body_from_camera)",
+			       &rc->body_from_camera);
+}
+
 bool loader_read_camera(struct loader *ld, const cJSON *node,
 			const struct srt_render_settings *st,
-			struct srt_camera_desc *cam)
+			struct srt_camera_desc *cam, struct loader_rig_camera *rig)
 {
 	struct camera_members *c = &(struct camera_members){.nkeys = 0};
 	c->nkeys = camera_keys(c->keys);
@@ -240,7 +300,9 @@ bool loader_read_camera(struct loader *ld, const cJSON *node,
 				   "the camera models have more keys than the loader holds (%d)",
 				   C_MAX_KEYS);
 	struct srt_vec3 dir = {0, 0, 0};
-	if (!loader_read_members(ld, node, "the camera", c->keys, c->nkeys, c->top))
+	if (!loader_read_members(ld, node, rig ? "a rig camera" : "the camera", c->keys,
+				 c->nkeys, c->top) ||
+	    !refuse_placement_keys(ld, c, rig != NULL))
 		return false;
 	if (c->top[C_TYPE].node) {
 		const char *names[C_MAX_KEYS];
@@ -265,11 +327,27 @@ bool loader_read_camera(struct loader *ld, const cJSON *node,
 					   c->keys[k], mo->name, list[0] ? list : "none");
 		}
 	}
+	if (c->top[C_CENTER].node && c->top[C_POSITION].node) {
+		loader_push_member(ld, &c->top[C_CENTER]);
+		return loader_fail(ld, true, SRT_ERR_INVALID,
+				   "give either position (the thesis's: a pinhole's projection "
+				   "rectangle) or center (the centre of projection), not both");
+	}
+	if (c->top[C_CENTER].node)
+		cam->anchor = SRT_ANCHOR_CENTER;
+	else if (c->top[C_POSITION].node)
+		cam->anchor = SRT_ANCHOR_RECTANGLE;
 	if (!loader_get_vec3(ld, &c->top[C_POSITION], &cam->position) ||
+	    !loader_get_vec3(ld, &c->top[C_CENTER], &cam->position) ||
 	    !loader_get_vec3(ld, &c->top[C_LOOK_AT], &cam->look_at) ||
 	    !loader_get_vec3(ld, &c->top[C_UP], &cam->up) ||
 	    !loader_get_vec3(ld, &c->top[C_DIRECTION], &dir) || !read_camera_params(ld, mo, c, cam))
 		return false;
+	if (rig) {
+		rig->cam = (struct srt_rig_camera){.body_from_camera = srt_pose_identity()};
+		if (!read_rig_keys(ld, c, rig))
+			return false;
+	}
 	if (c->top[C_DIRECTION].node) {
 		/* the view direction s_k itself, instead of a point to look at */
 		loader_push_member(ld, &c->top[C_DIRECTION]);
@@ -290,18 +368,32 @@ bool loader_read_camera(struct loader *ld, const cJSON *node,
 	struct srt_error e;
 	if (!srt_camera_check_given(cam->kind, given, ngiven, &e))
 		return fail_at_camera_field(ld, &e, mo, c);
+	if (rig) {
+		/* the library's checks of a rig camera, its model's set-up among
+		 * them, pointed at the key they name */
+		rig->cam.desc = *cam;
+		if (rig_camera_valid(&rig->cam, st, &e))
+			return true;
+		if (!strcmp(e.field, "body_from_camera"))
+			snprintf(e.field, sizeof e.field, "pose");
+		return fail_at_camera_field(ld, &e, mo, c);
+	}
 	/* the camera's set-up owns every check of the values (ranges, the
 	 * zero-length direction, up parallel to it); run it now to point at
 	 * the line */
 	struct camera probe;
 	if (!camera_init(&probe, cam, st->width, st->height, &e)) {
-		/* position == look_at: blame look_at, or position if only it is given */
-		if (!strcmp(e.field, "look_at") && !c->top[C_LOOK_AT].node &&
-		    c->top[C_POSITION].node) {
-			loader_push_member(ld, &c->top[C_POSITION]);
+		/* position == look_at: blame look_at, or the position if only it
+		 * is given */
+		const struct member *at = c->top[C_CENTER].node ? &c->top[C_CENTER]
+								 : &c->top[C_POSITION];
+		if (!strcmp(e.field, "look_at") && !c->top[C_LOOK_AT].node && at->node) {
+			loader_push_member(ld, at);
 			return loader_fail(ld, false, e.code,
 					   "equals look_at (zero-length view direction)");
 		}
+		if (!strcmp(e.field, "position") && c->top[C_CENTER].node)
+			snprintf(e.field, sizeof e.field, "center");
 		return fail_at_camera_field(ld, &e, mo, c);
 	}
 	return true;

@@ -121,11 +121,31 @@ bool loader_get_choice(struct loader *ld, const struct member *m, const char *wh
 bool loader_fail_at_field(struct loader *ld, const struct srt_error *e,
                           const struct member *m, size_t n);
 bool loader_get_u64(struct loader *ld, const struct member *m, uint64_t *out);
+/* A rigid pose a_from_b: {"translation": [x, y, z], "rotation": [qx, qy,
+ * qz, qw]} (0 and the identity when left out; the quaternion's norm 1 to
+ * 1e-6) or {"matrix": [[r00, r01, r02, tx], .., [0, 0, 0, 1]]} (checked
+ * by srt_pose_from_matrix). what names the object for messages. */
+bool loader_read_pose(struct loader *ld, const cJSON *node, const char *what,
+		      struct srt_pose *out);
+bool loader_get_pose(struct loader *ld, const struct member *m, const char *what,
+		     struct srt_pose *out);
 
 /* ---- the camera (json_camera.c) ------------------------------------------ */
 
+/* A rig camera as read: the camera, and where its name stands among its
+ * object's members (for "repeated name" messages). */
+struct loader_rig_camera {
+	struct srt_rig_camera cam;
+	size_t name_ordinal;
+};
+
+/* The scene's camera (rig NULL): its pose by position or center, look_at
+ * or direction, and up, then its model's keys. A rig camera (rig not
+ * NULL): the same model keys, its name, width, height and pose (body_from
+ * camera) instead of position, look_at and up; cam is its description. */
 bool loader_read_camera(struct loader *ld, const cJSON *node,
-			const struct srt_render_settings *st, struct srt_camera_desc *cam);
+			const struct srt_render_settings *st, struct srt_camera_desc *cam,
+			struct loader_rig_camera *rig);
 
 /* ---- syntax (json_syntax.c) ---------------------------------------------- */
 

@@ -231,3 +231,109 @@ bool loader_get_u64(struct loader *ld, const struct member *m, uint64_t *out)
 	loader_pop(ld);
 	return true;
 }
+
+/* ---- poses --------------------------------------------------------------- */
+
+/* The rotation's quaternion, x y z w (TUM's and Eigen's order), of norm
+ * 1 to 1e-6: a quaternion written with fewer digits than that is refused
+ * rather than silently normalised, since its rotation is then not the one
+ * meant to 1e-6. */
+static bool read_rotation(struct loader *ld, const struct member *m, double q[4])
+{
+	loader_push_member(ld, m);
+	if (!cJSON_IsArray(m->node) || cJSON_GetArraySize(m->node) != 4)
+		return loader_fail_type(ld, m->node, "an array of 4 numbers [qx, qy, qz, qw]");
+	size_t k = 0;
+	for (const cJSON *e = m->node->child; e; e = e->next, k++) {
+		loader_push_index(ld, k);
+		if (!loader_read_number(ld, e, &q[k]))
+			return false;
+		loader_pop(ld);
+	}
+	double norm = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+	if (fabs(norm - 1) > 1e-6)
+		return loader_fail(ld, false, SRT_ERR_INVALID,
+				   "the quaternion [qx, qy, qz, qw] has norm %.9g, off 1 by %.3g "
+				   "(more than 1e-6); write it normalised",
+				   norm, fabs(norm - 1));
+	loader_pop(ld);
+	return true;
+}
+
+static bool read_matrix(struct loader *ld, const struct member *m, struct srt_pose *out)
+{
+	static const char rows_text[] = "an array of 4 rows of 4 numbers ([R t; 0 0 0 1])";
+	double v[16];
+	loader_push_member(ld, m);
+	if (!cJSON_IsArray(m->node) || cJSON_GetArraySize(m->node) != 4)
+		return loader_fail_type(ld, m->node, rows_text);
+	size_t i = 0;
+	for (const cJSON *row = m->node->child; row; row = row->next, i++) {
+		loader_push_index(ld, i);
+		if (!cJSON_IsArray(row) || cJSON_GetArraySize(row) != 4)
+			return loader_fail_type(ld, row, "a row of 4 numbers");
+		size_t j = 0;
+		for (const cJSON *e = row->child; e; e = e->next, j++) {
+			loader_push_index(ld, j);
+			if (!loader_read_number(ld, e, &v[4 * i + j]))
+				return false;
+			loader_pop(ld);
+		}
+		loader_pop(ld);
+	}
+	struct srt_error e;
+	if (!srt_pose_from_matrix(v, out, &e)) {
+		/* the path says it is the matrix */
+		const char *what = e.message, prefix[] = "pose matrix: ";
+		if (!strncmp(what, prefix, sizeof prefix - 1))
+			what += sizeof prefix - 1;
+		return loader_fail(ld, false, e.code, "%s", what);
+	}
+	loader_pop(ld);
+	return true;
+}
+
+bool loader_read_pose(struct loader *ld, const cJSON *node, const char *what,
+		      struct srt_pose *out)
+{
+	static const char *const keys[] = {"translation", "rotation", "matrix"};
+	enum { TRANSLATION, ROTATION, MATRIX, NKEYS };
+	struct member m[NKEYS];
+	if (!loader_read_members(ld, node, what, keys, NKEYS, m))
+		return false;
+	struct srt_pose p = srt_pose_identity();
+	if (m[MATRIX].node) {
+		if (m[TRANSLATION].node || m[ROTATION].node) {
+			loader_push_member(ld, &m[MATRIX]);
+			return loader_fail(ld, true, SRT_ERR_INVALID,
+					   "give either a matrix or translation and rotation, "
+					   "not both");
+		}
+		if (!read_matrix(ld, &m[MATRIX], &p))
+			return false;
+	} else {
+		if (!loader_get_vec3(ld, &m[TRANSLATION], &p.t) ||
+		    (m[ROTATION].node && !read_rotation(ld, &m[ROTATION], p.q)))
+			return false;
+	}
+	if (fabs(p.t.x) > SRT_MAX_COORD || fabs(p.t.y) > SRT_MAX_COORD ||
+	    fabs(p.t.z) > SRT_MAX_COORD) {
+		loader_push_member(ld, m[MATRIX].node ? &m[MATRIX] : &m[TRANSLATION]);
+		return loader_fail(ld, false, SRT_ERR_INVALID,
+				   "the translation must be within +-%g", SRT_MAX_COORD);
+	}
+	*out = p;
+	return true;
+}
+
+bool loader_get_pose(struct loader *ld, const struct member *m, const char *what,
+		     struct srt_pose *out)
+{
+	if (!m->node)
+		return true;
+	loader_push_member(ld, m);
+	if (!loader_read_pose(ld, m->node, what, out))
+		return false;
+	loader_pop(ld);
+	return true;
+}

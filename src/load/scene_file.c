@@ -1,8 +1,6 @@
 /* Scene files on disk: srt_scene_load_file reads the whole file and hands
  * it to srt_scene_load_json, with the file's folder as the base for
  * relative mesh paths. */
-#include <errno.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -12,52 +10,6 @@
 /* a scene file is text; far beyond this it is a mistake, not a scene */
 #define MAX_FILE_BYTES ((size_t)1 << 30)
 
-/* Reads a whole file into a new buffer (NUL-terminated for convenience). */
-static char *read_file(const char *path, size_t *len, struct srt_error *err)
-{
-	size_t size;
-	if (!file_check_regular(path, "the scene file", MAX_FILE_BYTES, &size, err))
-		return NULL;
-	FILE *f = fopen(path, "rb");
-	if (!f) {
-		error_fail(err, SRT_ERR_IO, "%s: cannot open the scene file: %s", path,
-			 strerror(errno));
-		return NULL;
-	}
-	size_t n = 0, cap = 0;
-	char *buf = NULL;
-	for (;;) {
-		if (cap - n < 4096) {
-			size_t nc = cap ? cap * 2 : 65536;
-			char *p = nc <= MAX_FILE_BYTES + 1 ? realloc(buf, nc) : NULL;
-			if (!p) {
-				error_fail(err, nc > MAX_FILE_BYTES + 1 ? SRT_ERR_IO : SRT_ERR_NOMEM,
-					 "%s: the scene file is too large", path);
-				goto fail;
-			}
-			buf = p;
-			cap = nc;
-		}
-		size_t got = fread(buf + n, 1, cap - n - 1, f);
-		n += got;
-		if (got == 0)
-			break;
-	}
-	if (ferror(f)) {
-		error_fail(err, SRT_ERR_IO, "%s: cannot read the scene file: %s", path,
-			 strerror(errno));
-		goto fail;
-	}
-	fclose(f);
-	buf[n] = '\0';
-	*len = n;
-	return buf;
-fail:
-	free(buf);
-	fclose(f);
-	return NULL;
-}
-
 struct srt_scene *srt_scene_load_file(const char *path, struct srt_error *err)
 {
 	error_clear(err);
@@ -66,7 +18,7 @@ struct srt_scene *srt_scene_load_file(const char *path, struct srt_error *err)
 		return NULL;
 	}
 	size_t len;
-	char *text = read_file(path, &len, err);
+	char *text = file_read_text(path, "the scene file", MAX_FILE_BYTES, &len, err);
 	if (!text)
 		return NULL;
 	/* mesh paths are relative to the scene file's folder */

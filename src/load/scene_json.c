@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "load/file_check.h"
 #include "load/json_internal.h"
 #include "scene/scene_impl.h"
 
@@ -313,6 +314,122 @@ static bool read_object(struct loader *ld, const cJSON *node)
 	return true;
 }
 
+/* ---- the rig --------------------------------------------------------------- */
+
+/* a rig file is a few cameras; far beyond this it is not one */
+#define MAX_RIG_FILE_BYTES ((size_t)1 << 24)
+
+/* The rig object: "body" (world_from_body) and "cameras", each a camera
+ * object with a name and a pose in the body frame (json_camera.c), the
+ * names unique. */
+static bool read_rig_object(struct loader *ld, const cJSON *node,
+			    const struct srt_render_settings *st, struct srt_scene *scene,
+			    struct srt_rig_camera *first)
+{
+	static const char *const keys[] = {"body", "cameras"};
+	enum { BODY, CAMERAS, NKEYS };
+	struct member m[NKEYS];
+	struct srt_pose body = srt_pose_identity();
+	if (!loader_read_members(ld, node, "a rig", keys, NKEYS, m) ||
+	    !loader_get_pose(ld, &m[BODY], "a pose (world_from_body)", &body) ||
+	    !loader_require(ld, &m[CAMERAS], "a rig"))
+		return false;
+	loader_push_member(ld, &m[CAMERAS]);
+	const cJSON *list = m[CAMERAS].node;
+	if (!cJSON_IsArray(list) || cJSON_GetArraySize(list) == 0)
+		return loader_fail_type(ld, list, "an array of 1 or more cameras");
+	if (cJSON_GetArraySize(list) > SRT_RIG_MAX_CAMERAS)
+		return loader_fail(ld, false, SRT_ERR_INVALID,
+				   "a rig holds at most %d cameras, got %d", SRT_RIG_MAX_CAMERAS,
+				   cJSON_GetArraySize(list));
+	struct loader_rig_camera cams[SRT_RIG_MAX_CAMERAS];
+	struct srt_rig_camera plain[SRT_RIG_MAX_CAMERAS];
+	int n = 0;
+	for (const cJSON *c = list->child; c; c = c->next, n++) {
+		loader_push_index(ld, (size_t)n);
+		struct srt_camera_desc desc = scene_default_camera();
+		if (!loader_read_camera(ld, c, st, &desc, &cams[n]))
+			return false;
+		for (int j = 0; j < n; j++) {
+			if (strcmp(cams[j].cam.name, cams[n].cam.name))
+				continue;
+			/* the first one's line, from its own place in the list */
+			loader_pop(ld);
+			loader_push_index(ld, (size_t)j);
+			int line = loader_line_of_member(ld, "name", cams[j].name_ordinal);
+			loader_pop(ld);
+			loader_push_index(ld, (size_t)n);
+			loader_push_key(ld, "name", cams[n].name_ordinal);
+			return loader_fail(ld, false, SRT_ERR_INVALID,
+					   "repeated camera name \"%s\" (first given on line %d, "
+					   "cameras[%d])",
+					   cams[n].cam.name, line, j);
+		}
+		plain[n] = cams[n].cam;
+		loader_pop(ld);
+	}
+	loader_pop(ld);
+	struct srt_error e;
+	if (!srt_scene_set_rig(scene, plain, n, body, &e))
+		return loader_fail(ld, false, e.code, "%s", e.message);
+	*first = plain[0];
+	return true;
+}
+
+/* "rig": an object, or the name of a rig file (JSON holding the object;
+ * relative to the scene file's folder), whose messages name that file. */
+static bool read_rig(struct loader *ld, const struct member *m,
+		     const struct srt_render_settings *st, struct srt_rig_camera *first)
+{
+	loader_push_member(ld, m);
+	if (cJSON_IsObject(m->node)) {
+		if (!read_rig_object(ld, m->node, st, ld->scene, first))
+			return false;
+		loader_pop(ld);
+		return true;
+	}
+	if (!cJSON_IsString(m->node) || !m->node->valuestring[0])
+		return loader_fail_type(ld, m->node, "a rig object or the name of a rig file");
+	char *path = resolve_path(ld->base_dir, m->node->valuestring);
+	if (!path)
+		return loader_fail(ld, false, SRT_ERR_NOMEM, "out of memory");
+	struct srt_error e;
+	size_t len = 0;
+	char *text = file_read_text(path, "the rig file", MAX_RIG_FILE_BYTES, &len, &e);
+	if (!text) {
+		loader_fail(ld, false, e.code, "%s", e.message);
+		free(path);
+		return false;
+	}
+	/* the rig file's own folder for anything it names ("/" for /rig.json) */
+	char *dir = strdup(path);
+	char *slash = dir ? strrchr(dir, '/') : NULL;
+	if (slash == dir && slash)
+		slash[1] = '\0';
+	else if (slash)
+		slash[0] = '\0';
+	struct loader sub = {
+		.text = text,
+		.len = len,
+		.name = path,
+		.base_dir = slash ? dir : NULL,
+		.err = ld->err,
+		.scene = ld->scene,
+	};
+	bool ok = dir != NULL;
+	if (!ok)
+		loader_fail(ld, false, SRT_ERR_NOMEM, "out of memory");
+	cJSON *root = ok ? loader_parse(&sub) : NULL;
+	ok = root && read_rig_object(&sub, root, st, ld->scene, first);
+	cJSON_Delete(root);
+	free(dir);
+	free(text);
+	free(path);
+	if (ok)
+		loader_pop(ld);
+	return ok;
+}
+
 /* An array section: each element read by fn at path name[k]. */
 static bool read_list(struct loader *ld, const cJSON *node, const char *expected,
 		      bool (*fn)(struct loader *, const cJSON *))
@@ -331,9 +448,9 @@ static bool read_list(struct loader *ld, const cJSON *node, const char *expected
 
 static bool read_scene(struct loader *ld, const cJSON *root)
 {
-	static const char *const keys[] = {"version", "render", "camera",
+	static const char *const keys[] = {"version", "render", "camera", "rig",
 					   "materials", "lights", "objects"};
-	enum { VERSION, RENDER, CAMERA, MATERIALS, LIGHTS, OBJECTS, NKEYS };
+	enum { VERSION, RENDER, CAMERA, RIG, MATERIALS, LIGHTS, OBJECTS, NKEYS };
 	struct member m[NKEYS];
 	struct srt_render_settings st = scene_default_settings();
 	struct srt_camera_desc cam = scene_default_camera();
@@ -356,9 +473,30 @@ static bool read_scene(struct loader *ld, const cJSON *root)
 	}
 	if (m[CAMERA].node) {
 		loader_push_member(ld, &m[CAMERA]);
-		if (!loader_read_camera(ld, m[CAMERA].node, &st, &cam))
+		if (!loader_read_camera(ld, m[CAMERA].node, &st, &cam, NULL))
 			return false;
 		loader_pop(ld);
+	}
+	if (m[RIG].node) {
+		struct srt_rig_camera first;
+		/* the rig's cameras are checked at the settings' size */
+		srt_scene_set_settings(ld->scene, &st);
+		if (!read_rig(ld, &m[RIG], &st, &first))
+			return false;
+		if (!m[CAMERA].node) {
+			/* the single image is rig camera 0's, at its own size when
+			 * "render" gives none */
+			const cJSON *r = m[RENDER].node;
+			if (first.width && !(r && cJSON_GetObjectItemCaseSensitive(r, "width")))
+				st.width = first.width;
+			if (first.height && !(r && cJSON_GetObjectItemCaseSensitive(r, "height")))
+				st.height = first.height;
+			srt_scene_set_settings(ld->scene, &st);
+			struct srt_error e;
+			if (!srt_scene_rig_camera_at(ld->scene, 0, srt_scene_rig_body(ld->scene),
+						     &cam, NULL, NULL, &e))
+				return loader_fail(ld, false, e.code, "%s", e.message);
+		}
 	}
 	/* materials before objects, whatever the order in the file */
 	if (m[MATERIALS].node) {

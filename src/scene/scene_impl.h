@@ -26,6 +26,10 @@ struct srt_scene {
 	size_t nlights, cap_lights;
 	struct srt_camera_desc camera;
 	struct srt_render_settings settings;
+	/* the rig (scene/rig.c); nrig 0: the one-camera rig of camera */
+	struct srt_rig_camera rig[SRT_RIG_MAX_CAMERAS];
+	int nrig;
+	struct srt_pose rig_body; /* world_from_body */
 	/* made by commit: the placed shapes, one an object (their index is
 	 * the object's), and the BVH over them */
 	struct shape *shapes;
@@ -48,6 +52,17 @@ int scene_add_mesh(struct srt_scene *scene, struct mesh *mesh, int material,
 /* Appends the n materials m, all or none; the index of the first, or -1. */
 int scene_add_materials(struct srt_scene *scene, const struct srt_material *m, size_t n,
 			struct srt_error *err);
+
+/* A rig camera's name ([A-Za-z0-9_-], 1 to SRT_RIG_NAME_MAX - 1
+ * characters), size and pose, and its model's parameters as
+ * srt_camera_create checks them (at its size, else the settings'). Errors
+ * name the field: "name", "width", "height", "body_from_camera", or the
+ * model's. */
+bool rig_camera_valid(const struct srt_rig_camera *c, const struct srt_render_settings *st,
+		      struct srt_error *err);
+/* A rigid pose of finite parts within SRT_MAX_COORD whose quaternion's
+ * norm is 1 to 1e-6; field names it in errors. */
+bool rig_pose_valid(struct srt_pose p, const char *field, struct srt_error *err);
 
 bool pivot_valid(const struct srt_pivot *p, struct srt_error *err);
 bool material_valid(const struct srt_material *m, struct srt_error *err);
