@@ -29,7 +29,10 @@
 	X(registry)   \
 	X(pinhole_fov)   \
 	X(scaramuzza)   \
-	X(mei)
+	X(mei)        \
+	X(pose)       \
+	X(rig)        \
+	X(trajectory)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];
 SUITES(DECLARE)

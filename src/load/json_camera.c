@@ -271,10 +271,13 @@ static bool read_rig_keys(struct loader *ld, struct camera_members *c,
 			  struct loader_rig_camera *rig)
 {
 	struct srt_rig_camera *rc = &rig->cam;
-	if (!loader_require(ld, &c->top[C_NAME], "a rig camera"))
-		return false;
+	/* an absent name is located at its camera, its path naming it */
 	loader_push_member(ld, &c->top[C_NAME]);
 	const cJSON *name = c->top[C_NAME].node;
+	if (!name)
+		return loader_fail(ld, false, SRT_ERR_INVALID,
+				   "missing: a rig camera needs a name (letters, digits, '_' "
+				   "and '-': its folder's)");
 	if (!cJSON_IsString(name))
 		return loader_fail_type(ld, name, "a string");
 	if (strlen(name->valuestring) >= SRT_RIG_NAME_MAX)

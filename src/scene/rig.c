@@ -89,8 +89,8 @@ bool rig_camera_valid(const struct srt_rig_camera *c, const struct srt_render_se
 	 * look_at is only a point on its axis */
 	if (c->desc.kind == SRT_CAMERA_PINHOLE && c->desc.aperture > 0 &&
 	    c->desc.focus_distance == 0)
-		return error_fail_field(err, SRT_ERR_INVALID, "focus_distance",
-					"a rig camera with an aperture needs focus_distance "
+		return error_fail_field(err, SRT_ERR_INVALID, "aperture",
+					"a rig camera with an aperture needs a focus_distance "
 					"(it has no look_at to focus on)");
 	/* the model's own checks, wherever the pose puts it */
 	struct srt_camera_desc d = c->desc;
