@@ -882,5 +882,79 @@ else
 	end
 fi
 
+# ---- rigs and the centre of projection (issue 9) -----------------------------
+
+f=$(scene rig_repeated_name.json <<'EOF'
+{"rig": {"cameras": [
+  {"name": "left"},
+  {"name": "left", "type": "fisheye"}]}}
+EOF
+)
+bad_input rig_repeated_name "$f" \
+	'rig_repeated_name.json:3:12: rig.cameras[1].name: repeated camera name "left" (first given on line 2'
+f=$(scene rig_pose_key.json <<'EOF'
+{"rig": {"cameras": [
+  {"name": "left", "position": [0, 0, 1]}]}}
+EOF
+)
+bad_input rig_pose_key "$f" 'rig_pose_key.json:2:20: rig.cameras[0].position: a rig camera is placed by its "pose"'
+f=$(scene rig_norm.json <<'EOF'
+{"rig": {"body": {"rotation": [0, 0, 0.1, 1]},
+  "cameras": [{"name": "a"}]}}
+EOF
+)
+bad_input rig_quaternion_norm "$f" 'rig_norm.json:1:31: rig.body.rotation: the quaternion [qx, qy, qz, qw] has norm 1.00498756'
+f=$(scene rig_empty.json <<'EOF'
+{"rig": {"cameras": []}}
+EOF
+)
+bad_input rig_empty "$f" 'rig_empty.json:1:21: rig.cameras: must be an array of 1 or more cameras'
+f=$(scene rig_missing_file.json <<'EOF'
+{"rig": "rigs/none.json"}
+EOF
+)
+bad_input rig_missing_file "$f" "rig_missing_file.json:1:9: rig: $TMP/scenes/rigs/none.json: cannot open the rig file"
+mkdir -p "$TMP/scenes/rigs"
+cat >"$TMP/scenes/rigs/bad.json" <<'EOF'
+{"cameras": [
+  {"name": "a",
+   "pose": {"matrix": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 2]]}}]}
+EOF
+f=$(scene rig_bad_file.json <<'EOF'
+{"rig": "rigs/bad.json"}
+EOF
+)
+bad_input rig_error_in_rig_file "$f" "rigs/bad.json:3:23: cameras[0].pose.matrix: the last row must be 0 0 0 1"
+f=$(scene center_and_position.json <<'EOF'
+{"camera": {"position": [0, 7, 16],
+            "center": [0, 7, 16]}}
+EOF
+)
+bad_input center_and_position "$f" "center_and_position.json:2:13: camera.center: give either position"
+cat >"$TMP/scenes/rigs/stereo.json" <<'EOF'
+{"cameras": [
+  {"name": "left", "intrinsics": {"fx": 40}},
+  {"name": "right", "intrinsics": {"fx": 40}, "pose": {"translation": [0.5, 0, 0]}}]}
+EOF
+f=$(scene rig_file.json <<'EOF'
+{"rig": "rigs/stereo.json",
+ "objects": [{"type": "sphere", "center": [0, 0, 5], "radius": 1}]}
+EOF
+)
+ok_render rig_file_renders_camera_0 "$f"
+ok_render center_option --center 0,6,13 --look-at 0,0,1
+bad_usage center_with_position "give either --position or --center" --center 0,6,13 --position 0,6,13
+# the thesis's pinhole placed by --center at its pinhole (1 / tan 24 degrees
+# ahead of its position) is the built-in camera: the same image
+begin center_at_the_thesis_pinhole_is_the_built_in_camera
+run 0 --width 64 --height 48 -o "$out/built-in.png"
+"$BIN" --width 64 --height 48 --center 0,6.0501836937166988,13.964679343678641 \
+	-o "$out/center.png" >/dev/null 2>&1 || bad "rendering with --center failed"
+cmp -s "$out/built-in.png" "$out/center.png" || bad "the two images differ"
+"$BIN" --width 64 --height 48 --center 0,7,16 -o "$out/moved.png" >/dev/null 2>&1 ||
+	bad "rendering with --center 0,7,16 failed"
+cmp -s "$out/built-in.png" "$out/moved.png" && bad "--center 0,7,16 is --position 0,7,16"
+end
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
