@@ -422,6 +422,34 @@ static void set_rig_checks_names_poses_and_counts(void)
 	srt_scene_destroy(s);
 }
 
+static void example_rig_sits_at_the_thesis_pinhole(void)
+{
+	/* scenes/rig.json says its body is where the thesis's pinhole is,
+	 * looking as it looks */
+	struct srt_error err;
+	struct srt_scene *rig = srt_scene_load_file("scenes/rig.json", &err);
+	struct srt_scene *thesis = srt_scene_load_file("scenes/thesis.json", &err);
+	if (!CHECK(rig != NULL && thesis != NULL)) {
+		fprintf(stderr, "  %s\n", err.message);
+		srt_scene_destroy(rig);
+		srt_scene_destroy(thesis);
+		return;
+	}
+	check_same_pose(srt_scene_rig_body(rig), srt_scene_rig_body(thesis), 1e-11);
+	CHECK(srt_scene_rig_count(rig) == 3);
+	const char *names[3] = {"left", "right", "wide"};
+	for (int i = 0; i < 3; i++) {
+		struct srt_rig_camera rc;
+		CHECK(srt_scene_rig_camera(rig, i, &rc) && !strcmp(rc.name, names[i]));
+	}
+	/* the single image is the left camera's, at its size */
+	struct srt_render_settings st = srt_scene_settings(rig);
+	CHECK(st.width == 640 && st.height == 480);
+	CHECK(srt_scene_object_count(rig) == srt_scene_object_count(thesis));
+	srt_scene_destroy(rig);
+	srt_scene_destroy(thesis);
+}
+
 const struct test_case tests_rig[] = {
 	{"a two-camera rig reads back as given", two_camera_rig_reads_back_as_given},
 	{"a rig camera at a body pose composes the poses",
@@ -436,5 +464,7 @@ const struct test_case tests_rig[] = {
 	{"bad rigs are refused at their line and field", bad_rigs_are_refused_at_their_line_and_field},
 	{"a rig file is read relative to the scene", rig_file_is_read_relative_to_the_scene},
 	{"set_rig checks names, poses and counts", set_rig_checks_names_poses_and_counts},
+	{"the example scenes/rig.json sits at the thesis's pinhole",
+	 example_rig_sits_at_the_thesis_pinhole},
 	{NULL, NULL},
 };

@@ -365,6 +365,39 @@ static void generators_refuse_what_cannot_be_posed(void)
 	      !strcmp(err.field, "n"));
 }
 
+static void example_orbit_file_is_the_orbit_generator(void)
+{
+	/* scenes/orbit.tum says it holds these poses */
+	struct srt_error err;
+	struct srt_trajectory *file = srt_trajectory_load("scenes/orbit.tum", 0, &err);
+	struct srt_trajectory *gen = srt_trajectory_orbit(
+		(struct srt_vec3){0, 1, 0}, 12, 5, (struct srt_vec3){0, 1, 0}, 24, 24, NULL);
+	if (!CHECK(file != NULL && gen != NULL)) {
+		fprintf(stderr, "  %s\n", err.message);
+		srt_trajectory_destroy(file);
+		srt_trajectory_destroy(gen);
+		return;
+	}
+	CHECK(srt_trajectory_count(file) == 24 && srt_trajectory_count(gen) == 24);
+	for (size_t i = 0; i < 24; i++) {
+		const char *s1, *s2;
+		struct srt_pose a, b;
+		double ra[3][3], rb[3][3];
+		CHECK(srt_trajectory_pose(file, i, NULL, &s1, &a));
+		CHECK(srt_trajectory_pose(gen, i, NULL, &s2, &b));
+		CHECK(!strcmp(s1, s2));
+		CHECK_NEAR(a.t.x, b.t.x, 1e-9);
+		CHECK_NEAR(a.t.y, b.t.y, 1e-9);
+		CHECK_NEAR(a.t.z, b.t.z, 1e-9);
+		srt_pose_rotation(a, ra);
+		srt_pose_rotation(b, rb);
+		for (int k = 0; k < 9; k++)
+			CHECK_NEAR(ra[k / 3][k % 3], rb[k / 3][k % 3], 1e-9);
+	}
+	srt_trajectory_destroy(file);
+	srt_trajectory_destroy(gen);
+}
+
 const struct test_case tests_trajectory[] = {
 	{"a TUM file is read exactly", tum_file_is_read_exactly},
 	{"an EuRoC CSV is read w first, in nanoseconds", euroc_csv_is_read_w_first_in_nanoseconds},
@@ -374,5 +407,7 @@ const struct test_case tests_trajectory[] = {
 	 orbit_looks_at_its_centre_from_the_radius_and_height},
 	{"the line runs from a to b looking along it", line_runs_from_a_to_b_looking_along_it},
 	{"the generators refuse what cannot be posed", generators_refuse_what_cannot_be_posed},
+	{"the example scenes/orbit.tum is the orbit generator's",
+	 example_orbit_file_is_the_orbit_generator},
 	{NULL, NULL},
 };

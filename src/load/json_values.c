@@ -1,6 +1,6 @@
 /* The scene file's values, each read at the current path with its
  * located error: numbers, ranges, integers, vectors, colours, choices,
- * booleans, seeds; the get_* read an optional member (absent: *out keeps
+ * booleans, seeds, rigid poses; the get_* read an optional member (absent: *out keeps
  * its default). Shared by the schema walk (scene_json.c) and the camera
  * (json_camera.c). */
 #include <cJSON.h>
