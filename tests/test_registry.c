@@ -398,7 +398,10 @@ static void registry_tables_are_sound(void)
 	int rows = 0;
 	for (const char *c = keys.buf; *c; c++)
 		rows += *c == '\n';
-	CHECK(names < CAMERA_MAX_KEYS && rows + 5 < CAMERA_MAX_KEYS);
+	/* the camera object's placement keys (json_camera.c: type, position,
+	 * center, look_at, up, direction, and a rig camera's name, width,
+	 * height, pose; "model" answered) beside the models' */
+	CHECK(names < CAMERA_MAX_KEYS && rows + 11 <= CAMERA_MAX_KEYS);
 	CHECK(camera_model_find("kannala-brandt") == camera_models[SRT_CAMERA_KANNALA_BRANDT]);
 	CHECK(camera_model_find("spherical") == NULL);
 }

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 #include "sewerrt/sewerrt.h"
@@ -216,8 +217,16 @@ static void malformed_lines_are_refused_at_their_line(void)
 	memcpy(longline, "1 0 0 0 0 0 0 1\n", 16);
 	longline[sizeof longline - 2] = '\n';
 	expect_refused("p.txt", longline, sizeof longline - 1, 2, "", "longer than 4096 bytes");
-	/* not a file */
+	/* a file past 256 MiB (sparse: no disk is written) is refused unread */
 	struct srt_error err;
+	char big[256];
+	if (write_file(big, sizeof big, "big.txt", "", 0)) {
+		CHECK(truncate(big, ((off_t)1 << 28) + 1) == 0);
+		CHECK(srt_trajectory_load(big, 0, &err) == NULL && err.code == SRT_ERR_IO &&
+		      strstr(err.message, "268435457 bytes, over the limit of 268435456"));
+		cleanup(big);
+	}
+	/* not a file */
 	CHECK(srt_trajectory_load("/tmp", 0, &err) == NULL && err.code == SRT_ERR_IO);
 	CHECK(srt_trajectory_load("/nonexistent/poses.txt", 0, &err) == NULL &&
 	      strstr(err.message, "cannot open the trajectory file"));

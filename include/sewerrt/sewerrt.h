@@ -168,7 +168,8 @@ enum srt_camera_anchor {
 };
 
 /* Camera description. position is P_k, the centre of the projection
- * rectangle; look_at fixes the view direction s_k; up need only be
+ * rectangle (with anchor SRT_ANCHOR_CENTER, the centre of projection:
+ * srt_camera_desc_place); look_at fixes the view direction s_k; up need only be
  * non-parallel to s_k. real_height <= 0 means "real_width * height / width"
  * (square pixels). For the pinhole, fov_deg > 0 sets pinhole_distance from
  * tan(fov/2) = (real_width/2) / pinhole_distance (thesis 4.2.2).

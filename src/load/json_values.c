@@ -1,8 +1,8 @@
 /* The scene file's values, each read at the current path with its
  * located error: numbers, ranges, integers, vectors, colours, choices,
- * booleans, seeds, rigid poses; the get_* read an optional member (absent: *out keeps
- * its default). Shared by the schema walk (scene_json.c) and the camera
- * (json_camera.c). */
+ * booleans, seeds, rigid poses; the get_* read an optional member
+ * (absent: *out keeps its default). Shared by the schema walk
+ * (scene_json.c) and the camera (json_camera.c). */
 #include <cJSON.h>
 #include <math.h>
 #include <stdint.h>
