@@ -40,10 +40,21 @@ static bool show_progress(void *ctx, const struct srt_dataset_progress *p)
 	double left_images = (double)(p->images - p->images_done) - p->image_share;
 	double left = done > 0 ? p->seconds * left_images / done : 0;
 	double rate = p->seconds > 0 ? (double)p->rays / p->seconds : 0;
-	fprintf(stderr,
-		pl->tty ? "\rsewerrt: %zu of %zu images, %.3g rays/s, %.0f s left\033[K"
-			: "sewerrt: %zu of %zu images done, %.3g rays/s, %.0f s left\n",
-		p->images_done, p->images, rate, left);
+	if (pl->tty) {
+		/* a bar of 24 cells, the image being rendered in it too */
+		char bar[25];
+		int full = p->images ? (int)(24.0 * ((double)p->images_done + p->image_share) /
+					   (double)p->images)
+				     : 24;
+		for (int k = 0; k < 24; k++)
+			bar[k] = k < full ? '#' : ' ';
+		bar[24] = '\0';
+		fprintf(stderr, "\rsewerrt: [%s] %zu/%zu images, %.3g rays/s, %.0f s left\033[K", bar,
+			p->images_done, p->images, rate, left);
+	} else {
+		fprintf(stderr, "sewerrt: %zu of %zu images done, %.3g rays/s, %.0f s left\n",
+			p->images_done, p->images, rate, left);
+	}
 	fflush(stderr);
 	pl->shown = true;
 	pl->next = p->seconds + (pl->tty ? 0.25 : 10.0);
