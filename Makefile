@@ -20,9 +20,16 @@ OPT     := -O1 -g -fsanitize=thread
 endif
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS))
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS))
-CPPFLAGS   = -Iinclude -Isrc -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS)
+# OpenEXR through its C API alone (src/image/exr_writer.c): the core
+# library needs only zlib and libc, while `pkg-config --libs OpenEXR` adds
+# the C++ libraries (OpenEXR, OpenEXRUtil, Iex, IlmThread, Imath) that
+# sewerrt never calls. Its .pc file names the header folder and the
+# version suffix of the library's name (-3_1), so both come from it.
+EXR_CFLAGS = -I$(shell pkg-config --variable=OpenEXR_includedir OpenEXR)
+EXR_LIBS   = -lOpenEXRCore$(shell pkg-config --variable=libsuffix OpenEXR)
+CPPFLAGS   = -Iinclude -Isrc -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS) $(EXR_CFLAGS)
 CFLAGS_ALL = $(WARN) $(OPT) -fvisibility=hidden -MMD -MP $(CFLAGS)
-LDLIBS_ALL = $(PKG_LIBS) -lpthread -lm $(LDLIBS)
+LDLIBS_ALL = $(PKG_LIBS) $(EXR_LIBS) -lpthread -lm $(LDLIBS)
 
 LIB_SRC  := $(sort $(wildcard src/*/*.c))
 CLI_SRC  := $(sort $(wildcard cli/*.c))

@@ -2,14 +2,22 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <strings.h>
 
 #include "options.h"
 
-static unsigned aov_of(enum srt_output_kind kind)
+/* The ground truth an output needs. An .exr of the colour is the whole
+ * frame: it keeps every ground truth, so that the file holds all its
+ * channels (a ray a pixel more, for the ground truth's centre ray). */
+static unsigned aov_of(const struct srt_output *out)
 {
-	switch (kind) {
+	const char *dot = strrchr(out->path, '.');
+	if (out->kind == SRT_OUTPUT_COLOR && dot && !strchr(dot, '/') && !strcasecmp(dot, ".exr"))
+		return SRT_AOV_ALL;
+	switch (out->kind) {
 	case SRT_OUTPUT_DISTANCE: return SRT_AOV_DISTANCE;
-	case SRT_OUTPUT_DEPTH: return SRT_AOV_DEPTH;
+	case SRT_OUTPUT_DEPTH:
+	case SRT_OUTPUT_DEPTH16: return SRT_AOV_DEPTH;
 	case SRT_OUTPUT_NORMAL: return SRT_AOV_NORMAL;
 	case SRT_OUTPUT_OBJECT_ID: return SRT_AOV_OBJECT_ID;
 	case SRT_OUTPUT_POSITION: return SRT_AOV_POSITION;
@@ -199,7 +207,7 @@ bool options_apply(const struct options *o, struct srt_camera_desc *cam,
 	if (!isnan(o->min_weight))
 		st->min_weight = o->min_weight;
 	for (size_t k = 0; k < o->noutputs; k++)
-		st->aovs |= aov_of(o->outputs[k].kind);
+		st->aovs |= aov_of(&o->outputs[k]);
 
 	const struct cli_camera *k = &o->cam;
 	enum srt_camera_kind from = cam->kind;

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <ctype.h>
 
 static const char usage_head[] =
@@ -15,11 +16,18 @@ static const char usage_head[] =
 	"Renders SCENE (the built-in thesis comparison scene when none is given).\n"
 	"\n"
 	"Output:\n"
-	"  -o, --output FILE        image to write (.png sRGB, .pfm linear; default sewerrt.png)\n"
+	"  -o, --output FILE        image to write (.png sRGB, .pfm linear; default sewerrt.png);\n"
+	"                           .exr: the whole frame (linear colour, mask and every ground\n"
+	"                           truth, the camera in the header; docs/exr.md)\n"
 	"      --mask FILE          the validity mask (255 / 1 where the camera gives a ray)\n"
 	"      --aov KIND:FILE      ground truth of each pixel's centre ray, KIND one of\n"
-	"                           distance, depth, normal, id, position, mask (.pfm exact, .png preview);\n"
-	"                           may be repeated\n"
+	"                           distance, depth, normal, id, position, mask (.pfm and .exr\n"
+	"                           exact, .png preview); may be repeated\n"
+	"      --depth16 FILE       depth as TUM RGB-D stores it: 16-bit grey PNG of\n"
+	"                           round(depth x 5000), 0 for no ray, no hit or past 65535\n"
+	"      --depth-scale S      units a scene unit for --depth16 (default 5000)\n"
+	"      --half               .exr colour, mask and normals as 16-bit half floats\n"
+	"                           (depth, distance, position and id stay 32-bit)\n"
 	"      --camera-file FILE   the camera's intrinsics and extrinsics as JSON\n"
 	"      --force              replace read-only output files too\n"
 	"                           (a symbolic link is written through to its target;\n"
@@ -54,7 +62,8 @@ enum {
 	OPT_MASK = 256, OPT_AOV, OPT_CAMERA_FILE, OPT_WIDTH, OPT_HEIGHT, OPT_SAMPLES,
 	OPT_FILTER, OPT_SEED, OPT_ADAPTIVE, OPT_CAMERA, OPT_POSITION, OPT_LOOK_AT,
 	OPT_DIRECTION, OPT_UP, OPT_DEPTH, OPT_THREADS, OPT_MIN_WEIGHT, OPT_ACCEL,
-	OPT_NO_BOUNDS, OPT_VERSION, OPT_FORCE, OPT_ALLOW_LONG, OPT_QUIET,
+	OPT_NO_BOUNDS, OPT_VERSION, OPT_FORCE, OPT_ALLOW_LONG, OPT_QUIET, OPT_DEPTH16,
+	OPT_DEPTH_SCALE, OPT_HALF,
 	OPT_PARAM /* + the index of a camera model option */
 };
 
@@ -63,6 +72,9 @@ static const struct option fixed_options[] = {
 	{"mask", required_argument, NULL, OPT_MASK},
 	{"aov", required_argument, NULL, OPT_AOV},
 	{"camera-file", required_argument, NULL, OPT_CAMERA_FILE},
+	{"depth16", required_argument, NULL, OPT_DEPTH16},
+	{"depth-scale", required_argument, NULL, OPT_DEPTH_SCALE},
+	{"half", no_argument, NULL, OPT_HALF},
 	{"width", required_argument, NULL, OPT_WIDTH},
 	{"height", required_argument, NULL, OPT_HEIGHT},
 	{"samples", required_argument, NULL, OPT_SAMPLES},
@@ -331,6 +343,41 @@ static bool parse_aov(struct options *o, char *arg)
 	return kind >= 0 && add_output(o, (enum srt_output_kind)kind, colon + 1);
 }
 
+static bool is_exr(const char *path)
+{
+	const char *dot = strrchr(path, '.');
+	return dot && !strchr(dot, '/') && !strcasecmp(dot, ".exr");
+}
+
+/* --half and --depth-scale, given in any order, onto the outputs they are
+ * for; each refused when there is none. */
+static bool output_options(struct options *o)
+{
+	size_t exr = 0, depth16 = 0;
+	for (size_t k = 0; k < o->noutputs; k++) {
+		struct srt_output *out = &o->outputs[k];
+		if (out->kind != SRT_OUTPUT_CAMERA && is_exr(out->path)) {
+			exr++;
+			if (o->half)
+				out->flags |= SRT_OUTPUT_HALF;
+		}
+		if (out->kind == SRT_OUTPUT_DEPTH16) {
+			depth16++;
+			if (!isnan(o->depth_scale))
+				out->depth_scale = o->depth_scale;
+		}
+	}
+	if (o->half && !exr) {
+		fprintf(stderr, "sewerrt: --half: no .exr output to write in half floats\n");
+		return false;
+	}
+	if (!isnan(o->depth_scale) && !depth16) {
+		fprintf(stderr, "sewerrt: --depth-scale: no --depth16 output to scale\n");
+		return false;
+	}
+	return true;
+}
+
 static bool parse_one(struct options *o, int c, char *arg)
 {
 	struct cli_camera *k = &o->cam;
@@ -339,6 +386,9 @@ static bool parse_one(struct options *o, int c, char *arg)
 	case OPT_MASK: return add_output(o, SRT_OUTPUT_MASK, arg);
 	case OPT_AOV: return parse_aov(o, arg);
 	case OPT_CAMERA_FILE: return add_output(o, SRT_OUTPUT_CAMERA, arg);
+	case OPT_DEPTH16: return add_output(o, SRT_OUTPUT_DEPTH16, arg);
+	case OPT_DEPTH_SCALE: return parse_positive("--depth-scale", arg, false, &o->depth_scale);
+	case OPT_HALF: o->half = true; return true;
 	case OPT_WIDTH: return parse_int("--width", arg, 1, SRT_MAX_IMAGE_SIDE, &o->width);
 	case OPT_HEIGHT: return parse_int("--height", arg, 1, SRT_MAX_IMAGE_SIDE, &o->height);
 	case OPT_SAMPLES: return parse_int("--samples", arg, 1, SRT_MAX_SAMPLES, &o->samples);
@@ -416,7 +466,7 @@ int options_parse(int argc, char **argv, struct options *o)
 		.outputs = {{.kind = SRT_OUTPUT_COLOR, .path = "sewerrt.png"}}, .noutputs = 1,
 		.width = -1, .height = -1, .depth = -1, .threads = -1, .samples = -1,
 		.filter = -1, .accel = -1, .seed = -1, .adaptive = NAN, .min_weight = NAN,
-		.cam = {.kind = -1},
+		.depth_scale = NAN, .cam = {.kind = -1},
 	};
 	/* the fixed options, then every camera model option the registry has */
 	static struct option long_options[NFIXED + CLI_MAX_OPTIONS + 1];
@@ -447,6 +497,8 @@ int options_parse(int argc, char **argv, struct options *o)
 				return 2;
 		}
 	}
+	if (!output_options(o))
+		return 2;
 	if (o->cam.has_look_at && o->cam.has_direction) {
 		fprintf(stderr, "sewerrt: give either --look-at or --direction, not both\n");
 		return 2;

@@ -37,6 +37,8 @@ struct options {
 	bool force;                       /* --force: replace read-only outputs */
 	bool allow_long;                  /* --allow-long: past SRT_WORK_LIMIT */
 	bool quiet;                       /* --quiet: errors only */
+	bool half;                        /* --half: .exr outputs in half floats */
+	double depth_scale;               /* --depth-scale; NAN: not given */
 	struct cli_camera cam;
 };
 

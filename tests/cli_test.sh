@@ -574,6 +574,97 @@ is_png "$out/p.png"
 [ "$(ls -A "$out" | wc -l | tr -d ' ')" -eq 7 ] || bad "output folder holds: $(ls -A "$out")"
 end
 
+# OpenEXR frames (docs/exr.md): -o x.exr keeps every ground truth, and
+# OpenEXR's exrheader lists each channel with its type
+begin exr_frame_channels
+run 0 --width 40 --height 30 -o "$out/x.exr"
+if exrheader "$out/x.exr" >"$TMP/exrheader.txt" 2>&1; then
+	for ch in B G N.x N.y N.z P.x P.y P.z R Z distance id mask; do
+		grep -q "^    $ch, 32-bit floating-point, sampling 1 1" "$TMP/exrheader.txt" ||
+			bad "exrheader lists no 32-bit channel $ch"
+	done
+	grep -q '^compression (type compression): zip, multi-scanline blocks' "$TMP/exrheader.txt" ||
+		bad "the frame is not ZIP-compressed"
+	grep -q '^worldToCamera (type m44f):' "$TMP/exrheader.txt" || bad "no worldToCamera"
+	grep -q '^sewerrt/model (type string): "pinhole"' "$TMP/exrheader.txt" ||
+		bad "no sewerrt/model"
+else
+	bad "exrheader cannot read x.exr: $(head -n 3 "$TMP/exrheader.txt")"
+fi
+[ "$(ls -A "$out")" = x.exr ] || bad "output folder holds: $(ls -A "$out")"
+end
+
+begin exr_half
+run 0 --width 40 --height 30 -o "$out/x.exr" --half --aov depth:"$out/z.exr"
+exrheader "$out/x.exr" >"$TMP/exrheader.txt" 2>&1 || bad "exrheader cannot read x.exr"
+grep -q '^    R, 16-bit floating-point' "$TMP/exrheader.txt" || bad "R is not half"
+grep -q '^    N.x, 16-bit floating-point' "$TMP/exrheader.txt" || bad "N.x is not half"
+grep -q '^    Z, 32-bit floating-point' "$TMP/exrheader.txt" || bad "Z is not 32-bit"
+grep -q '^    id, 32-bit floating-point' "$TMP/exrheader.txt" || bad "id is not 32-bit"
+exrheader "$out/z.exr" >"$TMP/exrheader.txt" 2>&1 || bad "exrheader cannot read z.exr"
+[ "$(grep -c 'floating-point, sampling' "$TMP/exrheader.txt")" -eq 1 ] ||
+	bad "z.exr holds more than Z"
+end
+
+# OpenCV reads the frame's colour as the PFM of the same render holds it,
+# bit for bit (OpenCV reads R, G, B and Y alone: not Z or the others)
+begin exr_colour_read_by_opencv_as_pfm
+run 0 --width 40 --height 30 -o "$out/x.exr"
+run 0 --width 40 --height 30 -o "$out/x.pfm"
+OPENCV_IO_ENABLE_OPENEXR=1 /usr/bin/python3 -c '
+import sys, cv2, numpy as np
+d = sys.argv[1]
+def read(name):
+    a = cv2.imread(d + "/" + name, cv2.IMREAD_UNCHANGED)
+    assert a is not None and a.dtype == np.float32, name
+    return a
+c, cp = read("x.exr"), read("x.pfm")
+assert c.shape == (30, 40, 3) and np.array_equal(c, cp), "colour differs"
+assert c.max() > 0.1, "a black image"
+' "$out" 2>"$TMP/cv2.err" || bad "OpenCV: $(tail -n 1 "$TMP/cv2.err")"
+end
+
+# TUM RGB-D depth: a 16-bit grey PNG of round(depth x 5000), as OpenCV
+# reads it
+begin depth16_png
+run 0 --width 40 --height 30 -o "$out/img.png" --depth16 "$out/d.png" \
+	--depth16 "$out/d1000.png" --aov depth:"$out/z.pfm"
+/usr/bin/python3 -c '
+import sys, cv2, numpy as np
+d = sys.argv[1]
+a = cv2.imread(d + "/d.png", cv2.IMREAD_UNCHANGED)
+assert a is not None and a.dtype == np.uint16 and a.shape == (30, 40), "not 16-bit grey 40x30"
+z = cv2.imread(d + "/z.pfm", cv2.IMREAD_UNCHANGED).astype(np.float64)
+with np.errstate(invalid="ignore"):
+    want = np.where(np.isfinite(z) & (z * 5000 <= 65535), np.round(z * 5000), 0)
+assert np.abs(a - want).max() <= 1, "depth x 5000 differs"
+assert (a > 0).any() and (a == 0).any(), "no hit or no miss"
+' "$out" 2>"$TMP/cv2.err" || bad "OpenCV: $(tail -n 1 "$TMP/cv2.err")"
+end
+
+begin depth16_scale
+run 0 --width 40 --height 30 -o "$out/img.png" --depth16 "$out/d.png" --depth-scale 1000 \
+	--aov depth:"$out/z.pfm"
+/usr/bin/python3 -c '
+import sys, cv2, numpy as np
+d = sys.argv[1]
+a = cv2.imread(d + "/d.png", cv2.IMREAD_UNCHANGED)
+z = cv2.imread(d + "/z.pfm", cv2.IMREAD_UNCHANGED).astype(np.float64)
+hit = np.isfinite(z)
+assert a.dtype == np.uint16 and np.abs(a[hit] - np.round(z[hit] * 1000)).max() <= 1
+' "$out" 2>"$TMP/cv2.err" || bad "OpenCV: $(tail -n 1 "$TMP/cv2.err")"
+end
+
+bad_usage half_without_exr "--half: no .exr output" --half
+bad_usage depth_scale_without_depth16 "--depth-scale: no --depth16 output" --depth-scale 1000
+bad_usage depth_scale_zero "--depth-scale: 0 must be > 0" --depth16 "$TMP/never.png" --depth-scale 0
+begin depth16_not_png
+run 1 "$THESIS" --width 16 --height 12 -o "$out/img.png" --depth16 "$out/d.pfm"
+one_error_line
+says "d.pfm: the 16-bit TUM depth image (SRT_OUTPUT_DEPTH16) is a PNG"
+nothing_written
+end
+
 begin adaptive_reports_share
 run 0 --width 64 --height 48 -o "$out/img.png" --adaptive=0.05
 grep -q 'adaptive subsampling (threshold 0.05): [0-9.]*% of pixels traced' "$stdout" ||

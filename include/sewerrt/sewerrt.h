@@ -634,8 +634,8 @@ enum srt_output_kind {
 	SRT_OUTPUT_CAMERA,
 	/* Depth in the TUM RGB-D convention: a 16-bit grey PNG holding depth
 	 * x depth_scale (default 5000 a scene unit, TUM's 5000 per metre),
-	 * rounded, 0 where there is no ray, no hit, or the value passes
-	 * 65535. Needs SRT_AOV_DEPTH. */
+	 * rounded, 0 where there is no ray, no hit, or the value is negative
+	 * (behind the camera) or passes 65535. Needs SRT_AOV_DEPTH. */
 	SRT_OUTPUT_DEPTH16
 };
 
@@ -643,11 +643,17 @@ enum srt_output_kind {
 #define SRT_OUTPUT_HALF 1u /* OpenEXR: 16-bit half floats, not 32-bit floats */
 
 /* The format follows the path's extension: .png, .pfm, .exr (OpenEXR),
- * .json for the camera. An .exr of SRT_OUTPUT_COLOR is the whole frame in
- * one file: channels R, G, B, mask, and each ground truth the render
- * kept (Z depth, distance, N.x N.y N.z, P.x P.y P.z, id), the camera in
- * its header (docs/datasets.md lists them); an .exr of one ground truth
- * holds that alone. */
+ * .json for the camera; SRT_OUTPUT_DEPTH16 is a .png alone. An .exr of
+ * SRT_OUTPUT_COLOR is the whole frame in one file: channels R, G, B
+ * (linear), mask (1 ray, 0 none), and each ground truth the render kept:
+ * Z (depth), distance, N.x N.y N.z, P.x P.y P.z, id; the camera in its
+ * header when the set has one (worldToCamera, sewerrt/model,
+ * sewerrt/camera, sewerrt/fx fy cx cy; docs/exr.md). An .exr of one
+ * ground truth (or the mask) holds its channels alone. Values as the PFM
+ * holds them. 32-bit floats; SRT_OUTPUT_HALF makes R G B, mask and N.*
+ * half, while Z, distance, P.* and id stay 32-bit (half would step
+ * positions by 1/1024 of their size and lose ids past 2048). SRT_OUTPUT_HALF
+ * on another format, and depth_scale on another kind or < 0, are refused. */
 struct srt_output {
 	enum srt_output_kind kind;
 	const char *path;

@@ -46,11 +46,20 @@ uint8_t image_srgb8(double linear);
 /* The same for n values at once (a whole image). */
 void image_srgb8_encode(const float *in, uint8_t *out, size_t n);
 
-/* An image writer: encodes the output kind of img to the open file f. */
+/* One output of a set as its writer sees it: the image, the camera (NULL
+ * when the set was written without one) and the output asked for (kind,
+ * path, flags, depth_scale). */
+struct image_output {
+	const struct srt_image *img;
+	const struct srt_camera *cam;
+	const struct srt_output *out;
+};
+
+/* An image writer: encodes the output o to the open file f. */
 struct image_writer {
 	const char *extension; /* ".png" */
-	bool (*write)(const struct srt_image *img, enum srt_output_kind kind, FILE *f,
-		      const char *path, struct srt_error *err);
+	bool (*write)(const struct image_output *o, FILE *f, const char *path,
+		      struct srt_error *err);
 };
 
 bool image_write_png(const struct srt_image *img, FILE *f, const char *path,
@@ -71,5 +80,19 @@ bool image_write_pfm(const struct srt_image *img, enum srt_output_kind kind, FIL
 		     const char *path, struct srt_error *err);
 bool image_write_preview_png(const struct srt_image *img, enum srt_output_kind kind,
 			     FILE *f, const char *path, struct srt_error *err);
+
+/* TUM RGB-D depth (SRT_OUTPUT_DEPTH16): the 16-bit value of a depth,
+ * round(depth x scale), 0 (TUM's "no measurement") for no ray, no hit,
+ * a negative or non-finite depth, and one past 65535; and the PNG of them
+ * (16-bit grey, big-endian as PNG stores it). */
+uint16_t image_depth16(double depth, double scale);
+bool image_write_depth16_png(const struct srt_image *img, double scale, FILE *f,
+			     const char *path, struct srt_error *err);
+
+/* OpenEXR (exr_writer.c): the whole frame for SRT_OUTPUT_COLOR, one
+ * ground truth's channels for the others, the camera in the header when
+ * o->cam is given. */
+bool image_write_exr(const struct image_output *o, FILE *f, const char *path,
+		     struct srt_error *err);
 
 #endif

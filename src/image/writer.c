@@ -1,6 +1,7 @@
 /* Image writers by file extension, and the output set: the image's files
  * and the camera's, written all or nothing (core/temp_file). */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,24 +14,39 @@
 #include "core/temp_file.h"
 #include "image/image_impl.h"
 
-typedef bool (*write_fn)(const struct srt_image *, enum srt_output_kind, FILE *,
-			 const char *, struct srt_error *);
+typedef bool (*write_fn)(const struct image_output *, FILE *, const char *,
+			 struct srt_error *);
 
-static bool write_png(const struct srt_image *img, enum srt_output_kind kind, FILE *f,
-		      const char *path, struct srt_error *err)
+/* TUM's depth: 5000 units a scene unit (TUM RGB-D: 5000 a metre). */
+#define DEPTH16_SCALE_DEFAULT 5000.0
+
+static bool write_png(const struct image_output *o, FILE *f, const char *path,
+		      struct srt_error *err)
 {
-	if (kind == SRT_OUTPUT_COLOR)
-		return image_write_png(img, f, path, err);
-	if (kind == SRT_OUTPUT_MASK)
-		return image_write_mask_png(img, f, path, err);
-	return image_write_preview_png(img, kind, f, path, err);
+	switch (o->out->kind) {
+	case SRT_OUTPUT_COLOR: return image_write_png(o->img, f, path, err);
+	case SRT_OUTPUT_MASK: return image_write_mask_png(o->img, f, path, err);
+	case SRT_OUTPUT_DEPTH16:
+		return image_write_depth16_png(o->img, o->out->depth_scale > 0
+						       ? o->out->depth_scale
+						       : DEPTH16_SCALE_DEFAULT, f, path, err);
+	default: return image_write_preview_png(o->img, o->out->kind, f, path, err);
+	}
 }
 
-/* The formats, by extension: every pixel kind can be written as either
- * image format; the camera, which writes itself, only as JSON. */
+static bool write_pfm(const struct image_output *o, FILE *f, const char *path,
+		      struct srt_error *err)
+{
+	return image_write_pfm(o->img, o->out->kind, f, path, err);
+}
+
+/* The formats, by extension: every pixel kind can be written as any image
+ * format but the TUM depth, a PNG alone (output_valid); the camera, which
+ * writes itself, only as JSON. */
 static const struct image_writer writers[] = {
 	{".png", write_png},
-	{".pfm", image_write_pfm},
+	{".pfm", write_pfm},
+	{".exr", image_write_exr},
 };
 
 static const char *const kind_names[] = {
@@ -38,46 +54,41 @@ static const char *const kind_names[] = {
 	[SRT_OUTPUT_DISTANCE] = "distance", [SRT_OUTPUT_DEPTH] = "depth",
 	[SRT_OUTPUT_NORMAL] = "normal", [SRT_OUTPUT_OBJECT_ID] = "object id",
 	[SRT_OUTPUT_POSITION] = "position", [SRT_OUTPUT_CAMERA] = "camera",
+	[SRT_OUTPUT_DEPTH16] = "depth",
 };
+#define LAST_KIND SRT_OUTPUT_DEPTH16
 
-static write_fn find_writer(enum srt_output_kind kind, const char *path)
+static bool has_extension(const char *path, const char *ext)
 {
 	const char *dot = strrchr(path, '.');
 	const char *slash = strrchr(path, '/');
-	if ((unsigned)kind > SRT_OUTPUT_CAMERA || !dot || (slash && dot < slash))
-		return NULL;
-	if (kind == SRT_OUTPUT_CAMERA)
-		return NULL; /* not an image: is_camera_file */
+	return dot && (!slash || dot > slash) && !strcasecmp(dot, ext);
+}
+
+static write_fn find_writer(enum srt_output_kind kind, const char *path)
+{
+	if ((unsigned)kind > LAST_KIND || kind == SRT_OUTPUT_CAMERA)
+		return NULL; /* the camera is not an image: is_camera_file */
 	for (size_t k = 0; k < sizeof writers / sizeof writers[0]; k++)
-		if (!strcasecmp(dot, writers[k].extension))
+		if (has_extension(path, writers[k].extension))
 			return writers[k].write;
 	return NULL;
 }
 
 static bool is_camera_file(enum srt_output_kind kind, const char *path)
 {
-	const char *dot = strrchr(path, '.');
-	const char *slash = strrchr(path, '/');
-	return kind == SRT_OUTPUT_CAMERA && dot && (!slash || dot > slash) &&
-	       !strcasecmp(dot, ".json");
-}
-
-static bool is_pfm(const char *path)
-{
-	const char *dot = strrchr(path, '.');
-	return dot && !strcasecmp(dot, ".pfm");
+	return kind == SRT_OUTPUT_CAMERA && has_extension(path, ".json");
 }
 
 struct output_ctx {
-	const struct srt_image *img;
-	enum srt_output_kind kind;
+	struct image_output o;
 	write_fn fn;
 };
 
 static bool write_output(FILE *f, const char *path, void *ctx, struct srt_error *err)
 {
-	const struct output_ctx *o = ctx;
-	return o->fn(o->img, o->kind, f, path, err);
+	const struct output_ctx *c = ctx;
+	return c->fn(&c->o, f, path, err);
 }
 
 /* The folder (device and inode) and the last name of path; false when
@@ -112,17 +123,33 @@ static bool same_file(const char *a, const char *b)
 static bool output_valid(const struct srt_output *out, char **target, size_t k,
 			 struct srt_error *err)
 {
-	if (!out[k].path || !out[k].path[0])
+	const struct srt_output *o = &out[k];
+	if (!o->path || !o->path[0])
 		return error_fail(err, SRT_ERR_INVALID, "output %zu: no file name", k);
-	if ((unsigned)out[k].kind > SRT_OUTPUT_CAMERA)
+	if ((unsigned)o->kind > LAST_KIND)
 		return error_fail(err, SRT_ERR_INVALID, "output %zu: unknown kind %d", k,
-				(int)out[k].kind);
-	if (!find_writer(out[k].kind, out[k].path) &&
-	    !is_camera_file(out[k].kind, out[k].path))
-		return error_fail(err, SRT_ERR_INVALID, out[k].kind == SRT_OUTPUT_CAMERA
+				(int)o->kind);
+	if (!find_writer(o->kind, o->path) && !is_camera_file(o->kind, o->path))
+		return error_fail(err, SRT_ERR_INVALID, o->kind == SRT_OUTPUT_CAMERA
 				? "%s: the camera file's name must end in .json"
 				: "%s: unknown image format (the name must end in "
-				  ".png or .pfm)", out[k].path);
+				  ".png, .pfm or .exr)", o->path);
+	if (o->kind == SRT_OUTPUT_DEPTH16 && !has_extension(o->path, ".png"))
+		return error_fail(err, SRT_ERR_INVALID, "%s: the 16-bit TUM depth image "
+				"(SRT_OUTPUT_DEPTH16) is a PNG: the name must end in .png",
+				o->path);
+	if (o->flags & ~SRT_OUTPUT_HALF)
+		return error_fail(err, SRT_ERR_INVALID, "%s: unknown output flags 0x%x",
+				o->path, o->flags & ~SRT_OUTPUT_HALF);
+	if ((o->flags & SRT_OUTPUT_HALF) && !has_extension(o->path, ".exr"))
+		return error_fail(err, SRT_ERR_INVALID, "%s: half floats "
+				"(SRT_OUTPUT_HALF) are for OpenEXR files (.exr)", o->path);
+	if (o->kind == SRT_OUTPUT_DEPTH16 && !(isfinite(o->depth_scale) && o->depth_scale >= 0))
+		return error_fail(err, SRT_ERR_INVALID, "%s: depth_scale %g must be finite "
+				"and >= 0 (0: TUM's 5000 a unit)", o->path, o->depth_scale);
+	if (o->kind != SRT_OUTPUT_DEPTH16 && o->depth_scale != 0)
+		return error_fail(err, SRT_ERR_INVALID, "%s: depth_scale is for 16-bit depth "
+				"images (SRT_OUTPUT_DEPTH16) alone", o->path);
 	/* a folder, device or link loop in the way would fail only
 	 * after the outputs before it had replaced their files */
 	if (!temp_resolve(out[k].path, &target[k], err))
@@ -177,7 +204,7 @@ bool srt_write_outputs_flags(const struct srt_image *img, const struct srt_camer
 			/* the camera writes its own file */
 			files[k] = (struct temp_output){out[k].path, camera_json_write, (void *)cam};
 		} else {
-			ctx[k] = (struct output_ctx){img, out[k].kind,
+			ctx[k] = (struct output_ctx){{img, cam, &out[k]},
 						     find_writer(out[k].kind, out[k].path)};
 			files[k] = (struct temp_output){out[k].path, write_output, &ctx[k]};
 		}
@@ -221,8 +248,10 @@ bool srt_image_check_outputs_flags(const struct srt_output *out, size_t n, int w
 	if (!outputs_valid(out, n, err))
 		return false;
 	for (size_t k = 0; k < n; k++) {
-		if (out[k].kind != SRT_OUTPUT_CAMERA && !is_pfm(out[k].path) &&
-		    !image_png_fits(width, height, image_png_channels(out[k].kind)))
+		/* bytes a pixel of the PNG */
+		int bytes = out[k].kind == SRT_OUTPUT_DEPTH16 ? 2 : image_png_channels(out[k].kind);
+		if (out[k].kind != SRT_OUTPUT_CAMERA && has_extension(out[k].path, ".png") &&
+		    !image_png_fits(width, height, bytes))
 			return error_fail(err, SRT_ERR_INVALID,
 					"%s: %d x %d is too large for a PNG written in one "
 					"piece (over 4 GiB of pixels)", out[k].path, width,
