@@ -655,6 +655,17 @@ assert a.dtype == np.uint16 and np.abs(a[hit] - np.round(z[hit] * 1000)).max() <
 ' "$out" 2>"$TMP/cv2.err" || bad "OpenCV: $(tail -n 1 "$TMP/cv2.err")"
 end
 
+# a write the file-size limit stops (the program ignores SIGXFSZ): one
+# message naming the file, nothing left behind
+begin exr_past_file_size_limit
+(ulimit -f 20 && exec "$BIN" --width 40 --height 30 -o "$out/x.exr") >"$stdout" 2>"$stderr"
+got=$?
+[ "$got" -eq 1 ] || bad "exit status $got, wanted 1"
+one_error_line
+says "x.exr: write failed: File too large"
+nothing_written
+end
+
 bad_usage half_without_exr "--half: no .exr output" --half
 bad_usage depth_scale_without_depth16 "--depth-scale: no --depth16 output" --depth-scale 1000
 bad_usage depth_scale_zero "--depth-scale: 0 must be > 0" --depth16 "$TMP/never.png" --depth-scale 0

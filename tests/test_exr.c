@@ -796,6 +796,34 @@ static void refused_outputs_name_the_file(void)
 	srt_camera_destroy(cam);
 }
 
+static void ids_past_two_to_24_are_refused(void)
+{
+	/* a float holds every integer up to 2^24 = 16777216; 16777217 would
+	 * read back as 16777216 */
+	struct srt_image *img = srt_image_create(3, 2, NULL);
+	if (!CHECK(img != NULL) || !CHECK(image_alloc_aovs(img, SRT_AOV_OBJECT_ID, NULL))) {
+		srt_image_destroy(img);
+		return;
+	}
+	char path[512];
+	path_in_build(path, sizeof path, "exr-ids.exr");
+	img->object_id[4] = 16777216;
+	struct srt_output out = {.kind = SRT_OUTPUT_OBJECT_ID, .path = path};
+	struct exr_file f;
+	if (CHECK(srt_image_write_outputs(img, &out, 1, NULL)) && exr_read(path, &f, NULL)) {
+		CHECK(((const float *)f.data[0])[4] == 16777216.0f);
+		CHECK(((const float *)f.data[0])[0] == -1.0f);
+		exr_file_free(&f);
+	}
+	unlink(path);
+	img->object_id[5] = 16777217;
+	struct srt_error e;
+	CHECK(!srt_image_write_outputs(img, &out, 1, &e) && strstr(e.message, path) &&
+	      strstr(e.message, "object id 16777217 is past 2^24"));
+	CHECK(access(path, F_OK) != 0);
+	srt_image_destroy(img);
+}
+
 const struct test_case tests_exr[] = {
 	{"half_conversion_by_hand", half_conversion_by_hand},
 	{"frame_holds_every_channel_bit_exact", frame_holds_every_channel_bit_exact},
@@ -807,5 +835,6 @@ const struct test_case tests_exr[] = {
 	{"depth16_values_by_hand", depth16_values_by_hand},
 	{"depth16_of_a_board_at_a_known_depth", depth16_of_a_board_at_a_known_depth},
 	{"refused_outputs_name_the_file", refused_outputs_name_the_file},
+	{"ids_past_two_to_24_are_refused", ids_past_two_to_24_are_refused},
 	{NULL, NULL},
 };

@@ -22,9 +22,10 @@
  *
  * Compression: ZIP (zlib over blocks of 16 lines, the file layout's
  * ZIP_COMPRESSION). It is lossless, so every float comes back bit for bit
- * (PXR24, B44 and DWA are lossy); every OpenEXR reader has it (OpenCV's
- * and tinyexr among them); and 16 lines a block compress the flat ground
- * truth better than ZIPS's one, while PIZ gains on noisy colour alone.
+ * (PXR24, B44 and DWA are lossy), and every OpenEXR reader has it (OpenCV's
+ * and tinyexr among them). PIZ is smaller and faster on a rendered frame
+ * (docs/exr.md has the figures) but needs a wavelet decoder that small
+ * readers lack; ZIPS's single lines compress a little worse.
  *
  * The camera, when the output set has one (srt_write_outputs): the
  * standard attribute worldToCamera, and sewerrt's own (see
