@@ -189,8 +189,8 @@ int dataset_main(const struct options *o)
 		.files = o->ds.files,
 		.exports = exports,
 		.flags = (o->ds.overwrite ? SRT_DATASET_OVERWRITE : 0) |
-			 (o->ds.resume ? SRT_DATASET_RESUME : 0) | (o->ds.half ? SRT_DATASET_HALF : 0),
-		.depth_scale = isnan(o->ds.depth_scale) ? 0 : o->ds.depth_scale,
+			 (o->ds.resume ? SRT_DATASET_RESUME : 0) | (o->half ? SRT_DATASET_HALF : 0),
+		.depth_scale = isnan(o->depth_scale) ? 0 : o->depth_scale,
 		.source = source,
 		.progress = show_progress,
 		.progress_ctx = &progress,

@@ -37,8 +37,7 @@ struct cli_dataset {
 	unsigned files;                   /* --files LIST; 0: not given */
 	unsigned exports;                 /* --export LIST; 0: not given */
 	bool no_exports;                  /* --export none */
-	bool overwrite, resume, half;
-	double depth_scale;               /* --depth-scale; NAN: not given */
+	bool overwrite, resume;
 };
 
 struct options {
@@ -56,6 +55,8 @@ struct options {
 	bool force;                       /* --force: replace read-only outputs */
 	bool allow_long;                  /* --allow-long: past SRT_WORK_LIMIT */
 	bool quiet;                       /* --quiet: errors only */
+	bool half;                        /* --half: .exr outputs in half floats */
+	double depth_scale;               /* --depth-scale; NAN: not given */
 	struct cli_camera cam;
 };
 

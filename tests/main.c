@@ -33,6 +33,7 @@
 	X(pose)       \
 	X(rig)        \
 	X(trajectory) \
+	X(exr)        \
 	X(dataset)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];
