@@ -33,8 +33,8 @@ static bool show_progress(void *ctx, const struct srt_dataset_progress *p)
 	struct progress_line *pl = ctx;
 	if (stop_asked)
 		return false;
-	if (pl->quiet || p->seconds < pl->next)
-		return true;
+	if (pl->quiet || p->seconds < pl->next || p->images_done == p->images)
+		return true; /* the summary follows the last */
 	size_t rendered = p->images_done - p->images_kept;
 	double done = (double)rendered + p->image_share;
 	double left_images = (double)(p->images - p->images_done) - p->image_share;

@@ -140,6 +140,15 @@ static const struct option fixed_options[] = {
 	{"overwrite", no_argument, NULL, OPT_OVERWRITE},
 	{"resume", no_argument, NULL, OPT_RESUME},
 };
+/* The long name of fixed option c. */
+static const char *fixed_name(int c)
+{
+	for (size_t k = 0; k < sizeof fixed_options / sizeof fixed_options[0]; k++)
+		if (fixed_options[k].val == c)
+			return fixed_options[k].name;
+	return "?";
+}
+
 /* The options only `sewerrt dataset` takes, and those it does not. */
 static bool dataset_only(int c)
 {
@@ -647,14 +656,14 @@ int options_parse(int argc, char **argv, struct options *o)
 			return 2;
 		default:
 			if (o->dataset && image_only(c)) {
-				fprintf(stderr, "sewerrt: %s: not for `sewerrt dataset`, which writes "
+				fprintf(stderr, "sewerrt: --%s: not for `sewerrt dataset`, which writes "
 						"the files --files names for each image\n",
-					argv[optind - 1]);
+					fixed_name(c));
 				return 2;
 			}
 			if (!o->dataset && dataset_only(c)) {
-				fprintf(stderr, "sewerrt: %s: only for `sewerrt dataset` (see --help)\n",
-					argv[optind - 1]);
+				fprintf(stderr, "sewerrt: --%s: only for `sewerrt dataset` (see --help)\n",
+					fixed_name(c));
 				return 2;
 			}
 			if (!parse_one(o, c, optarg))

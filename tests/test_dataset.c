@@ -263,7 +263,8 @@ static void cancelled_then_resumed(void)
 	srt_trajectory_destroy(other);
 
 	/* the resume renders the five missing and keeps the three */
-	CHECK(write_dataset(scene, traj, part, SRT_DATASET_RESUME, &stats, &err, NULL, NULL));
+	if (!CHECK(write_dataset(scene, traj, part, SRT_DATASET_RESUME, &stats, &err, NULL, NULL)))
+		fprintf(stderr, "  %s\n", err.message);
 	CHECK(stats.images_kept == 3 && stats.images_rendered == 5);
 	static const char *const cams[] = {"front", "side", NULL};
 	static const char *const folders[] = {"color", "depth", "mask", NULL};

@@ -200,7 +200,8 @@ static char *manifest_text(const struct run *r, const struct srt_render_settings
 		cJSON_AddNumberToObject(o, "height", r->height[c]);
 		cJSON_AddItemToObject(o, "body_from_camera", pose_json(r->rig[c].body_from_camera));
 		const struct srt_camera_desc *d;
-		char *text = camera_json_text(camera_of(r->intrinsic[c], &d), d);
+		const struct camera *made = camera_of(r->intrinsic[c], &d);
+		char *text = camera_json_text(made, d);
 		cJSON *camfile = text ? cJSON_Parse(text) : NULL;
 		free(text);
 		if (camfile)
@@ -352,7 +353,9 @@ static bool check_folder(const struct run *r, const char *manifest, char **old_t
 	bool overwrite = r->ds->flags & SRT_DATASET_OVERWRITE;
 	*old_text = exists(path) ? read_small_file(path) : NULL;
 	if (*old_text) {
-		if (resume && !strcmp(*old_text, manifest))
+		/* the file is the text and a newline (write_text) */
+		size_t len = strlen(manifest);
+		if (resume && !strncmp(*old_text, manifest, len) && !strcmp(*old_text + len, "\n"))
 			return true;
 		if (resume)
 			return error_fail(err, SRT_ERR_INVALID,
@@ -509,8 +512,11 @@ static bool make_cameras(struct run *r, const struct srt_render_settings *st,
 		int w, h;
 		if (!srt_scene_rig_camera_at(r->scene, c, srt_pose_identity(), &d, &w, &h, err))
 			return false;
-		r->width[c] = w > 0 ? w : st->width;
-		r->height[c] = h > 0 ? h : st->height;
+		(void)w;
+		(void)h;
+		/* the camera's own size, else the settings' */
+		r->width[c] = r->rig[c].width > 0 ? r->rig[c].width : st->width;
+		r->height[c] = r->rig[c].height > 0 ? r->rig[c].height : st->height;
 		r->intrinsic[c] = srt_camera_create(&d, r->width[c], r->height[c], err);
 		if (!r->intrinsic[c])
 			return error_fail(err, err ? err->code : SRT_ERR_INVALID, "camera %s: %s",
