@@ -15,6 +15,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <limits.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -403,64 +404,177 @@ static bool report(struct run *r)
 	return !r->cancelled;
 }
 
-/* The image of camera c at frame i: rendered, its files written together. */
+/* ---- writing while the next image renders ------------------------------ */
+
+/* One image's files, handed to the writer: the render of image i + 1
+ * goes on while image i is encoded (PNG, OpenEXR's ZIP), so the encoders
+ * cost the run little beyond the render. Two slots alternate: one being
+ * written, one being filled. Each image is written whole, as before. */
+struct pending {
+	struct srt_image *img;
+	struct srt_camera *cam;
+	struct srt_output out[NFILES];
+	char paths[NFILES][PATH_SIZE];
+	size_t n;
+};
+
+struct writer {
+	pthread_t thread;
+	pthread_mutex_t lock;
+	pthread_cond_t changed;
+	struct pending *job; /* being written, or NULL */
+	bool quit, failed;
+	struct srt_error err;
+	double seconds;
+	size_t written;
+};
+
+static void pending_clear(struct pending *p)
+{
+	srt_image_destroy(p->img);
+	srt_camera_destroy(p->cam);
+	p->img = NULL;
+	p->cam = NULL;
+}
+
+static void *writer_main(void *arg)
+{
+	struct writer *w = arg;
+	pthread_mutex_lock(&w->lock);
+	for (;;) {
+		while (!w->job && !w->quit)
+			pthread_cond_wait(&w->changed, &w->lock);
+		if (!w->job)
+			break;
+		struct pending *p = w->job;
+		bool skip = w->failed; /* after a failure, nothing more */
+		pthread_mutex_unlock(&w->lock);
+		struct srt_error e = {0};
+		double t0 = now();
+		bool ok = skip || srt_write_outputs(p->img, p->cam, p->out, p->n, &e);
+		double dt = now() - t0;
+		pending_clear(p);
+		pthread_mutex_lock(&w->lock);
+		w->seconds += dt;
+		if (!ok && !w->failed) {
+			w->failed = true;
+			w->err = e;
+		}
+		w->written += ok && !skip;
+		w->job = NULL;
+		pthread_cond_broadcast(&w->changed);
+	}
+	pthread_mutex_unlock(&w->lock);
+	return NULL;
+}
+
+/* Waits until the writer is idle; false (with its error) once a write failed. */
+static bool writer_wait(struct writer *w, struct srt_error *err)
+{
+	pthread_mutex_lock(&w->lock);
+	while (w->job)
+		pthread_cond_wait(&w->changed, &w->lock);
+	bool ok = !w->failed;
+	if (!ok && err)
+		*err = w->err;
+	pthread_mutex_unlock(&w->lock);
+	return ok;
+}
+
+static bool writer_submit(struct writer *w, struct pending *p, struct srt_error *err)
+{
+	if (!writer_wait(w, err)) {
+		pending_clear(p);
+		return false;
+	}
+	pthread_mutex_lock(&w->lock);
+	w->job = p;
+	pthread_cond_broadcast(&w->changed);
+	pthread_mutex_unlock(&w->lock);
+	return true;
+}
+
+static bool writer_start(struct writer *w, struct srt_error *err)
+{
+	*w = (struct writer){0};
+	pthread_mutex_init(&w->lock, NULL);
+	pthread_cond_init(&w->changed, NULL);
+	if (pthread_create(&w->thread, NULL, writer_main, w) != 0) {
+		pthread_mutex_destroy(&w->lock);
+		pthread_cond_destroy(&w->changed);
+		return error_fail(err, SRT_ERR_NOMEM, "dataset: cannot start the writer thread");
+	}
+	return true;
+}
+
+/* Finishes the write under way and stops the thread. */
+static bool writer_stop(struct writer *w, struct srt_error *err)
+{
+	bool ok = writer_wait(w, err);
+	pthread_mutex_lock(&w->lock);
+	w->quit = true;
+	pthread_cond_broadcast(&w->changed);
+	pthread_mutex_unlock(&w->lock);
+	pthread_join(w->thread, NULL);
+	pthread_mutex_destroy(&w->lock);
+	pthread_cond_destroy(&w->changed);
+	return ok;
+}
+
+/* The image of camera c at frame i rendered into slot p and handed to
+ * the writer. */
 static bool render_image(struct run *r, const struct srt_render_settings *base, int c,
-			 size_t i, struct srt_dataset_stats *stats, struct srt_error *err)
+			 size_t i, struct pending *p, struct writer *w,
+			 struct srt_dataset_stats *stats, struct srt_error *err)
 {
 	struct srt_camera_desc desc;
-	int w, h;
-	if (!srt_scene_rig_camera_at(r->scene, c, r->frames[i].body, &desc, &w, &h, err))
+	int cw, ch;
+	if (!srt_scene_rig_camera_at(r->scene, c, r->frames[i].body, &desc, &cw, &ch, err))
 		return false;
 	struct srt_render_settings st = *base;
 	st.width = r->width[c];
 	st.height = r->height[c];
 	st.progress = tile_done;
 	st.progress_ctx = r;
-	struct srt_output out[NFILES];
-	char paths[NFILES][PATH_SIZE];
-	size_t n = 0;
+	p->n = 0;
 	for (size_t f = 0; f < NFILES; f++) {
 		if (!(r->files & image_files[f].flag))
 			continue;
 		char rel[PATH_SIZE];
 		if (!image_path(r, c, i, &image_files[f], rel, err) ||
-		    !full_path(r, rel, paths[n], err))
+		    !full_path(r, rel, p->paths[p->n], err))
 			return false;
 		st.aovs |= image_files[f].aovs;
-		out[n] = (struct srt_output){
+		p->out[p->n] = (struct srt_output){
 			.kind = image_files[f].kind,
-			.path = paths[n],
+			.path = p->paths[p->n],
 			.flags = image_files[f].flag == SRT_DATASET_EXR &&
 					 (r->ds->flags & SRT_DATASET_HALF)
 				 ? SRT_OUTPUT_HALF
 				 : 0,
 			.depth_scale = r->ds->depth_scale,
 		};
-		n++;
+		p->n++;
 	}
-	struct srt_camera *cam = srt_camera_create(&desc, st.width, st.height, err);
-	if (!cam)
-		return error_fail(err, err ? err->code : SRT_ERR_INVALID,
-				  "camera %s at frame %zu (%s): %s", r->rig[c].name, i,
-				  r->frames[i].stamp, err ? err->message : "");
+	struct srt_error e = {0};
+	p->cam = srt_camera_create(&desc, st.width, st.height, &e);
+	if (!p->cam)
+		return error_fail(err, e.code, "camera %s at frame %zu (%s): %s", r->rig[c].name, i,
+				  r->frames[i].stamp, e.message);
 	struct srt_render_stats rs;
-	struct srt_image *img = srt_render(r->scene, cam, &st, &rs, err);
-	bool ok = img != NULL;
-	if (ok) {
-		double t0 = now();
-		ok = srt_write_outputs(img, cam, out, n, err);
-		stats->write_seconds += now() - t0;
-		stats->render_seconds += rs.seconds;
-		uint64_t rays = rs.primary_rays + rs.secondary_rays + rs.shadow_rays;
-		stats->rays += rays;
-		r->rays_before += rays;
-	} else if (r->cancelled) {
-		error_fail(err, SRT_ERR_STATE, "%s: cancelled after %zu of %zu images", r->ds->dir,
-			   r->progress.images_done, r->progress.images);
+	p->img = srt_render(r->scene, p->cam, &st, &rs, err);
+	if (!p->img) {
+		pending_clear(p);
+		if (r->cancelled)
+			error_fail(err, SRT_ERR_STATE, "%s: cancelled after %zu of %zu images",
+				   r->ds->dir, r->progress.images_done, r->progress.images);
+		return false;
 	}
-	srt_image_destroy(img);
-	srt_camera_destroy(cam);
-	return ok;
+	stats->render_seconds += rs.seconds;
+	uint64_t rays = rs.primary_rays + rs.secondary_rays + rs.shadow_rays;
+	stats->rays += rays;
+	r->rays_before += rays;
+	return writer_submit(w, p, err);
 }
 
 static bool image_complete(const struct run *r, int c, size_t i)
@@ -517,10 +631,10 @@ static bool make_cameras(struct run *r, const struct srt_render_settings *st,
 		/* the camera's own size, else the settings' */
 		r->width[c] = r->rig[c].width > 0 ? r->rig[c].width : st->width;
 		r->height[c] = r->rig[c].height > 0 ? r->rig[c].height : st->height;
-		r->intrinsic[c] = srt_camera_create(&d, r->width[c], r->height[c], err);
+		struct srt_error e = {0};
+		r->intrinsic[c] = srt_camera_create(&d, r->width[c], r->height[c], &e);
 		if (!r->intrinsic[c])
-			return error_fail(err, err ? err->code : SRT_ERR_INVALID, "camera %s: %s",
-					  r->rig[c].name, err ? err->message : "");
+			return error_fail(err, e.code, "camera %s: %s", r->rig[c].name, e.message);
 	}
 	return true;
 }
@@ -645,13 +759,21 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 	stats->images = r->nframes * (size_t)r->ncams;
 	stats->exports = r->exports;
 	r->progress.images = stats->images;
+	struct writer w;
+	if (!ok || !writer_start(&w, err))
+		return false;
+	struct pending *slots = calloc(2, sizeof *slots);
+	if (!slots)
+		ok = error_fail(err, SRT_ERR_NOMEM, "dataset: out of memory");
+	size_t next = 0;
 	for (size_t i = 0; ok && i < r->nframes; i++)
 		for (int c = 0; ok && c < r->ncams; c++) {
 			if (resume && image_complete(r, c, i)) {
 				r->progress.images_kept++;
 				stats->images_kept++;
 			} else {
-				ok = render_image(r, st, c, i, stats, err);
+				ok = render_image(r, st, c, i, &slots[next], &w, stats, err);
+				next ^= 1;
 				stats->images_rendered += ok;
 			}
 			r->progress.images_done += ok;
@@ -660,6 +782,20 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 						"%s: cancelled after %zu of %zu images", ds->dir,
 						r->progress.images_done, r->progress.images);
 		}
+	/* the last image's write, or the one under way when stopped */
+	struct srt_error werr = {0};
+	if (!writer_stop(&w, &werr) && ok) {
+		ok = false;
+		if (err)
+			*err = werr;
+	}
+	stats->write_seconds = w.seconds;
+	/* an image that failed or stopped before its hand-over */
+	if (slots) {
+		pending_clear(&slots[0]);
+		pending_clear(&slots[1]);
+	}
+	free(slots);
 	return ok;
 }
 
