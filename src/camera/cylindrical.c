@@ -50,6 +50,16 @@ static const struct srt_camera_param cylindrical_params[] = {
 	 .doc = "vertical field of view, degrees (height = f tan(latitude))"},
 };
 
+static bool cylindrical_calibration(const struct camera *cam, struct camera_calibration *out,
+				    const char **why_not)
+{
+	(void)cam;
+	(void)out;
+	*why_not = "maps longitude linearly and height perspectively, which no vision "
+		   "calibration model does";
+	return false;
+}
+
 const struct camera_model camera_model_cylindrical = {
 	.kind = SRT_CAMERA_CYLINDRICAL,
 	.name = "cylindrical",
@@ -61,4 +71,5 @@ const struct camera_model camera_model_cylindrical = {
 	.unproject = camera_cylindrical_unproject,
 	.project = camera_cylindrical_project,
 	.export_json = camera_panorama_export,
+	.calibration = cylindrical_calibration,
 };

@@ -85,6 +85,17 @@ static void ds_export(const struct camera *cam, const struct srt_camera_desc *d,
 	cJSON_AddNumberToObject(root, "fov_deg", 2 * cam->theta_max / DEG);
 }
 
+/* In vision terms the model is itself: Double Sphere, xi and alpha. */
+static bool ds_calibration(const struct camera *cam, struct camera_calibration *out,
+			   const char **why_not)
+{
+	(void)why_not;
+	*out = calibration_of(cam, CALIB_DOUBLE_SPHERE);
+	out->xi = cam->xi;
+	out->alpha = cam->alpha;
+	return true;
+}
+
 static const struct srt_camera_param ds_params[] = {
 	CAMERA_PARAM_FOV("field of view across the image circle, degrees"),
 	CAMERA_PARAM_CIRCLE,
@@ -108,4 +119,5 @@ const struct camera_model camera_model_double_sphere = {
 	.unproject = camera_ds_unproject,
 	.project = camera_ds_project,
 	.export_json = ds_export,
+	.calibration = ds_calibration,
 };

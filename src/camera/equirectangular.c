@@ -69,6 +69,22 @@ void camera_panorama_export(const struct camera *cam, const struct srt_camera_de
 					: "u = cx + f lon, v = cy + f_vertical Y / hypot(X, Z); lon = atan2(X, Z)");
 }
 
+/* In vision terms: the equirectangular family is the whole sphere on the
+ * image (nerfstudio's EQUIRECTANGULAR); a part of it (fov < 360 or
+ * vfov < 180) is no family's. */
+static bool equirect_calibration(const struct camera *cam, struct camera_calibration *out,
+				 const char **why_not)
+{
+	/* (fov and vfov have 360 and 180 for their largest values) */
+	if (!(cam->hfov >= 2 * PI - 1e-12 && cam->vfov >= PI - 1e-12)) {
+		*why_not = "covers part of the sphere (fov under 360 or vfov under 180), and the "
+			   "vision formats' equirectangular image is the whole sphere";
+		return false;
+	}
+	*out = calibration_of(cam, CALIB_EQUIRECTANGULAR);
+	return true;
+}
+
 static const struct srt_camera_param equirect_params[] = {
 	CAMERA_PARAM_HFOV,
 	{.key = "vfov", .type = SRT_PARAM_NUMBER, .offset = CAMERA_DESC_AT(vfov_deg), .min = 0,
@@ -90,4 +106,5 @@ const struct camera_model camera_model_equirectangular = {
 	.unproject = camera_equirect_unproject,
 	.project = camera_equirect_project,
 	.export_json = camera_panorama_export,
+	.calibration = equirect_calibration,
 };

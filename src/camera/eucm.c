@@ -101,6 +101,17 @@ void camera_unified_export(const struct camera *cam, const struct srt_camera_des
 	cJSON_AddNumberToObject(root, "fov_deg", 2 * cam->theta_max / DEG);
 }
 
+bool camera_unified_calibration(const struct camera *cam, struct camera_calibration *out,
+				const char **why_not)
+{
+	(void)why_not;
+	*out = calibration_of(cam, cam->kind == SRT_CAMERA_UCM ? CALIB_UCM : CALIB_EUCM);
+	out->alpha = cam->alpha;
+	if (cam->kind != SRT_CAMERA_UCM)
+		out->beta = cam->beta;
+	return true;
+}
+
 static const struct srt_camera_param eucm_params[] = {
 	CAMERA_PARAM_FOV("field of view across the image circle, degrees"),
 	CAMERA_PARAM_CIRCLE,
@@ -122,4 +133,5 @@ const struct camera_model camera_model_eucm = {
 	.unproject = camera_eucm_unproject,
 	.project = camera_eucm_project,
 	.export_json = camera_unified_export,
+	.calibration = camera_unified_calibration,
 };

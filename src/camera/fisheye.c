@@ -139,6 +139,40 @@ static void fisheye_export(const struct camera *cam, const struct srt_camera_des
 	}
 }
 
+/* The laws in vision terms. Equidistant r = f theta is Kannala and
+ * Brandt's theta_d with k1..k4 = 0. A unit direction at theta has in the
+ * unified model (UCM, alpha form) the radius
+ *     r = f sin(theta) / (alpha + (1 - alpha) cos(theta)),
+ * which at alpha = 1/2 is 2 f sin(theta) / (1 + cos(theta)) = 2 f tan(theta/2),
+ * the stereographic law, and at alpha = 1 is f sin(theta), the orthographic
+ * one; its azimuth is the law's, (px - cx, py - cy) = (fx, fy) r (cos phi,
+ * sin phi), so fx, fy and (cx, cy) carry over unchanged. The UCM's field
+ * z > -w |d| (w = 1 at alpha = 1/2: all but straight back; 0 at alpha = 1:
+ * the front hemisphere) holds each law's. Equisolid's 2 f sin(theta/2) is
+ * no family's. */
+static bool fisheye_calibration(const struct camera *cam, struct camera_calibration *out,
+				const char **why_not)
+{
+	switch (cam->law) {
+	case SRT_FISHEYE_EQUIDISTANT:
+		*out = calibration_of(cam, CALIB_KB4);
+		return true;
+	case SRT_FISHEYE_STEREOGRAPHIC:
+		*out = calibration_of(cam, CALIB_UCM);
+		out->alpha = 0.5;
+		return true;
+	case SRT_FISHEYE_ORTHOGRAPHIC:
+		*out = calibration_of(cam, CALIB_UCM);
+		out->alpha = 1;
+		return true;
+	case SRT_FISHEYE_EQUISOLID:
+		break;
+	}
+	*why_not = "follows the equisolid law r = 2 f sin(theta/2), which no calibration model "
+		   "states exactly (Kannala-Brandt's polynomial only approximates it)";
+	return false;
+}
+
 static const struct srt_camera_param fisheye_params[] = {
 	{.key = "law", .type = SRT_PARAM_CHOICE, .offset = CAMERA_DESC_AT(law),
 	 .choices = camera_law_names, .nchoices = 4, .def = SRT_FISHEYE_ORTHOGRAPHIC,
@@ -163,4 +197,5 @@ const struct camera_model camera_model_fisheye = {
 	.unproject = camera_fisheye_unproject,
 	.project = camera_fisheye_project,
 	.export_json = fisheye_export,
+	.calibration = fisheye_calibration,
 };

@@ -94,6 +94,16 @@ static void fisheye360_export(const struct camera *cam, const struct srt_camera_
 
 static const struct srt_camera_param fisheye360_params[] = {CAMERA_PARAM_CIRCLE};
 
+static bool fisheye360_calibration(const struct camera *cam, struct camera_calibration *out,
+				   const char **why_not)
+{
+	(void)cam;
+	(void)out;
+	*why_not = "puts two hemispheres on one image (a disc and a ring), which no vision "
+		   "calibration model does";
+	return false;
+}
+
 const struct camera_model camera_model_fisheye360 = {
 	.kind = SRT_CAMERA_FISHEYE360,
 	.name = "fisheye360",
@@ -105,4 +115,5 @@ const struct camera_model camera_model_fisheye360 = {
 	.unproject = camera_fisheye360_unproject,
 	.project = camera_fisheye360_project,
 	.export_json = fisheye360_export,
+	.calibration = fisheye360_calibration,
 };

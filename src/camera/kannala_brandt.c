@@ -99,6 +99,19 @@ static void kb_export(const struct camera *cam, const struct srt_camera_desc *d,
 	camera_json_circle(root, cam, cam->fx * cam->radius_max);
 }
 
+/* In vision terms the model is itself: KB4, k1..k4. */
+static bool kb_calibration(const struct camera *cam, struct camera_calibration *out,
+			   const char **why_not)
+{
+	(void)why_not;
+	*out = calibration_of(cam, CALIB_KB4);
+	out->k1 = cam->k[0];
+	out->k2 = cam->k[1];
+	out->k3 = cam->k[2];
+	out->k4 = cam->k[3];
+	return true;
+}
+
 static const struct srt_camera_param kb_params[] = {
 	CAMERA_PARAM_FOV("field of view across the image circle, degrees"),
 	CAMERA_PARAM_CIRCLE,
@@ -123,4 +136,5 @@ const struct camera_model camera_model_kannala_brandt = {
 	.unproject = camera_kb_unproject,
 	.project = camera_kb_project,
 	.export_json = kb_export,
+	.calibration = kb_calibration,
 };

@@ -207,6 +207,22 @@ static void mei_export_json(const struct camera *cam, const struct srt_camera_de
 	}
 }
 
+/* In vision terms the model is itself: Mei's omni-radtan, xi, k1, k2, p1,
+ * p2, with gamma1, gamma2 as fx, fy. */
+static bool mei_calibration(const struct camera *cam, struct camera_calibration *out,
+			    const char **why_not)
+{
+	(void)why_not;
+	*out = calibration_of(cam, CALIB_OMNI_RADTAN);
+	out->xi = cam->xi;
+	out->k1 = cam->k[0];
+	out->k2 = cam->k[1];
+	out->p1 = cam->p1;
+	out->p2 = cam->p2;
+	out->radius_max = cam->radius_max;
+	return true;
+}
+
 static const struct srt_camera_param mei_params[] = {
 	CAMERA_PARAM_FOV("field of view across the image circle, degrees"),
 	CAMERA_PARAM_CIRCLE,
@@ -237,4 +253,5 @@ const struct camera_model camera_model_mei = {
 	.unproject = mei_unproject,
 	.project = mei_project,
 	.export_json = mei_export_json,
+	.calibration = mei_calibration,
 };

@@ -16,6 +16,7 @@
 
 #include <stddef.h>
 
+#include "camera/calibration.h"
 #include "camera/setup.h"
 #include "camera/state.h"
 
@@ -52,6 +53,13 @@ struct camera_model {
 	 * only sewerrt reads. */
 	void (*export_json)(const struct camera *cam, const struct srt_camera_desc *d,
 			    struct cJSON *root, struct cJSON *sewerrt);
+	/* What the camera is in vision terms (camera/calibration.h): fills
+	 * out exactly from cam's derived state, or returns false with
+	 * *why_not saying why no calibration family states it (a phrase
+	 * that follows the model's name: "has two hemispheres on one
+	 * image, ..."). NULL: the model has no vision form. */
+	bool (*calibration)(const struct camera *cam, struct camera_calibration *out,
+			    const char **why_not);
 };
 
 /* The most distinct scene-file keys (pose, parameters, groups), and the
@@ -133,6 +141,10 @@ bool camera_eucm_setup(struct camera *cam, const struct srt_camera_desc *d, doub
 		       const char *model, const char *why, struct srt_error *err);
 void camera_unified_export(const struct camera *cam, const struct srt_camera_desc *d,
 			   struct cJSON *root, struct cJSON *sewerrt);
+/* In vision terms the models are themselves: UCM (alpha), EUCM (alpha,
+ * beta). */
+bool camera_unified_calibration(const struct camera *cam, struct camera_calibration *out,
+				const char **why_not);
 
 /* The panoramas (equirectangular.c), shared by cylindrical.c. */
 #define CAMERA_PARAM_HFOV                                                          \

@@ -253,6 +253,28 @@ static void pinhole_export(const struct camera *cam, const struct srt_camera_des
 	}
 }
 
+/* In vision terms: OpenCV's five-coefficient radial-tangential model (all
+ * 0: the plain pinhole) with the intrinsics as set up (for the thesis's
+ * rectangle fx = d_s W / real_width, cx = W/2), valid for r <= radius_max.
+ * A thin lens has no vision form: no calibration model blurs. */
+static bool pinhole_calibration(const struct camera *cam, struct camera_calibration *out,
+				const char **why_not)
+{
+	if (cam->aperture > 0) {
+		*why_not = "has a thin lens (aperture > 0), which no vision calibration model "
+			   "has; give aperture 0";
+		return false;
+	}
+	*out = calibration_of(cam, CALIB_PINHOLE_RADTAN);
+	out->k1 = cam->k[0];
+	out->k2 = cam->k[1];
+	out->k3 = cam->k[2];
+	out->p1 = cam->p1;
+	out->p2 = cam->p2;
+	out->radius_max = cam->radius_max;
+	return true;
+}
+
 /* The distortion in OpenCV's order k1, k2, p1, p2[, k3], as --distortion
  * takes it. */
 static const struct srt_camera_param pinhole_params[] = {
@@ -302,4 +324,5 @@ const struct camera_model camera_model_pinhole = {
 	.unproject = camera_pinhole_unproject,
 	.project = camera_pinhole_project,
 	.export_json = pinhole_export,
+	.calibration = pinhole_calibration,
 };

@@ -187,6 +187,16 @@ static void fov_export_json(const struct camera *cam, const struct srt_camera_de
 	cJSON_AddNumberToObject(bi, "w", w);
 }
 
+/* In vision terms the model is itself: FOV, w. */
+static bool fov_calibration(const struct camera *cam, struct camera_calibration *out,
+			    const char **why_not)
+{
+	(void)why_not;
+	*out = calibration_of(cam, CALIB_FOV);
+	out->w = cam->extra[FOV_W];
+	return true;
+}
+
 static const char *const fov_aliases[] = {"devernay_faugeras", "pinhole-fov", NULL};
 /* The keys fov, circle and intrinsics mean what they mean for the other
  * vision models (model.h); w is this model's own. */
@@ -214,4 +224,5 @@ const struct camera_model camera_model_pinhole_fov = {
 	.unproject = fov_unproject,
 	.project = fov_project,
 	.export_json = fov_export_json,
+	.calibration = fov_calibration,
 };

@@ -41,6 +41,16 @@ static void plain_export(const struct camera *cam, const struct srt_camera_desc 
 
 static const struct srt_camera_param plain_params[] = {CAMERA_PARAMS_RECTANGLE};
 
+static bool plain_calibration(const struct camera *cam, struct camera_calibration *out,
+			      const char **why_not)
+{
+	(void)cam;
+	(void)out;
+	*why_not = "is a parallel projection, with no centre of projection for a vision "
+		   "calibration model to start from";
+	return false;
+}
+
 const struct camera_model camera_model_plain = {
 	.kind = SRT_CAMERA_PLAIN,
 	.name = "plain",
@@ -50,4 +60,5 @@ const struct camera_model camera_model_plain = {
 	.nparams = sizeof plain_params / sizeof plain_params[0],
 	.setup = plain_setup,
 	.export_json = plain_export,
+	.calibration = plain_calibration,
 };

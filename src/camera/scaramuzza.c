@@ -592,6 +592,16 @@ static const struct srt_camera_param params[] = {
 	 .doc = "the default lens's image circle"},
 };
 
+static bool scaramuzza_calibration(const struct camera *cam, struct camera_calibration *out,
+				   const char **why_not)
+{
+	(void)cam;
+	(void)out;
+	*why_not = "is OCamCalib's polynomial model, which none of the exported formats "
+		   "reads";
+	return false;
+}
+
 const struct camera_model camera_model_scaramuzza = {
 	.kind = SRT_CAMERA_SCARAMUZZA,
 	.name = "scaramuzza",
@@ -605,4 +615,5 @@ const struct camera_model camera_model_scaramuzza = {
 	.unproject = scaramuzza_unproject,
 	.project = scaramuzza_project,
 	.export_json = scaramuzza_export,
+	.calibration = scaramuzza_calibration,
 };

@@ -29,4 +29,5 @@ const struct camera_model camera_model_ucm = {
 	.unproject = camera_eucm_unproject,
 	.project = camera_eucm_project,
 	.export_json = camera_unified_export,
+	.calibration = camera_unified_calibration,
 };
