@@ -29,7 +29,8 @@
 	X(registry)   \
 	X(pinhole_fov)   \
 	X(scaramuzza)   \
-	X(mei)
+	X(mei)        \
+	X(export)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];
 SUITES(DECLARE)
