@@ -335,7 +335,7 @@ static void check_format(enum srt_export_format format, const char *script, cons
 		    (format != SRT_EXPORT_OPENCV || write_format(&rig, SRT_EXPORT_TUM))) {
 			static char out[64 * 1024];
 			int n = run_checker(script, arg, &rig, out, sizeof out);
-			if (format == SRT_EXPORT_COLMAP && !CHECK(strstr(out, "byte for byte")))
+			if (format == SRT_EXPORT_COLMAP && !CHECK(strstr(out, "back byte for byte")))
 				fprintf(stderr, "    %s: %s", mc->label, out);
 			if (n == rig.npoints)
 				checked++;
