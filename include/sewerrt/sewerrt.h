@@ -721,7 +721,9 @@ SRT_API const char *srt_export_name(enum srt_export_format format);
 SRT_API bool srt_export_find(const char *name, enum srt_export_format *format);
 
 /* One camera of the rig: its intrinsics are cam's (its own pose is not
- * read), its place in the body frame body_from_camera. */
+ * read), its place in the body frame body_from_camera. name, 1 to
+ * SRT_RIG_NAME_MAX - 1 of [A-Za-z0-9_-] and unique in the rig, names its
+ * files (poses/NAME.txt). */
 struct srt_export_camera {
 	const char *name;
 	const struct srt_camera *cam;
@@ -738,12 +740,24 @@ struct srt_export_frame {
 };
 
 /* Can format express every camera exactly? false (err names the camera,
- * its model and the format) when not. */
+ * its model and the format) when not. TUM holds poses only: it takes
+ * every camera. */
 SRT_API bool srt_export_check(enum srt_export_format format,
 			      const struct srt_export_camera *cameras, size_t ncameras,
 			      struct srt_error *err);
-/* Writes format's files into folder dir (which must exist), each all or
- * nothing; their names are the format's (docs/datasets.md). */
+/* Writes format's files under dir, the dataset's root folder (which must
+ * exist), all or nothing, each at its fixed place under dir (the folders
+ * made as needed):
+ *   opencv      calibration/opencv/NAME.yaml, one a camera
+ *   kalibr      calibration/kalibr/camchain.yaml
+ *   basalt      calibration/basalt/calibration.json
+ *   colmap      colmap/sparse/0/cameras.txt, images.txt, points3D.txt
+ *   nerfstudio  transforms.json
+ *   tum         poses/NAME.txt, one a camera
+ * The frames' image paths (COLMAP's NAMEs, nerfstudio's file_path) are
+ * relative to dir; COLMAP and nerfstudio need each camera's image at each
+ * frame. The calibration formats ignore the frames. docs/datasets.md
+ * gives each file. */
 SRT_API bool srt_export_write(enum srt_export_format format, const char *dir,
 			      const struct srt_export_camera *cameras, size_t ncameras,
 			      const struct srt_export_frame *frames, size_t nframes,

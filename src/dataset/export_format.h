@@ -2,9 +2,10 @@
  * formats share — the rig resolved into each camera's calibration
  * (camera/calibration.h), the conversions between families, numbers
  * written so that they read back exactly, the files' places under the
- * dataset's folder — and each format's two calls, one file a format:
- * opencv.c, kalibr.c, basalt.c, colmap.c, nerfstudio.c, tum.c.
- * export.c dispatches over them. docs/exports.md states every file. */
+ * dataset's folder (export_format.c) — and each format's two calls, one
+ * file a format: opencv.c, kalibr.c, basalt.c, colmap.c, nerfstudio.c,
+ * tum.c. export.c resolves the rig and dispatches over them.
+ * docs/exports.md states every file. */
 #ifndef SRT_DATASET_EXPORT_FORMAT_H
 #define SRT_DATASET_EXPORT_FORMAT_H
 
