@@ -48,7 +48,7 @@ enum {
 /* One rig: two cameras of a model (the second's intrinsics moved), and
  * the formats that express it, from docs/exports.md's table. */
 struct model_case {
-	const char *label;
+	const char *label, *what;
 	struct srt_camera_desc desc, second;
 	int width, height;
 	unsigned formats;
@@ -85,10 +85,11 @@ static struct srt_camera_desc moved(struct srt_camera_desc d)
 static struct model_case cases[N_CASES];
 static int ncases;
 
-static void add_case(const char *label, struct srt_camera_desc d, int w, int h, unsigned formats)
+static void add_case(const char *label, const char *what, struct srt_camera_desc d, int w, int h,
+		     unsigned formats)
 {
 	cases[ncases++] = (struct model_case){
-		.label = label, .desc = d, .second = moved(d), .width = w, .height = h,
+		.label = label, .what = what, .desc = d, .second = moved(d), .width = w, .height = h,
 		.formats = formats | F_TUM};
 }
 
@@ -99,66 +100,67 @@ static void make_cases(void)
 	struct srt_camera_desc d;
 
 	d = with_intrinsics(desc_of(SRT_CAMERA_PINHOLE), 520, 515, 322.5, 236.25);
-	add_case("pinhole", d, 640, 480, F_CALIB);
+	add_case("pinhole", "pinhole, no distortion", d, 640, 480, F_CALIB);
 	d.k1 = -0.21, d.k2 = 0.04, d.p1 = 8e-4, d.p2 = -5e-4;
-	add_case("pinhole_radtan", d, 640, 480, F_CALIB);
+	add_case("pinhole_radtan", "pinhole, k1 k2 p1 p2", d, 640, 480, F_CALIB);
 	d.k3 = 0.012;
-	add_case("pinhole_radtan_k3", d, 640, 480, F_CALIB & ~F_KALIBR);
+	add_case("pinhole_radtan_k3", "pinhole, k1 k2 p1 p2 k3", d, 640, 480, F_CALIB & ~F_KALIBR);
 	/* the thesis's rectangle (intrinsics derived, the pose the
 	 * rectangle's centre before placing): the same vision form */
 	d = desc_of(SRT_CAMERA_PINHOLE);
 	d.fov_deg = 70;
-	add_case("pinhole_thesis", d, 320, 240, F_CALIB);
+	add_case("pinhole_thesis", "pinhole, the thesis's rectangle (fov 70)", d, 320, 240, F_CALIB);
 
 	d = with_intrinsics(desc_of(SRT_CAMERA_KANNALA_BRANDT), 300, 298, 330, 238);
 	d.k1 = 0.05, d.k2 = -0.01, d.k3 = 0.002, d.k4 = -3e-4, d.fov_deg = 180;
-	add_case("kannala_brandt", d, 640, 480, F_CALIB);
+	add_case("kannala_brandt", "kannala_brandt, fov 180", d, 640, 480, F_CALIB);
 	/* 220 degrees, and an image that reaches past 90: the formats that
 	 * go through the plane Z = 1 refuse it */
 	d = with_intrinsics(d, 150, 150, 320, 240);
 	d.fov_deg = 220;
-	add_case("kannala_brandt_220", d, 640, 480, F_BASALT | F_NERF);
+	add_case("kannala_brandt_220", "kannala_brandt, fov 220, image past 90 degrees", d, 640, 480, F_BASALT | F_NERF);
 
 	d = with_intrinsics(desc_of(SRT_CAMERA_FISHEYE), 200, 201, 321, 239);
 	d.law = SRT_FISHEYE_EQUIDISTANT, d.fov_deg = 180;
-	add_case("fisheye_equidistant", d, 640, 480, F_CALIB);
+	add_case("fisheye_equidistant", "fisheye, equidistant", d, 640, 480, F_CALIB);
 	d.law = SRT_FISHEYE_STEREOGRAPHIC, d.fov_deg = 200;
 	d = with_intrinsics(d, 150, 151, 320, 240);
-	add_case("fisheye_stereographic", d, 640, 480, F_OPENCV | F_KALIBR | F_BASALT);
+	add_case("fisheye_stereographic", "fisheye, stereographic", d, 640, 480, F_OPENCV | F_KALIBR | F_BASALT);
 	d.law = SRT_FISHEYE_ORTHOGRAPHIC, d.fov_deg = 180;
 	d = with_intrinsics(d, 230, 230, 320, 240);
-	add_case("fisheye_orthographic", d, 640, 480, F_KALIBR | F_BASALT);
+	add_case("fisheye_orthographic", "fisheye, orthographic", d, 640, 480, F_KALIBR | F_BASALT);
 
 	d = with_intrinsics(desc_of(SRT_CAMERA_DOUBLE_SPHERE), 350, 349, 376, 240);
 	d.xi = -0.2, d.alpha = 0.58;
-	add_case("double_sphere", d, 752, 480, F_KALIBR | F_BASALT);
+	add_case("double_sphere", "double_sphere", d, 752, 480, F_KALIBR | F_BASALT);
 	d = with_intrinsics(desc_of(SRT_CAMERA_UCM), 420, 418, 320, 240);
 	d.alpha = 0.6;
-	add_case("ucm", d, 640, 480, F_OPENCV | F_KALIBR | F_BASALT);
+	add_case("ucm", "ucm", d, 640, 480, F_OPENCV | F_KALIBR | F_BASALT);
 	d = with_intrinsics(desc_of(SRT_CAMERA_EUCM), 380, 379, 330, 245);
 	d.alpha = 0.62, d.beta = 1.1;
-	add_case("eucm", d, 640, 480, F_KALIBR | F_BASALT);
+	add_case("eucm", "eucm (beta 1.1)", d, 640, 480, F_KALIBR | F_BASALT);
 
 	d = with_intrinsics(desc_of(SRT_CAMERA_PINHOLE_FOV), 330, 331, 320, 240);
 	d.params[0] = 0.9, d.fov_deg = 150;
-	add_case("pinhole_fov", d, 640, 480, F_KALIBR | F_BASALT | F_COLMAP);
+	add_case("pinhole_fov", "pinhole_fov, fov 150", d, 640, 480, F_KALIBR | F_BASALT | F_COLMAP);
 	d = with_intrinsics(d, 110, 110, 320, 240);
 	d.fov_deg = 240;
-	add_case("pinhole_fov_240", d, 640, 480, F_BASALT);
+	add_case("pinhole_fov_240", "pinhole_fov, fov 240, image past 90 degrees", d, 640, 480, F_BASALT);
 
 	d = with_intrinsics(desc_of(SRT_CAMERA_MEI), 600, 598, 320, 240);
 	d.xi = 0.9, d.k1 = -0.15, d.k2 = 0.02, d.p1 = 1e-3, d.p2 = -5e-4;
-	add_case("mei", d, 640, 480, F_OPENCV | F_KALIBR);
+	add_case("mei", "mei, k1 k2 p1 p2", d, 640, 480, F_OPENCV | F_KALIBR);
 	d = with_intrinsics(desc_of(SRT_CAMERA_MEI), 520, 520, 320, 240);
 	d.xi = 1.2;
-	add_case("mei_undistorted", d, 640, 480, F_OPENCV | F_KALIBR | F_BASALT);
+	add_case("mei_undistorted", "mei, no distortion", d, 640, 480, F_OPENCV | F_KALIBR | F_BASALT);
 
 	d = desc_of(SRT_CAMERA_EQUIRECTANGULAR);
-	add_case("equirectangular", d, 720, 360, F_NERF);
+	add_case("equirectangular", "equirectangular, 360 x 180", d, 720, 360, F_NERF);
 
 	/* a rig of two models: nerfstudio's one camera_model refuses it */
-	add_case("pinhole_and_kb", with_intrinsics(desc_of(SRT_CAMERA_PINHOLE), 500, 500, 320, 240),
-		 640, 480, F_CALIB & ~F_NERF);
+	add_case("pinhole_and_kb", "a rig: pinhole and kannala_brandt",
+		 with_intrinsics(desc_of(SRT_CAMERA_PINHOLE), 500, 500, 320, 240), 640, 480,
+		 F_CALIB & ~F_NERF);
 	cases[ncases - 1].second = cases[4].desc;
 }
 
@@ -516,26 +518,43 @@ static void each_format_expresses_exactly_the_models_of_its_table(void)
 	}
 }
 
-static void models_without_a_vision_form_are_refused_by_every_calibration_format(void)
+/* The cameras no calibration family states. */
+struct no_form {
+	struct srt_camera_desc d;
+	const char *model, *why; /* a word of the model's own reason */
+	const char *what;
+};
+
+static int no_form_cases(struct no_form none[8])
 {
-	struct no_form {
-		struct srt_camera_desc d;
-		const char *model, *why; /* a word of the model's own reason */
-	} none[8];
 	int n = 0;
-	none[n++] = (struct no_form){desc_of(SRT_CAMERA_PLAIN), "plain", "parallel"};
-	none[n++] = (struct no_form){desc_of(SRT_CAMERA_FISHEYE360), "fisheye360", "hemispheres"};
-	none[n++] = (struct no_form){desc_of(SRT_CAMERA_CYLINDRICAL), "cylindrical", "longitude"};
-	none[n++] = (struct no_form){desc_of(SRT_CAMERA_SCARAMUZZA), "scaramuzza", "OCamCalib"};
+	none[n++] = (struct no_form){.d = desc_of(SRT_CAMERA_PLAIN), .model = "plain",
+				     .why = "parallel", .what = "plain"};
+	none[n++] = (struct no_form){.d = desc_of(SRT_CAMERA_FISHEYE360), .model = "fisheye360",
+				     .why = "hemispheres", .what = "fisheye360"};
+	none[n++] = (struct no_form){.d = desc_of(SRT_CAMERA_CYLINDRICAL), .model = "cylindrical",
+				     .why = "longitude", .what = "cylindrical"};
+	none[n++] = (struct no_form){.d = desc_of(SRT_CAMERA_SCARAMUZZA), .model = "scaramuzza",
+				     .why = "OCamCalib", .what = "scaramuzza"};
 	struct srt_camera_desc d = desc_of(SRT_CAMERA_FISHEYE);
 	d.law = SRT_FISHEYE_EQUISOLID;
-	none[n++] = (struct no_form){d, "fisheye", "equisolid"};
+	none[n++] = (struct no_form){.d = d, .model = "fisheye", .why = "equisolid",
+				     .what = "fisheye, equisolid"};
 	d = desc_of(SRT_CAMERA_EQUIRECTANGULAR);
 	d.fov_deg = 180;
-	none[n++] = (struct no_form){d, "equirectangular", "part of the sphere"};
+	none[n++] = (struct no_form){.d = d, .model = "equirectangular", .why = "part of the sphere",
+				     .what = "equirectangular, fov 180"};
 	d = with_intrinsics(desc_of(SRT_CAMERA_PINHOLE), 400, 400, 320, 240);
 	d.aperture = 0.05, d.focus_distance = 3;
-	none[n++] = (struct no_form){d, "pinhole", "thin lens"};
+	none[n++] = (struct no_form){.d = d, .model = "pinhole", .why = "thin lens",
+				     .what = "pinhole, thin lens (aperture > 0)"};
+	return n;
+}
+
+static void models_without_a_vision_form_are_refused_by_every_calibration_format(void)
+{
+	struct no_form none[8];
+	int n = no_form_cases(none);
 	for (int k = 0; k < n; k++) {
 		struct srt_camera *cam = create(&none[k].d, 640, 480);
 		if (!cam)
@@ -567,6 +586,119 @@ static void models_without_a_vision_form_are_refused_by_every_calibration_format
 		}
 		srt_camera_destroy(cam);
 	}
+}
+
+/* ---- docs/exports.md's table, from the models and the formats ----------------------- */
+
+static bool format_accepts(enum srt_export_format f, struct export_cam *c, const char **why)
+{
+	switch (f) {
+	case SRT_EXPORT_OPENCV: return export_opencv_accept(c, why);
+	case SRT_EXPORT_KALIBR: return export_kalibr_accept(c, why);
+	case SRT_EXPORT_BASALT: return export_basalt_accept(c, why);
+	case SRT_EXPORT_COLMAP: return export_colmap_accept(c, why);
+	case SRT_EXPORT_NERFSTUDIO: return export_nerfstudio_accept(c, why);
+	case SRT_EXPORT_TUM: return true;
+	}
+	return false;
+}
+
+/* One cell: "yes" (the camera's own family), "as FAMILY" (converted) or
+ * "no"; the same answer as srt_export_check. */
+static void table_cell(const struct srt_camera *sc, enum srt_export_format f, char *buf,
+		       size_t n)
+{
+	const struct srt_camera_desc *d;
+	const struct camera *cam = camera_of(sc, &d);
+	const struct camera_model *m = camera_model_of(cam->kind);
+	struct export_cam c = {.name = "c", .cam = cam, .model = m->name};
+	const char *why = "";
+	bool form = m->calibration && m->calibration(cam, &c.calib, &why);
+	enum calibration_family before = c.calib.family;
+	c.theta_image = form ? export_image_theta(cam) : 0;
+	bool ok = f == SRT_EXPORT_TUM || (form && format_accepts(f, &c, &why));
+	if (!ok)
+		snprintf(buf, n, "no");
+	else if (f == SRT_EXPORT_TUM || c.calib.family == before)
+		snprintf(buf, n, "yes");
+	else
+		snprintf(buf, n, "as %s", calibration_family_name(c.calib.family));
+	const struct srt_export_camera ec = {.name = "c", .cam = sc,
+					     .body_from_camera = srt_pose_identity()};
+	struct srt_error err = {.code = SRT_OK};
+	CHECK(srt_export_check(f, &ec, 1, &err) == ok);
+}
+
+static void table_row(char *doc, size_t size, const char *what, const struct srt_camera *cam)
+{
+	size_t len = strlen(doc);
+	len += (size_t)snprintf(doc + len, size - len, "| %s |", what);
+	for (int f = 0; f < SRT_EXPORT_COUNT && len < size; f++) {
+		char c[64];
+		table_cell(cam, (enum srt_export_format)f, c, sizeof c);
+		len += (size_t)snprintf(doc + len, size - len, " %s |", c);
+	}
+	if (len < size)
+		snprintf(doc + len, size - len, "\n");
+}
+
+/* The table of docs/exports.md between "<!-- exports:table -->" and
+ * "<!-- /exports -->" is this one (SEWERRT_UPDATE_DOCS=1 rewrites it). */
+static void exports_md_table_is_the_formats_own(void)
+{
+	make_cases();
+	static char want[16 * 1024];
+	want[0] = '\0';
+	snprintf(want, sizeof want, "| camera |");
+	for (int f = 0; f < SRT_EXPORT_COUNT; f++)
+		snprintf(want + strlen(want), sizeof want - strlen(want), " %s |",
+			 srt_export_name((enum srt_export_format)f));
+	snprintf(want + strlen(want), sizeof want - strlen(want), "\n|---|");
+	for (int f = 0; f < SRT_EXPORT_COUNT; f++)
+		snprintf(want + strlen(want), sizeof want - strlen(want), "---|");
+	snprintf(want + strlen(want), sizeof want - strlen(want), "\n");
+	for (int k = 0; k < ncases; k++) {
+		if (!strncmp(cases[k].what, "a rig", 5))
+			continue; /* a rig's property, in the text */
+		struct srt_camera *cam = create(&cases[k].desc, cases[k].width, cases[k].height);
+		if (cam)
+			table_row(want, sizeof want, cases[k].what, cam);
+		srt_camera_destroy(cam);
+	}
+	struct no_form none[8];
+	int n = no_form_cases(none);
+	for (int k = 0; k < n; k++) {
+		struct srt_camera *cam = create(&none[k].d, 640, 480);
+		if (cam)
+			table_row(want, sizeof want, none[k].what, cam);
+		srt_camera_destroy(cam);
+	}
+
+	static char doc[128 * 1024];
+	FILE *f = fopen("docs/exports.md", "rb");
+	size_t len = f ? fread(doc, 1, sizeof doc - 1, f) : 0;
+	if (f)
+		fclose(f);
+	doc[len] = '\0';
+	static const char open[] = "<!-- exports:table -->\n", close[] = "<!-- /exports -->";
+	char *a = strstr(doc, open), *b = a ? strstr(a, close) : NULL;
+	if (!CHECK(a && b))
+		return;
+	a += strlen(open);
+	if ((size_t)(b - a) == strlen(want) && !memcmp(a, want, strlen(want)))
+		return;
+	if (getenv("SEWERRT_UPDATE_DOCS") && len + strlen(want) < sizeof doc) {
+		static char out[128 * 1024];
+		snprintf(out, sizeof out, "%.*s%s%s", (int)(a - doc), doc, want, b);
+		FILE *w = fopen("docs/exports.md", "wb");
+		if (CHECK(w != NULL)) {
+			fputs(out, w);
+			fclose(w);
+		}
+		return;
+	}
+	CHECK(!"docs/exports.md's table is the formats' own");
+	fprintf(stderr, "    (SEWERRT_UPDATE_DOCS=1 rewrites it) the formats say:\n%s", want);
 }
 
 static void kalibr_refusal_of_k3_names_k3(void)
@@ -839,6 +971,7 @@ const struct test_case tests_export[] = {
 	{"models_without_a_vision_form_are_refused_by_every_calibration_format",
 	 models_without_a_vision_form_are_refused_by_every_calibration_format},
 	{"kalibr_refusal_of_k3_names_k3", kalibr_refusal_of_k3_names_k3},
+	{"exports_md_table_is_the_formats_own", exports_md_table_is_the_formats_own},
 	{"bad_rigs_and_frames_are_refused_and_write_nothing",
 	 bad_rigs_and_frames_are_refused_and_write_nothing},
 	{"tum_poses_read_back_as_each_cameras_pose", tum_poses_read_back_as_each_cameras_pose},

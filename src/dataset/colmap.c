@@ -175,8 +175,8 @@ static bool write_file(FILE *f, const char *path, const struct export_job *job, 
 
 bool export_colmap_write(const struct export_job *job, struct srt_error *err)
 {
-	/* every image named, by a name COLMAP reads back (its NAME ends the
-	 * line, read up to a space) */
+	/* every image named, by a name COLMAP reads back (COLMAP 3.8 reads
+	 * NAME up to the first space: "my image.png" comes back as "my") */
 	for (size_t k = 0; k < job->nframes; k++)
 		for (size_t c = 0; c < job->ncams; c++) {
 			const char *name = job->frames[k].images ? job->frames[k].images[c] : NULL;

@@ -56,24 +56,6 @@ static bool name_ok(const char *s)
 	return n > 0 && n < SRT_RIG_NAME_MAX;
 }
 
-/* The largest angle from the axis of a ray the image holds: the ray of a
- * corner (the radial families' angle grows with the normalised radius,
- * largest over the image rectangle at a corner), or theta_max where a
- * corner lies past the valid field and the image holds the whole of it. */
-static double image_theta(const struct camera *cam, const struct camera_model *m)
-{
-	double worst = 0;
-	for (int k = 0; k < 4; k++) {
-		double px = k & 1 ? cam->width : 0, py = k & 2 ? cam->height : 0;
-		struct vec3 d;
-		if (m->unproject && m->unproject(cam, px, py, &d))
-			worst = fmax(worst, camera_theta_of(d));
-		else
-			worst = cam->theta_max;
-	}
-	return fmin(worst, cam->theta_max);
-}
-
 static bool accept(enum srt_export_format format, struct export_cam *c, const char **why)
 {
 	switch (format) {
@@ -131,7 +113,7 @@ static bool resolve(enum srt_export_format format, const struct srt_export_camer
 		};
 		c->has_form = m->calibration && m->calibration(cam, &c->calib, &c->why_not);
 		if (c->has_form)
-			c->theta_image = image_theta(cam, m);
+			c->theta_image = export_image_theta(cam);
 		const char *why = c->why_not;
 		if (format != SRT_EXPORT_TUM && (!c->has_form || !accept(format, c, &why)))
 			return error_fail(err, SRT_ERR_INVALID, "%s export: camera %s (%s model) %s",

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "camera/model.h"
 #include "core/error.h"
 #include "core/temp_file.h"
 #include "dataset/export_format.h"
@@ -209,4 +210,23 @@ bool export_write_files(const struct export_job *job, const char *const *paths, 
 	free(files);
 	free(ctx);
 	return ok;
+}
+
+/* The largest angle from the axis of a ray the image holds: the ray of a
+ * corner (the radial families' angle grows with the normalised radius,
+ * largest over the image rectangle at a corner), or theta_max where a
+ * corner lies past the valid field and the image holds the whole of it. */
+double export_image_theta(const struct camera *cam)
+{
+	const struct camera_model *m = camera_model_of(cam->kind);
+	double worst = 0;
+	for (int k = 0; k < 4; k++) {
+		double px = k & 1 ? cam->width : 0, py = k & 2 ? cam->height : 0;
+		struct vec3 d;
+		if (m->unproject && m->unproject(cam, px, py, &d))
+			worst = fmax(worst, camera_theta_of(d));
+		else
+			worst = cam->theta_max;
+	}
+	return fmin(worst, cam->theta_max);
 }

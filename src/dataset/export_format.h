@@ -77,6 +77,10 @@ bool export_omni_as_ucm(struct camera_calibration *c, const char **why);
 /* UCM -> EUCM with beta = 1 (the same formula). */
 bool export_ucm_as_eucm(struct camera_calibration *c);
 
+/* export_cam.theta_image of a camera: the largest angle from the view
+ * axis of a ray its image holds. */
+double export_image_theta(const struct camera *cam);
+
 /* world_from_camera of camera c at frame f. */
 struct srt_pose export_world_from_camera(const struct export_job *job, size_t f, size_t c);
 /* camera_from_body's rotation (row-major) and translation. */
