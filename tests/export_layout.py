@@ -268,7 +268,8 @@ def nerfstudio_project(model, i, p):
 def check_nerfstudio(root, report, points):
     with open(os.path.join(root, "transforms.json")) as f:
         meta = json.load(f)
-    rig = "fl_x" not in meta
+    # one camera: its intrinsics once at the top; a rig: in each frame
+    rig = len({p[1] for p in points}) > 1
     sample_name = "nerfstudio-transforms-rig.json" if rig else "nerfstudio-transforms.json"
     with open(os.path.join(HERE, "data", sample_name)) as f:
         sample = json.load(f)

@@ -193,7 +193,7 @@ struct rig {
 	struct srt_export_frame frames[NFRAMES];
 	char image[NFRAMES][2][48];
 	const char *images[NFRAMES][2];
-	int npoints;
+	int ncams, npoints;
 };
 
 static struct srt_camera *create(const struct srt_camera_desc *d, int w, int h)
@@ -211,18 +211,20 @@ static struct srt_vec3 sphere_dir(struct test_rng *rng)
 	return (struct srt_vec3){r * cos(a), r * sin(a), z};
 }
 
-/* The rig of case mc in a new folder, with points.txt: the body poses and
- * NPOINTS seeded world points each camera sees at each frame, with their
- * pixels from srt_camera_project of the camera placed there. */
-static bool make_rig(const struct model_case *mc, struct rig *rig)
+/* The rig of case mc (its first ncams cameras) in a new folder, with
+ * points.txt: the body poses and NPOINTS seeded world points each camera
+ * sees at each frame, with their pixels from srt_camera_project of the
+ * camera placed there. */
+static bool make_rig(const struct model_case *mc, struct rig *rig, int ncams)
 {
 	memset(rig, 0, sizeof *rig);
+	rig->ncams = ncams;
 	snprintf(rig->root, sizeof rig->root, "/tmp/sewerrt-export-XXXXXX");
 	if (!CHECK(mkdtemp(rig->root) != NULL))
 		return false;
 	const struct srt_camera_desc *descs[2] = {&mc->desc, &mc->second};
 	static const char *const names[2] = {"cam0", "cam1"};
-	for (int c = 0; c < 2; c++) {
+	for (int c = 0; c < ncams; c++) {
 		if (!(rig->cams[c] = create(descs[c], mc->width, mc->height)))
 			return false;
 		rig->ecams[c] = (struct srt_export_camera){
@@ -247,7 +249,7 @@ static bool make_rig(const struct model_case *mc, struct rig *rig)
 			.images = rig->images[k]};
 		fprintf(f, "body %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", k, wb.t.x, wb.t.y,
 			wb.t.z, wb.q[0], wb.q[1], wb.q[2], wb.q[3]);
-		for (int c = 0; c < 2 && ok; c++) {
+		for (int c = 0; c < ncams && ok; c++) {
 			struct srt_pose wc = srt_pose_compose(wb, body_from(c));
 			struct srt_camera_desc d = *descs[c];
 			CHECK(srt_camera_desc_place(&d, wc));
@@ -292,7 +294,8 @@ static void free_rig(struct rig *rig)
 static bool write_format(struct rig *rig, enum srt_export_format format)
 {
 	struct srt_error err = {.code = SRT_OK};
-	bool ok = srt_export_write(format, rig->root, rig->ecams, 2, rig->frames, NFRAMES, &err);
+	bool ok = srt_export_write(format, rig->root, rig->ecams, (size_t)rig->ncams, rig->frames,
+				   NFRAMES, &err);
 	if (!CHECK(ok))
 		fprintf(stderr, "    %s\n", err.message);
 	return ok;
@@ -322,9 +325,10 @@ static int run_checker(const char *script, const char *arg, const struct rig *ri
 	return count;
 }
 
-/* For each case that the format expresses: write it (and what its checker
- * reads beside it) and run the checker. */
-static void check_format(enum srt_export_format format, const char *script, const char *arg)
+/* For each case that the format expresses: write its rig of ncams
+ * cameras (and what the checker reads beside it) and run the checker. */
+static void check_format(enum srt_export_format format, const char *script, const char *arg,
+			 int ncams)
 {
 	make_cases();
 	int checked = 0;
@@ -333,7 +337,7 @@ static void check_format(enum srt_export_format format, const char *script, cons
 		if (!(mc->formats & (1u << format)))
 			continue;
 		struct rig rig;
-		if (make_rig(mc, &rig) && write_format(&rig, format) &&
+		if (make_rig(mc, &rig, ncams) && write_format(&rig, format) &&
 		    (format != SRT_EXPORT_OPENCV || write_format(&rig, SRT_EXPORT_TUM))) {
 			static char out[64 * 1024];
 			int n = run_checker(script, arg, &rig, out, sizeof out);
@@ -355,27 +359,29 @@ static void check_format(enum srt_export_format format, const char *script, cons
 
 static void opencv_reads_back_every_model_it_expresses(void)
 {
-	check_format(SRT_EXPORT_OPENCV, "export_opencv.py", "");
+	check_format(SRT_EXPORT_OPENCV, "export_opencv.py", "", 2);
 }
 
 static void colmap_round_trips_and_projects_every_model_it_expresses(void)
 {
-	check_format(SRT_EXPORT_COLMAP, "export_colmap.py", "");
+	check_format(SRT_EXPORT_COLMAP, "export_colmap.py", "", 2);
 }
 
 static void kalibr_camchain_has_kalibrs_layout_and_projects(void)
 {
-	check_format(SRT_EXPORT_KALIBR, "export_layout.py", "kalibr");
+	check_format(SRT_EXPORT_KALIBR, "export_layout.py", "kalibr", 2);
 }
 
 static void basalt_calibration_has_basalts_layout_and_projects(void)
 {
-	check_format(SRT_EXPORT_BASALT, "export_layout.py", "basalt");
+	check_format(SRT_EXPORT_BASALT, "export_layout.py", "basalt", 2);
 }
 
 static void nerfstudio_transforms_have_nerfstudios_layout_and_project(void)
 {
-	check_format(SRT_EXPORT_NERFSTUDIO, "export_layout.py", "nerfstudio");
+	/* a rig: the intrinsics in each frame; one camera: once at the top */
+	check_format(SRT_EXPORT_NERFSTUDIO, "export_layout.py", "nerfstudio", 2);
+	check_format(SRT_EXPORT_NERFSTUDIO, "export_layout.py", "nerfstudio", 1);
 }
 
 /* ---- TUM ----------------------------------------------------------------------- */
@@ -385,7 +391,7 @@ static void tum_poses_read_back_as_each_cameras_pose(void)
 	make_cases();
 	struct rig rig;
 	const struct model_case *mc = &cases[3]; /* the thesis's pinhole: its centre moves */
-	if (make_rig(mc, &rig) && write_format(&rig, SRT_EXPORT_TUM)) {
+	if (make_rig(mc, &rig, 2) && write_format(&rig, SRT_EXPORT_TUM)) {
 		for (int c = 0; c < 2; c++) {
 			char path[128];
 			snprintf(path, sizeof path, "%s/poses/cam%d.txt", rig.root, c);
