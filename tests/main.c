@@ -30,10 +30,12 @@
 	X(pinhole_fov)   \
 	X(scaramuzza)   \
 	X(mei)        \
+	X(mei)        \
 	X(pose)       \
 	X(rig)        \
 	X(trajectory) \
 	X(exr)        \
+	X(export)     \
 	X(dataset)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];
