@@ -30,7 +30,6 @@
 	X(pinhole_fov)   \
 	X(scaramuzza)   \
 	X(mei)        \
-	X(mei)        \
 	X(pose)       \
 	X(rig)        \
 	X(trajectory) \
