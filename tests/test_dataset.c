@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "exr_read.h"
 #include "sewerrt/sewerrt.h"
 #include "test.h"
 
@@ -325,7 +326,107 @@ static void refused_before_writing(void)
 	remove_tree(dir);
 }
 
+/* The whole chain: `sewerrt dataset`'s own files read by the real tools.
+ * The ground-truth hit position of every pixel (the EXR's P channels,
+ * read by OpenEXR's library) is projected by OpenCV (cv2.projectPoints,
+ * cv2.fisheye) with the calibration and poses the dataset wrote, and by
+ * COLMAP's model after `colmap model_converter` read the text model back;
+ * each must land on its pixel's centre within 1e-3 px
+ * (tests/export_opencv.py, tests/export_colmap.py). */
+static void vision_tools_read_the_dataset_back(void)
+{
+	char dir[] = "/tmp/sewerrt-dataset-XXXXXX";
+	if (!CHECK(mkdtemp(dir) != NULL))
+		return;
+	struct srt_scene *scene = srt_scene_create_default(NULL);
+	struct srt_rig_camera rig[2] = {{.name = "front"}, {.name = "side"}};
+	srt_camera_desc_reset(&rig[0].desc, SRT_CAMERA_PINHOLE);
+	rig[0].desc.fx = 34;
+	rig[0].desc.fy = 33;
+	rig[0].desc.cx = 19.25;
+	rig[0].desc.k1 = -0.12;
+	rig[0].desc.k2 = 0.03;
+	rig[0].desc.p1 = 0.001;
+	rig[0].body_from_camera = srt_pose_identity();
+	srt_camera_desc_reset(&rig[1].desc, SRT_CAMERA_KANNALA_BRANDT);
+	rig[1].desc.fov_deg = 150;
+	rig[1].desc.k1 = 0.04;
+	rig[1].desc.k3 = -0.002;
+	double half = 15 * PI / 180;
+	rig[1].body_from_camera = (struct srt_pose){.t = {0.25, -0.05, 0.1},
+						    .q = {0, sin(half), 0, cos(half)}};
+	struct srt_error err = {0};
+	CHECK(srt_scene_set_rig(scene, rig, 2, srt_pose_identity(), &err));
+	CHECK(srt_scene_commit(scene, &err));
+	struct srt_trajectory *traj = orbit(2);
+	struct srt_render_settings st = small_settings(scene);
+	struct srt_dataset_settings ds = {
+		.dir = dir,
+		.files = SRT_DATASET_PNG | SRT_DATASET_EXR,
+		.exports = (1u << SRT_EXPORT_OPENCV) | (1u << SRT_EXPORT_COLMAP) |
+			   (1u << SRT_EXPORT_TUM),
+		.flags = SRT_DATASET_OVERWRITE, /* mkdtemp made it */
+	};
+	if (!CHECK(srt_dataset_write(scene, traj, &st, &ds, NULL, &err)))
+		fprintf(stderr, "  %s\n", err.message);
+
+	/* points.txt, as tests/export_common.py reads it */
+	char path[256];
+	snprintf(path, sizeof path, "%s/points.txt", dir);
+	FILE *pts = fopen(path, "w");
+	if (!CHECK(pts != NULL))
+		return;
+	size_t npoints = 0;
+	for (int i = 0; i < 2; i++) {
+		double secs;
+		const char *stamp;
+		struct srt_pose b;
+		CHECK(srt_trajectory_pose(traj, (size_t)i, &secs, &stamp, &b));
+		fprintf(pts, "body %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", i, b.t.x, b.t.y,
+			b.t.z, b.q[0], b.q[1], b.q[2], b.q[3]);
+		for (int c = 0; c < 2; c++) {
+			char exr[256], image[128];
+			static const char *const names[2] = {"front", "side"};
+			snprintf(exr, sizeof exr, "%s/%s/exr/%06d_%.9f.exr", dir, names[c], i,
+				 i / 10.0);
+			snprintf(image, sizeof image, "%s/color/%06d_%.9f.png", names[c], i,
+				 i / 10.0);
+			struct exr_file f;
+			if (!CHECK(exr_read(exr, &f, NULL)))
+				continue;
+			int px = exr_channel(&f, "P.x"), py = exr_channel(&f, "P.y"),
+			    pz = exr_channel(&f, "P.z");
+			CHECK(px >= 0 && py >= 0 && pz >= 0 && f.type[px] == EXR_PIXEL_FLOAT);
+			for (int y = 0; px >= 0 && y < f.height; y++)
+				for (int x = 0; x < f.width; x++) {
+					size_t k = (size_t)y * f.width + x;
+					float X = ((float *)f.data[px])[k], Y = ((float *)f.data[py])[k],
+					      Z = ((float *)f.data[pz])[k];
+					if (!isfinite(X) || !isfinite(Y) || !isfinite(Z))
+						continue; /* no ray, or no hit */
+					fprintf(pts, "point %d %s %s %.9g %.9g %.9g %.17g %.17g\n", i,
+						names[c], image, X, Y, Z, x + 0.5, y + 0.5);
+					npoints++;
+				}
+			exr_file_free(&f);
+		}
+	}
+	fclose(pts);
+	/* a third of the pixels at least see the board or a sphere (the
+	 * fisheye's image circle and the sky take the rest): 2308 of 4800 */
+	CHECK(npoints > 2 * 2 * W * H / 3);
+	char cmd[512];
+	snprintf(cmd, sizeof cmd, "/usr/bin/python3 tests/export_opencv.py %s >&2", dir);
+	CHECK(system(cmd) == 0);
+	snprintf(cmd, sizeof cmd, "/usr/bin/python3 tests/export_colmap.py %s >&2", dir);
+	CHECK(system(cmd) == 0);
+	srt_trajectory_destroy(traj);
+	srt_scene_destroy(scene);
+	remove_tree(dir);
+}
+
 const struct test_case tests_dataset[] = {
+	{"vision_tools_read_the_dataset_back", vision_tools_read_the_dataset_back},
 	{"images_are_their_renders", images_are_their_renders},
 	{"cancelled_then_resumed", cancelled_then_resumed},
 	{"refused_before_writing", refused_before_writing},
