@@ -91,7 +91,7 @@ test-san:
 # ThreadSanitizer over the suites that run the threaded renderer.
 test-tsan:
 	$(MAKE) BUILD=$(BUILD)/tsan SAN=thread all
-	SEWERRT_BUILD=$(BUILD)/tsan $(BUILD)/tsan/run_tests render tracer scene sampling truth bvh
+	SEWERRT_BUILD=$(BUILD)/tsan $(BUILD)/tsan/run_tests render tracer scene sampling truth bvh dataset
 
 # fuzz-replay: every fuzz seed once through its harnesses (mk/fuzz.mk)
 test: test-fast test-san test-tsan fuzz-replay
