@@ -58,36 +58,43 @@ ds_render=$(sed -n 's/.*(render \([0-9.]*\) s, writing \([0-9.]*\) s).*/\1/p' "$
 ds_write=$(sed -n 's/.*(render \([0-9.]*\) s, writing \([0-9.]*\) s).*/\2/p' "$LOGS/dataset.log" | tail -n 1)
 ds_ratio=""
 if [ -n "$ds_wall" ] && [ -n "$ds_render" ]; then
-	ds_ratio=$(ratio "$ds_wall" "$ds_render")
 	row "dataset: $DS_N frames ${DS_W}x$DS_H, one process (s)" "$ds_wall" "" "" \
 		"$(ratio "$DS_N" "$ds_wall") frames/s; whole process, median of $REPEAT"
-	row "dataset: one process / its render times" "${ds_ratio}x" "" "" \
-		"the last run: render $ds_render s, writing the PNGs $ds_write s, of $(tail -n 1 "$LOGS/dataset.log" | sed -n 's/.*, \([0-9.]*\) s (render.*/\1/p') s"
+	row "dataset: inside the process" "render $ds_render s" "" "" \
+		"the last run: render $ds_render s, writing the PNGs $ds_write s (on its own thread, beside the next render), of $(tail -n 1 "$LOGS/dataset.log" | sed -n 's/.*, \([0-9.]*\) s (render.*/\1/p') s"
 fi
-floor "dataset: one process / the sum of its frames' render times" "$ds_ratio" "<=" 1.1
 
 # The same frames as separate processes, one frame each (the way without
 # `sewerrt dataset`): once, as it is $DS_N processes.
 if "$SRT" --help 2>/dev/null | grep -q -- '--center'; then
 	t0=$(now)
 	sep_ok=1
+	sum=0
 	while read -r stamp px py pz qx qy qz qw; do
 		case $stamp in '#'*) continue ;; esac
 		"$SRT" --center "$px,$py,$pz" --look-at 0,0,1 --up 0,1,0 --width $DS_W --height $DS_H \
-			--depth $DEPTH --threads "$NT" --quiet -o "$DS_OUT/sep.png" >"$LOGS/sep.log" 2>&1 ||
+			--depth $DEPTH --threads "$NT" -o "$DS_OUT/sep.png" >"$LOGS/sep.log" 2>&1 ||
 			{ sep_ok=0; break; }
+		# the frame's render time, as the program reports it ("..., T s")
+		t=$(sed -n 's/.*rays (.*), \([0-9.][0-9.]*\) s$/\1/p' "$LOGS/sep.log" | tail -n 1)
+		sum=$(awk -v a="$sum" -v b="${t:-0}" 'BEGIN { printf "%.4f", a + b }')
 	done <"$DS_OUT/orbit.tum"
 	t1=$(now)
 	if [ $sep_ok = 1 ]; then
 		sep=$(elapsed "$t0" "$t1")
 		row "dataset: $DS_N separate sewerrt processes (s)" "$sep" "" "$(ratio "$sep" "$ds_wall")x" \
-			"one run; ratio = separate / one dataset process"
+			"one run; ratio = separate / one dataset process; their render times sum to $sum s"
+		[ -n "$ds_wall" ] && ds_ratio=$(ratio "$ds_wall" "$sum") &&
+			row "dataset: one process / its frames' render times" "${ds_ratio}x" "" "" \
+				"one dataset process (median) over the sum of the same frames' render times in separate runs"
 	else
 		fail "dataset: separate processes" "$(last_err "$LOGS/sep.log")"
 	fi
 else
 	skip "dataset: separate processes" "this sewerrt has no --center"
 fi
+
+floor "dataset: one process / the sum of its frames' render times" "$ds_ratio" "<=" 1.1
 
 if [ -n "$POV" ]; then
 	mkdir -p "$DS_OUT/pov"
