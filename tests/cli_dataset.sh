@@ -20,6 +20,8 @@ trap 'exit 1' INT TERM HUP
 
 passed=0
 failed=0
+# bad, run, says, one_error_line, end
+. "$ROOT/tests/cli_common.sh"
 SMALL="--width 32 --height 24 --quiet"
 
 begin() {
@@ -29,39 +31,6 @@ begin() {
 	out=$TMP/$name
 	stdout=$TMP/$name.stdout
 	stderr=$TMP/$name.stderr
-}
-
-bad() {
-	ok=0
-	why="$why
-    $1"
-}
-
-run() {
-	want=$1
-	shift
-	"$BIN" "$@" >"$stdout" 2>"$stderr"
-	got=$?
-	[ "$got" -eq "$want" ] || bad "exit status $got, wanted $want: $(head -c 300 "$stderr")"
-}
-
-says() {
-	grep -F -q -e "$1" "$stderr" || bad "stderr lacks: $1 (has: $(head -c 300 "$stderr"))"
-}
-
-one_error_line() {
-	[ "$(wc -l <"$stderr")" -eq 1 ] || bad "stderr is not one line: $(cat "$stderr")"
-	grep -q '^sewerrt: ' "$stderr" || bad "stderr does not start with 'sewerrt: '"
-}
-
-end() {
-	if [ "$ok" -eq 1 ]; then
-		passed=$((passed + 1))
-		echo "ok   $name"
-	else
-		failed=$((failed + 1))
-		echo "FAIL $name$why"
-	fi
 }
 
 has() {

@@ -24,6 +24,8 @@ mkdir "$TMP/scenes"
 
 passed=0
 failed=0
+# bad, run, says, one_error_line, end
+. "$ROOT/tests/cli_common.sh"
 
 # begin NAME: a fresh, empty output folder $out; stdout and stderr go
 # beside it, so that $out holds only what the program wrote there.
@@ -35,33 +37,6 @@ begin() {
 	mkdir "$out"
 	stdout=$TMP/$name.stdout
 	stderr=$TMP/$name.stderr
-}
-
-bad() {
-	ok=0
-	why="$why
-    $1"
-}
-
-# run STATUS ARGS...: runs the program, expects exit status STATUS.
-run() {
-	want=$1
-	shift
-	"$BIN" "$@" >"$stdout" 2>"$stderr"
-	got=$?
-	[ "$got" -eq "$want" ] || bad "exit status $got, wanted $want"
-}
-
-# says TEXT: stderr contains TEXT.
-says() {
-	grep -F -q -e "$1" "$stderr" || bad "stderr lacks: $1"
-}
-
-# one_error_line: stderr is exactly one line "sewerrt: ...".
-one_error_line() {
-	lines=$(wc -l <"$stderr" | tr -d ' ')
-	[ "$lines" -eq 1 ] || bad "stderr has $lines lines, wanted 1"
-	head -n 1 "$stderr" | grep -q '^sewerrt: ' || bad "stderr does not start with 'sewerrt: '"
 }
 
 # nothing_written: the output folder is still empty.
@@ -80,16 +55,6 @@ is_png() {
 	[ "$sig" = 89504e470d0a1a0a ] || bad "$1 is not a PNG (starts $sig)"
 }
 
-end() {
-	if [ "$ok" -eq 1 ]; then
-		echo "ok $name"
-		passed=$((passed + 1))
-	else
-		echo "FAIL $name$why"
-		sed -e 's/^/    stderr: /' "$stderr" | head -n 5
-		failed=$((failed + 1))
-	fi
-}
 
 # scene NAME: writes stdin to $TMP/scenes/NAME and prints the path.
 scene() {

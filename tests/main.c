@@ -140,6 +140,18 @@ int main(int argc, char **argv)
 	return failed ? 1 : 0;
 }
 
+void test_check_same_pose(struct srt_pose a, struct srt_pose b, double tol)
+{
+	/* q and -q are one rotation */
+	double s = a.q[0] * b.q[0] + a.q[1] * b.q[1] + a.q[2] * b.q[2] + a.q[3] * b.q[3] < 0 ? -1
+											 : 1;
+	for (int k = 0; k < 4; k++)
+		CHECK_NEAR(a.q[k], s * b.q[k], tol);
+	CHECK_NEAR(a.t.x, b.t.x, tol);
+	CHECK_NEAR(a.t.y, b.t.y, tol);
+	CHECK_NEAR(a.t.z, b.t.z, tol);
+}
+
 struct srt_image *test_render(const struct srt_scene *scene, const struct srt_camera_desc *desc,
 			      const struct srt_render_settings *st, struct srt_render_stats *stats,
 			      struct srt_error *err)

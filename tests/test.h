@@ -46,6 +46,10 @@ struct srt_image *test_render(const struct srt_scene *scene, const struct srt_ca
 			      const struct srt_render_settings *st, struct srt_render_stats *stats,
 			      struct srt_error *err);
 
+struct srt_pose;
+/* a and b are one pose to tol: translations, and quaternions up to sign. */
+void test_check_same_pose(struct srt_pose a, struct srt_pose b, double tol);
+
 /* Path of the built program and folder (SEWERRT_BIN, SEWERRT_BUILD). */
 const char *test_bin(void);
 const char *test_build_dir(void);

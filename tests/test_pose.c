@@ -28,18 +28,6 @@ static struct srt_pose random_pose(struct test_rng *rng, double scale)
 	return p;
 }
 
-/* q and -q are one rotation. */
-static void check_same_pose(struct srt_pose a, struct srt_pose b, double tol)
-{
-	double s = a.q[0] * b.q[0] + a.q[1] * b.q[1] + a.q[2] * b.q[2] + a.q[3] * b.q[3] < 0 ? -1
-											 : 1;
-	for (int k = 0; k < 4; k++)
-		CHECK_NEAR(a.q[k], s * b.q[k], tol);
-	CHECK_NEAR(a.t.x, b.t.x, tol);
-	CHECK_NEAR(a.t.y, b.t.y, tol);
-	CHECK_NEAR(a.t.z, b.t.z, tol);
-}
-
 static void quarter_turn_about_z_maps_x_to_y(void)
 {
 	/* q = (0, 0, sin 45, cos 45): 90 degrees about z */
@@ -69,8 +57,8 @@ static void compose_with_inverse_is_identity(void)
 		struct srt_pose p = random_pose(&rng, 1);
 		struct srt_pose left = srt_pose_compose(p, srt_pose_inverse(p));
 		struct srt_pose right = srt_pose_compose(srt_pose_inverse(p), p);
-		check_same_pose(left, srt_pose_identity(), 1e-15);
-		check_same_pose(right, srt_pose_identity(), 1e-15);
+		test_check_same_pose(left, srt_pose_identity(), 1e-15);
+		test_check_same_pose(right, srt_pose_identity(), 1e-15);
 	}
 }
 
@@ -81,16 +69,16 @@ static void from_matrix_gives_the_known_quaternion(void)
 	struct srt_pose p;
 	struct srt_error err;
 	CHECK(srt_pose_from_matrix(rx, &p, &err));
-	check_same_pose(p, (struct srt_pose){.t = {1, 2, 3}, .q = {sqrt(0.5), 0, 0, sqrt(0.5)}},
+	test_check_same_pose(p, (struct srt_pose){.t = {1, 2, 3}, .q = {sqrt(0.5), 0, 0, sqrt(0.5)}},
 			1e-15);
 	/* 120 degrees about (1, 1, 1): x -> y -> z -> x, q = (1/2, 1/2, 1/2, 1/2) */
 	const double cyc[16] = {0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1};
 	CHECK(srt_pose_from_matrix(cyc, &p, &err));
-	check_same_pose(p, (struct srt_pose){.q = {0.5, 0.5, 0.5, 0.5}}, 1e-15);
+	test_check_same_pose(p, (struct srt_pose){.q = {0.5, 0.5, 0.5, 0.5}}, 1e-15);
 	/* 180 degrees about y: w = 0, the diagonal branch; q = (0, 1, 0, 0) */
 	const double half[16] = {-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1};
 	CHECK(srt_pose_from_matrix(half, &p, &err));
-	check_same_pose(p, (struct srt_pose){.q = {0, 1, 0, 0}}, 1e-15);
+	test_check_same_pose(p, (struct srt_pose){.q = {0, 1, 0, 0}}, 1e-15);
 	/* and back: the matrix of the pose is the one given */
 	double m[4][4];
 	srt_pose_from_matrix(rx, &p, &err);
@@ -125,7 +113,7 @@ static void compose_and_apply_are_associative(void)
 		struct srt_vec3 p = {10 * test_rand(&rng) - 5, 10 * test_rand(&rng) - 5,
 				     10 * test_rand(&rng) - 5};
 		/* (a b) c = a (b c), and (a b) p = a (b p) */
-		check_same_pose(srt_pose_compose(srt_pose_compose(a, b), c),
+		test_check_same_pose(srt_pose_compose(srt_pose_compose(a, b), c),
 				srt_pose_compose(a, srt_pose_compose(b, c)), 1e-13);
 		struct srt_vec3 x = srt_pose_apply(srt_pose_compose(a, b), p),
 				y = srt_pose_apply(a, srt_pose_apply(b, p));
@@ -176,7 +164,7 @@ static void desc_place_then_camera_pose_is_the_pose_for_every_model(void)
 				fprintf(stderr, "  %s: %s\n", srt_camera_model_name(kind), err.message);
 				return;
 			}
-			check_same_pose(srt_camera_pose(cam), want, 1e-12);
+			test_check_same_pose(srt_camera_pose(cam), want, 1e-12);
 			CHECK(srt_camera_kind_of(cam) == (enum srt_camera_kind)kind);
 			CHECK(srt_camera_width(cam) == 64 && srt_camera_height(cam) == 48);
 			srt_camera_destroy(cam);

@@ -17,18 +17,6 @@ static struct srt_scene *load(const char *json, struct srt_error *err)
 	return srt_scene_load_json(json, strlen(json), "rig.json", NULL, err);
 }
 
-/* q and -q are one rotation. */
-static void check_same_pose(struct srt_pose a, struct srt_pose b, double tol)
-{
-	double s = a.q[0] * b.q[0] + a.q[1] * b.q[1] + a.q[2] * b.q[2] + a.q[3] * b.q[3] < 0 ? -1
-											 : 1;
-	for (int k = 0; k < 4; k++)
-		CHECK_NEAR(a.q[k], s * b.q[k], tol);
-	CHECK_NEAR(a.t.x, b.t.x, tol);
-	CHECK_NEAR(a.t.y, b.t.y, tol);
-	CHECK_NEAR(a.t.z, b.t.z, tol);
-}
-
 /* 90 degrees about y, written as a quaternion (x y z w) and as a matrix */
 #define SQRT_HALF 0.70710678118654752440
 
@@ -58,7 +46,7 @@ static void two_camera_rig_reads_back_as_given(void)
 		return;
 	}
 	CHECK(srt_scene_rig_count(s) == 2);
-	check_same_pose(srt_scene_rig_body(s),
+	test_check_same_pose(srt_scene_rig_body(s),
 			(struct srt_pose){.t = {1, 2, 3}, .q = {0, SQRT_HALF, 0, SQRT_HALF}}, 0);
 	struct srt_rig_camera c;
 	CHECK(srt_scene_rig_camera(s, 0, &c));
@@ -68,7 +56,7 @@ static void two_camera_rig_reads_back_as_given(void)
 	CHECK(c.desc.fx == 120 && c.desc.fy == 121 && c.desc.cx == 200.5 && c.desc.cy == 199.5);
 	CHECK(c.desc.k1 == 0.01 && c.desc.k2 == -0.002 && c.desc.k3 == 0.0003 &&
 	      c.desc.k4 == -0.00004);
-	check_same_pose(c.body_from_camera, (struct srt_pose){.t = {0, 0, 0.1}, .q = {0, 0, 0, 1}},
+	test_check_same_pose(c.body_from_camera, (struct srt_pose){.t = {0, 0, 0.1}, .q = {0, 0, 0, 1}},
 			0);
 	CHECK(srt_scene_rig_camera(s, 1, &c));
 	CHECK(!strcmp(c.name, "side-1"));
@@ -77,7 +65,7 @@ static void two_camera_rig_reads_back_as_given(void)
 	CHECK(c.desc.fx == 300 && c.desc.fy == 0 && c.desc.cx == 160 && c.desc.cy == 120);
 	CHECK(c.desc.k1 == -0.1 && c.desc.p1 == 0.001 && c.desc.k2 == 0);
 	/* the matrix's columns are x -> -z, z -> x: 90 degrees about y */
-	check_same_pose(c.body_from_camera,
+	test_check_same_pose(c.body_from_camera,
 			(struct srt_pose){.t = {0.5, -0.25, 0}, .q = {0, SQRT_HALF, 0, SQRT_HALF}},
 			1e-15);
 	CHECK(!srt_scene_rig_camera(s, 2, &c) && !srt_scene_rig_camera(s, -1, &c));
@@ -108,7 +96,7 @@ static void rig_camera_at_a_body_pose_composes_the_poses(void)
 		CHECK_NEAR(got.t.x, c.x, 1e-14);
 		CHECK_NEAR(got.t.y, c.y, 1e-14);
 		CHECK_NEAR(got.t.z, c.z, 1e-14);
-		check_same_pose(got, srt_pose_compose(wfb, rc.body_from_camera), 1e-14);
+		test_check_same_pose(got, srt_pose_compose(wfb, rc.body_from_camera), 1e-14);
 		/* the principal ray of the pinhole runs along the body's rotated z */
 		if (i == 1) {
 			struct srt_vec3 o, dir, z = srt_pose_apply(
@@ -165,7 +153,7 @@ static void scene_without_a_rig_is_the_rig_of_its_camera(void)
 	struct srt_rig_camera rc;
 	CHECK(srt_scene_rig_camera(s, 0, &rc));
 	CHECK(!strcmp(rc.name, "cam0"));
-	check_same_pose(rc.body_from_camera, srt_pose_identity(), 0);
+	test_check_same_pose(rc.body_from_camera, srt_pose_identity(), 0);
 	CHECK(rc.width == 0 && rc.height == 0);
 	struct srt_camera_desc d = srt_scene_camera(s);
 	struct srt_render_settings st = srt_scene_settings(s);
@@ -173,7 +161,7 @@ static void scene_without_a_rig_is_the_rig_of_its_camera(void)
 	if (!CHECK(cam != NULL))
 		return;
 	struct srt_pose body = srt_scene_rig_body(s);
-	check_same_pose(body, srt_camera_pose(cam), 0);
+	test_check_same_pose(body, srt_camera_pose(cam), 0);
 	/* the thesis's pinhole: the body at the pinhole, pinhole_distance =
 	 * 1 / tan(24 degrees) ahead of position (0, 7, 16) towards (0, 0, 1) */
 	double ds = 1 / tan(24 * PI / 180), len = sqrt(49 + 225);
@@ -435,7 +423,7 @@ static void example_rig_sits_at_the_thesis_pinhole(void)
 		srt_scene_destroy(thesis);
 		return;
 	}
-	check_same_pose(srt_scene_rig_body(rig), srt_scene_rig_body(thesis), 1e-11);
+	test_check_same_pose(srt_scene_rig_body(rig), srt_scene_rig_body(thesis), 1e-11);
 	CHECK(srt_scene_rig_count(rig) == 3);
 	const char *names[3] = {"left", "right", "wide"};
 	for (int i = 0; i < 3; i++) {
