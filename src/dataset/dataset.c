@@ -15,7 +15,6 @@
 #include <dirent.h>
 #include <errno.h>
 #include <limits.h>
-#include <pthread.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,12 +23,13 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/clock.h"
 #include "camera/camera.h"
 #include "core/error.h"
 #include "core/temp_file.h"
+#include "dataset/writer.h"
 
 #define MANIFEST "dataset.json"
-#define PATH_SIZE 4096
 
 /* The per-image files: the folder each goes to (under the camera's), its
  * extension and what it holds. One table, read by the layout, the
@@ -49,6 +49,7 @@ static const struct image_file {
 	{SRT_DATASET_MASK, "mask", "png", SRT_OUTPUT_MASK, 0, "255 where the camera gives a ray"},
 };
 #define NFILES (sizeof image_files / sizeof image_files[0])
+_Static_assert(NFILES <= WRITER_MAX_FILES, "an image's files fit a writer's slot");
 
 struct frame {
 	const char *stamp;
@@ -74,13 +75,6 @@ struct run {
 	double start;
 	bool cancelled;
 };
-
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static bool join(char *out, const char *a, const char *b, struct srt_error *err)
 {
@@ -388,7 +382,7 @@ static bool tile_done(void *ctx, const struct srt_progress *p)
 		return true;
 	r->progress.image_share = p->tiles ? (double)p->tiles_done / p->tiles : 1.0;
 	r->progress.rays = r->rays_before + p->rays;
-	r->progress.seconds = now() - r->start;
+	r->progress.seconds = clock_seconds() - r->start;
 	if (!r->ds->progress(r->ds->progress_ctx, &r->progress))
 		r->cancelled = true;
 	return !r->cancelled;
@@ -398,127 +392,10 @@ static bool report(struct run *r)
 {
 	r->progress.image_share = 0;
 	r->progress.rays = r->rays_before;
-	r->progress.seconds = now() - r->start;
+	r->progress.seconds = clock_seconds() - r->start;
 	if (r->ds->progress && !r->ds->progress(r->ds->progress_ctx, &r->progress))
 		r->cancelled = true;
 	return !r->cancelled;
-}
-
-/* ---- writing while the next image renders ------------------------------ */
-
-/* One image's files, handed to the writer: the render of image i + 1
- * goes on while image i is encoded (PNG, OpenEXR's ZIP), so the encoders
- * cost the run little beyond the render. Two slots alternate: one being
- * written, one being filled. Each image is written whole, as before. */
-struct pending {
-	struct srt_image *img;
-	struct srt_camera *cam;
-	struct srt_output out[NFILES];
-	char paths[NFILES][PATH_SIZE];
-	size_t n;
-};
-
-struct writer {
-	pthread_t thread;
-	pthread_mutex_t lock;
-	pthread_cond_t changed;
-	struct pending *job; /* being written, or NULL */
-	bool quit, failed;
-	struct srt_error err;
-	double seconds;
-	size_t written;
-};
-
-static void pending_clear(struct pending *p)
-{
-	srt_image_destroy(p->img);
-	srt_camera_destroy(p->cam);
-	p->img = NULL;
-	p->cam = NULL;
-}
-
-static void *writer_main(void *arg)
-{
-	struct writer *w = arg;
-	pthread_mutex_lock(&w->lock);
-	for (;;) {
-		while (!w->job && !w->quit)
-			pthread_cond_wait(&w->changed, &w->lock);
-		if (!w->job)
-			break;
-		struct pending *p = w->job;
-		bool skip = w->failed; /* after a failure, nothing more */
-		pthread_mutex_unlock(&w->lock);
-		struct srt_error e = {0};
-		double t0 = now();
-		bool ok = skip || srt_write_outputs(p->img, p->cam, p->out, p->n, &e);
-		double dt = now() - t0;
-		pending_clear(p);
-		pthread_mutex_lock(&w->lock);
-		w->seconds += dt;
-		if (!ok && !w->failed) {
-			w->failed = true;
-			w->err = e;
-		}
-		w->written += ok && !skip;
-		w->job = NULL;
-		pthread_cond_broadcast(&w->changed);
-	}
-	pthread_mutex_unlock(&w->lock);
-	return NULL;
-}
-
-/* Waits until the writer is idle; false (with its error) once a write failed. */
-static bool writer_wait(struct writer *w, struct srt_error *err)
-{
-	pthread_mutex_lock(&w->lock);
-	while (w->job)
-		pthread_cond_wait(&w->changed, &w->lock);
-	bool ok = !w->failed;
-	if (!ok && err)
-		*err = w->err;
-	pthread_mutex_unlock(&w->lock);
-	return ok;
-}
-
-static bool writer_submit(struct writer *w, struct pending *p, struct srt_error *err)
-{
-	if (!writer_wait(w, err)) {
-		pending_clear(p);
-		return false;
-	}
-	pthread_mutex_lock(&w->lock);
-	w->job = p;
-	pthread_cond_broadcast(&w->changed);
-	pthread_mutex_unlock(&w->lock);
-	return true;
-}
-
-static bool writer_start(struct writer *w, struct srt_error *err)
-{
-	*w = (struct writer){0};
-	pthread_mutex_init(&w->lock, NULL);
-	pthread_cond_init(&w->changed, NULL);
-	if (pthread_create(&w->thread, NULL, writer_main, w) != 0) {
-		pthread_mutex_destroy(&w->lock);
-		pthread_cond_destroy(&w->changed);
-		return error_fail(err, SRT_ERR_NOMEM, "dataset: cannot start the writer thread");
-	}
-	return true;
-}
-
-/* Finishes the write under way and stops the thread. */
-static bool writer_stop(struct writer *w, struct srt_error *err)
-{
-	bool ok = writer_wait(w, err);
-	pthread_mutex_lock(&w->lock);
-	w->quit = true;
-	pthread_cond_broadcast(&w->changed);
-	pthread_mutex_unlock(&w->lock);
-	pthread_join(w->thread, NULL);
-	pthread_mutex_destroy(&w->lock);
-	pthread_cond_destroy(&w->changed);
-	return ok;
 }
 
 /* The image of camera c at frame i rendered into slot p and handed to
@@ -809,7 +686,7 @@ bool srt_dataset_write(const struct srt_scene *scene, const struct srt_trajector
 	*stats = (struct srt_dataset_stats){0};
 	if (!scene || !st || !ds)
 		return error_fail(err, SRT_ERR_INVALID, "dataset: no scene, settings or dataset given");
-	double start = now();
+	double start = clock_seconds();
 	/* on the heap: the rig's descriptions make it large */
 	struct run *r = calloc(1, sizeof *r);
 	if (!r)
@@ -825,6 +702,6 @@ bool srt_dataset_write(const struct srt_scene *scene, const struct srt_trajector
 		srt_camera_destroy(r->intrinsic[c]);
 	free(r->frames);
 	free(r);
-	stats->seconds = now() - start;
+	stats->seconds = clock_seconds() - start;
 	return ok;
 }

@@ -52,6 +52,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/clock.h"
 #include "core/error.h"
 #include "load/isolate.h"
 
@@ -70,13 +71,6 @@
 #define BASE_SECONDS 30.0
 #define SECONDS_PER_MIB 1.0
 #define MAX_SECONDS 1e6
-
-static double now(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* A positive number from the environment variable name, in (0, max]. */
 static bool env_number(const char *name, double max, double *out, bool *set,
@@ -210,7 +204,7 @@ bool isolate_start(struct isolate *iso, const char *path, const struct isolate_l
 	fcntl(p[1], F_SETPIPE_SZ, 1 << 20);
 #endif
 	unsigned long long inherited = SHADOW_MEMORY ? 0 : address_space();
-	iso->deadline = now() + lim->seconds;
+	iso->deadline = clock_seconds() + lim->seconds;
 	pid_t pid = fork();
 	if (pid < 0) {
 		int e = errno;
@@ -297,7 +291,7 @@ static bool reap(struct isolate *iso, int *status, bool *killed)
 			iso->pid = 0;
 			return false;
 		}
-		if (r == 0 && now() >= iso->deadline) {
+		if (r == 0 && clock_seconds() >= iso->deadline) {
 			kill(iso->pid, SIGKILL);
 			*killed = true;
 			while ((r = waitpid(iso->pid, status, 0)) < 0 && errno == EINTR)
@@ -357,7 +351,7 @@ bool isolate_read(struct isolate *iso, void *buf, size_t n, struct srt_error *er
 {
 	char *b = buf;
 	while (n > 0) {
-		double left = iso->deadline - now();
+		double left = iso->deadline - clock_seconds();
 		if (left <= 0)
 			return fate(iso, true, err);
 		struct pollfd pfd = {.fd = iso->fd, .events = POLLIN};

@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/clock.h"
 #include "camera/camera.h"
 #include "core/error.h"
 #include "image/image_impl.h"
@@ -160,13 +161,6 @@ static void render_tile(struct worker *w, int tile)
 				ground_truth_pixel(job->scene, cam, w->tracer.mode, job->img, x, y);
 }
 
-static double now_seconds(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 /* A tile done: one report, serialised, with this worker's rays since its
  * last. A lock a tile (4096 pixels) costs nothing measurable. */
 static void report_tile(struct worker *w)
@@ -179,7 +173,7 @@ static void report_tile(struct worker *w)
 	job->rays += mine - w->reported;
 	w->reported = mine;
 	struct srt_progress p = {job->tiles_done, job->tiles, job->rays,
-				 now_seconds() - job->t0};
+				 clock_seconds() - job->t0};
 	if (!atomic_load(&job->cancelled) && !st->progress(st->progress_ctx, &p))
 		atomic_store(&job->cancelled, true);
 	pthread_mutex_unlock(&job->lock);
@@ -295,7 +289,7 @@ struct srt_image *srt_render(const struct srt_scene *scene, const struct srt_cam
 		return NULL;
 	}
 
-	double t0 = now_seconds();
+	double t0 = clock_seconds();
 	struct job job = {.scene = scene, .settings = st, .cam = &cam, .img = img, .t0 = t0};
 	pthread_mutex_init(&job.lock, NULL);
 	job.tiles_x = (st->width + TILE - 1) / TILE;
@@ -337,7 +331,7 @@ struct srt_image *srt_render(const struct srt_scene *scene, const struct srt_cam
 			stats->pixels_traced += w[k].traced;
 			stats->pixels_with_ray += w[k].with_ray;
 		}
-		stats->seconds = now_seconds() - t0;
+		stats->seconds = clock_seconds() - t0;
 	}
 	for (int k = 0; k < n; k++)
 		worker_free(&w[k]);
