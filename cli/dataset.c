@@ -80,12 +80,20 @@ static bool file_checksum(const char *path, uint64_t *sum)
 	return ok;
 }
 
+/* The file's name without its folder: a resume may spell the path another
+ * way (./scene.json, an absolute path); the checksum tells the content. */
+static const char *base_name(const char *path)
+{
+	const char *slash = strrchr(path, '/');
+	return slash && slash[1] ? slash + 1 : path;
+}
+
 static void describe_source(const struct options *o, char *buf, size_t size)
 {
 	uint64_t sum = 0;
 	size_t len = 0;
 	if (o->scene_path && file_checksum(o->scene_path, &sum))
-		len += (size_t)snprintf(buf, size, "scene %s (fnv1a64 %016llx)", o->scene_path,
+		len += (size_t)snprintf(buf, size, "scene %s (fnv1a64 %016llx)", base_name(o->scene_path),
 					(unsigned long long)sum);
 	else
 		len += (size_t)snprintf(buf, size, "the built-in scene");
@@ -93,7 +101,8 @@ static void describe_source(const struct options *o, char *buf, size_t size)
 	if (len >= size)
 		return;
 	if (d->trajectory && file_checksum(d->trajectory, &sum))
-		snprintf(buf + len, size - len, "; trajectory %s (fnv1a64 %016llx)%s", d->trajectory,
+		snprintf(buf + len, size - len, "; trajectory %s (fnv1a64 %016llx)%s",
+			 base_name(d->trajectory),
 			 (unsigned long long)sum, d->normalise ? ", normalised" : "");
 	else if (d->has_orbit)
 		snprintf(buf + len, size - len, "; orbit %.17g,%.17g,%.17g r %.17g h %.17g",
@@ -146,9 +155,7 @@ int dataset_main(const struct options *o)
 	int rc = 1;
 	if (!scene)
 		goto fail;
-	struct srt_rig_camera first;
-	bool own_rig = srt_scene_rig_count(scene) > 1 ||
-		       (srt_scene_rig_camera(scene, 0, &first) && strcmp(first.name, "cam0"));
+	bool own_rig = srt_scene_has_rig(scene);
 	struct srt_camera_desc cam = srt_scene_camera(scene);
 	struct srt_render_settings st = srt_scene_settings(scene);
 	if (own_rig && camera_options_given(o)) {
@@ -165,8 +172,25 @@ int dataset_main(const struct options *o)
 	if (!own_rig)
 		srt_scene_set_camera(scene, &cam);
 	if (o->ds.trajectory || o->ds.has_orbit || o->ds.has_line) {
-		if (!(traj = make_trajectory(o, scene, &err)))
-			goto fail;
+		if (!(traj = make_trajectory(o, scene, &err))) {
+			if (o->ds.trajectory)
+				goto fail;
+			/* a generator's value: bad usage, named by its option */
+			const char *gen = o->ds.has_orbit ? "--orbit" : "--line";
+			const char *opt = !strcmp(err.field, "fps")   ? "--fps"
+					  : !strcmp(err.field, "n")   ? "--frames"
+					  : !strcmp(err.field, "up")  ? gen
+								      : gen;
+			if (!strcmp(err.field, "up"))
+				fprintf(stderr, "sewerrt: %s: the scene camera's up %s\n", opt,
+					srt_error_detail(&err));
+			else
+				fprintf(stderr, "sewerrt: %s: %s%s%s\n", opt,
+					strcmp(opt, gen) ? "" : err.field,
+					strcmp(opt, gen) ? "" : ": ", srt_error_detail(&err));
+			rc = 2;
+			goto done;
+		}
 		int line = 0;
 		size_t fixed = srt_trajectory_normalised(traj, &line);
 		if (fixed && !o->quiet)

@@ -585,7 +585,7 @@ static bool parse_one(struct options *o, int c, char *arg)
 static bool dataset_options_fit(const struct options *o)
 {
 	const struct cli_dataset *d = &o->ds;
-	if (!o->outputs[0].path) {
+	if (!o->outputs[0].path || !o->outputs[0].path[0]) {
 		fprintf(stderr, "sewerrt: dataset: give the folder to write with -o FOLDER\n");
 		return false;
 	}

@@ -9,6 +9,7 @@
 set -u
 
 BIN=${SEWERRT_BIN:-build/sewerrt}
+case $BIN in /*) ;; *) BIN=$(pwd)/$BIN ;; esac # a case runs from another folder
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 if [ ! -x "$BIN" ]; then
 	echo "cli_dataset: $BIN is not an executable (set SEWERRT_BIN)" >&2
@@ -119,6 +120,62 @@ says "equirectangular"
 says "opencv"
 one_error_line
 [ ! -e "$out" ] || bad "a refused export wrote $out"
+end
+
+# The generators' values are bad usage, named by their option; a rate so
+# slow that a stamp would not fit is refused.
+begin generator_usage
+run 2 dataset -o "$out" --orbit 0,1,0,1e300 $SMALL
+says "--orbit: radius:"
+one_error_line
+run 2 dataset -o "$out" --line 0,0,0,0,5,0 $SMALL
+says "--line: the scene camera's up is parallel"
+run 2 dataset -o "$out" --orbit 0,1,0,5 --fps 1e-300 --frames 3 $SMALL
+says "--fps: 1e-300 puts pose 2"
+run 2 dataset -o "" --orbit 0,1,0,5 $SMALL
+says "-o FOLDER"
+[ ! -e "$out" ] || bad "a usage error wrote $out"
+end
+
+# Without a colour image COLMAP has nothing to name: left out, saying
+# why, and the dataset is whole.
+begin no_colour_image
+run 0 dataset -o "$out" --orbit 0,0,0,6 --frames 2 --files mask $SMALL
+/usr/bin/python3 - "$out" 2>"$TMP/py.err" <<'EOF' || bad "dataset.json: $(cat "$TMP/py.err")"
+import json, os, sys
+m = json.load(open(sys.argv[1] + "/dataset.json"))
+left = {e["format"] for e in m["exports"]["left_out"]}
+assert "colmap" in left and "nerfstudio" in left, left
+assert "colmap" not in m["exports"]["written"]
+assert os.path.exists(sys.argv[1] + "/poses/cam0.txt")
+EOF
+run 1 dataset -o "$out.asked" --orbit 0,0,0,6 --frames 2 --files mask --export colmap $SMALL
+says "colmap export: names each frame's image"
+[ ! -e "$out.asked" ] || bad "a refused export wrote $out.asked"
+end
+
+# A resume writes the exports again, so one a stopped run lacks is there;
+# and the scene's path may be spelled another way.
+begin resume_rewrites_exports
+cp "$ROOT/scenes/rig.json" "$TMP/rig.json"
+run 0 dataset "$TMP/rig.json" -o "$out" --orbit 0,1,0,8,3 --frames 2 --files png --quiet
+rm -f "$out/colmap/sparse/0/images.txt"
+cp "$out/poses/left.txt" "$TMP/left.before"
+(cd "$TMP" && "$BIN" dataset ./rig.json -o "$out" --orbit 0,1,0,8,3 --frames 2 --files png \
+	--quiet --resume) >"$stdout" 2>"$stderr" || bad "the resume failed: $(cat "$stderr")"
+has "$out/colmap/sparse/0/images.txt"
+cmp -s "$TMP/left.before" "$out/poses/left.txt" || bad "the resume changed poses/left.txt"
+end
+
+# A rig of one camera named cam0 is a rig: camera options are refused.
+begin rig_named_cam0
+cat >"$TMP/cam0.json" <<'EOF'
+{"rig": {"cameras": [{"name": "cam0", "type": "pinhole", "width": 16, "height": 12,
+  "intrinsics": {"fx": 10, "fy": 10}}]}}
+EOF
+run 2 dataset "$TMP/cam0.json" -o "$out" --camera fisheye --fov 90 --quiet
+says "has a rig of its own"
+[ ! -e "$out" ] || bad "a refused run wrote $out"
 end
 
 # Stopped by SIGINT midway, then --resume: the same bytes as one whole run.

@@ -719,6 +719,25 @@ static void kalibr_refusal_of_k3_names_k3(void)
 	srt_camera_destroy(cam);
 }
 
+/* COLMAP's FOV model takes a Taylor series below omega = 0.01 whose
+ * omega^2 terms have the wrong sign: w = 0.005 is refused for COLMAP,
+ * naming w, and kept for basalt (which has no such branch). */
+static void colmap_refuses_fov_below_its_taylor_branch(void)
+{
+	struct srt_camera_desc d = with_intrinsics(desc_of(SRT_CAMERA_PINHOLE_FOV), 330, 331, 320,
+						   240);
+	struct srt_error err = {.code = SRT_OK};
+	const double w = 0.005;
+	CHECK(srt_camera_desc_set(&d, "w", &w, 1, &err));
+	struct srt_camera *cam = create(&d, 640, 480);
+	const struct srt_export_camera ec = {.name = "narrow", .cam = cam,
+					     .body_from_camera = srt_pose_identity()};
+	CHECK(cam && !srt_export_check(SRT_EXPORT_COLMAP, &ec, 1, &err));
+	CHECK(strstr(err.message, "has w below 0.01") != NULL);
+	CHECK(cam && srt_export_check(SRT_EXPORT_BASALT, &ec, 1, &err));
+	srt_camera_destroy(cam);
+}
+
 /* ---- the families' formulas: each model's hook is exact ---------------------------- */
 
 /* The family's projection (camera/calibration.h) of a camera-frame
@@ -978,6 +997,7 @@ const struct test_case tests_export[] = {
 	 models_without_a_vision_form_are_refused_by_every_calibration_format},
 	{"kalibr_refusal_of_k3_names_k3", kalibr_refusal_of_k3_names_k3},
 	{"exports_md_table_is_the_formats_own", exports_md_table_is_the_formats_own},
+	{"colmap_refuses_fov_below_its_taylor_branch", colmap_refuses_fov_below_its_taylor_branch},
 	{"bad_rigs_and_frames_are_refused_and_write_nothing",
 	 bad_rigs_and_frames_are_refused_and_write_nothing},
 	{"tum_poses_read_back_as_each_cameras_pose", tum_poses_read_back_as_each_cameras_pose},

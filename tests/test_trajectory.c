@@ -188,6 +188,9 @@ static void malformed_lines_are_refused_at_their_line(void)
 	REFUSED("p.txt", "1 0 0 0 0 0 0 0x1p0\n", 1, "qw", "\"0x1p0\" is not a number");
 	REFUSED("p.txt", "1 0 0 1e999 0 0 0 1\n", 1, "tz", "1e999 is not finite");
 	REFUSED("p.txt", "-1.5 0 0 0 0 0 0 1\n", 1, "timestamp", "\"-1.5\" is not a time stamp");
+	/* a point with no digit on one side would name files "000000_5..png" */
+	REFUSED("p.txt", "5. 0 0 0 0 0 0 1\n", 1, "timestamp", "\"5.\" is not a time stamp");
+	REFUSED("p.txt", ".5 0 0 0 0 0 0 1\n", 1, "timestamp", "\".5\" is not a time stamp");
 	REFUSED("p.txt", "1.2.3 0 0 0 0 0 0 1\n", 1, "timestamp", "\"1.2.3\" is not a time stamp");
 	REFUSED("p.txt", "1e5 0 0 0 0 0 0 1\n", 1, "timestamp", "\"1e5\" is not a time stamp");
 	REFUSED("p.txt", ". 0 0 0 0 0 0 1\n", 1, "timestamp", "\".\" is not a time stamp");
@@ -364,6 +367,12 @@ static void generators_refuse_what_cannot_be_posed(void)
 	CHECK(!srt_trajectory_orbit(o, 1, 0, y, 0, 30, &err) && !strcmp(err.field, "n"));
 	CHECK(!srt_trajectory_orbit(o, 1, 0, y, 10, 0, &err) && !strcmp(err.field, "fps"));
 	CHECK(!srt_trajectory_orbit(o, 1, 0, y, 10, 2e9, &err) && !strcmp(err.field, "fps"));
+	/* a rate so slow that a stamp's "%.9f" would not fit: 9 / 1e-300 s */
+	CHECK(!srt_trajectory_orbit(o, 1, 0, y, 10, 1e-300, &err) && !strcmp(err.field, "fps"));
+	/* 1e12 s is the last stamp allowed: 9 poses at 9e-12 a second */
+	struct srt_trajectory *slow = srt_trajectory_orbit(o, 1, 0, y, 10, 9e-12, &err);
+	CHECK(slow && srt_trajectory_count(slow) == 10);
+	srt_trajectory_destroy(slow);
 	CHECK(!srt_trajectory_orbit(o, 0, 0, y, 10, 30, &err) && !strcmp(err.field, "radius"));
 	CHECK(!srt_trajectory_orbit(o, 1e-300, 1, y, 10, 30, &err) && !strcmp(err.field, "radius"));
 	CHECK(!srt_trajectory_orbit(o, 1, 0, zero, 10, 30, &err) && !strcmp(err.field, "up"));

@@ -534,6 +534,9 @@ struct srt_rig_camera {
 };
 
 SRT_API int srt_scene_rig_count(const struct srt_scene *scene);
+/* Whether the scene has a rig of its own (a "rig", or srt_scene_set_rig),
+ * not the one-camera rig of its camera. */
+SRT_API bool srt_scene_has_rig(const struct srt_scene *scene);
 /* The index-th rig camera, 0 .. count - 1 (of a scene without a rig, the
  * one-camera rig of its camera). false out of range. */
 SRT_API bool srt_scene_rig_camera(const struct srt_scene *scene, int index,
@@ -696,6 +699,9 @@ SRT_API bool srt_write_outputs(const struct srt_image *img, const struct srt_cam
 			       struct srt_error *err);
 /* Flags of srt_write_outputs_flags and srt_image_check_outputs_flags. */
 #define SRT_WRITE_FORCE 1u /* replace read-only files too */
+/* Leave the scan for stale temporaries out: for a caller writing many
+ * files into one folder, which removes them once (srt_dataset_write). */
+#define SRT_WRITE_KEEP_STALE 2u
 SRT_API bool srt_write_outputs_flags(const struct srt_image *img, const struct srt_camera *cam,
 				     const struct srt_output *outputs, size_t n, unsigned flags,
 				     struct srt_error *err);
@@ -827,6 +833,11 @@ SRT_API struct srt_image *srt_render(const struct srt_scene *scene,
  *   CAMERA/mask/INDEX_STAMP.png        where the camera gives a ray
  *   and the exports (srt_export_write) at their places.
  * INDEX is the frame's, from 000000; STAMP the trajectory's timestamp. */
+
+/* The most frames, and frames x cameras, a dataset holds: dataset.json
+ * lists every frame, and is read back whole by a resume. */
+#define SRT_DATASET_MAX_FRAMES 100000
+#define SRT_DATASET_MAX_IMAGES 1000000
 
 /* What each image of a dataset writes (srt_dataset_settings.files). */
 enum srt_dataset_file {

@@ -114,23 +114,28 @@ static bool check_replace(const char *path, const char *target, bool force,
 	return true;
 }
 
-size_t temp_remove_stale(const char *target)
+/* The temporaries NAME.tmp-PID-N in folder dir whose process is gone;
+ * NAME must be name, or any when name is NULL. */
+static size_t remove_stale(const char *dir, const char *name)
 {
-	char *dir = folder_of(target);
-	const char *slash = strrchr(target, '/');
-	const char *name = slash ? slash + 1 : target;
-	size_t len = strlen(name), removed = 0;
+	size_t len = name ? strlen(name) : 0, removed = 0;
 	DIR *d = dir ? opendir(dir) : NULL;
 	struct dirent *e;
 	while (d && (e = readdir(d)) != NULL) {
 		/* NAME.tmp-PID-N, exactly as temp_open makes them */
 		const char *s = e->d_name;
-		if (strncmp(s, name, len) || strncmp(s + len, ".tmp-", 5))
+		const char *tmp = name ? s + len : strstr(s, ".tmp-");
+		if (name && strncmp(s, name, len))
+			continue;
+		/* any name: the last ".tmp-" (a name may hold the word itself) */
+		for (const char *t = tmp; !name && t && (t = strstr(t + 1, ".tmp-"));)
+			tmp = t;
+		if (!tmp || tmp == s || strncmp(tmp, ".tmp-", 5))
 			continue;
 		char *end;
 		errno = 0;
-		long pid = strtol(s + len + 5, &end, 10);
-		if (errno || end == s + len + 5 || *end != '-' || pid <= 0 || pid > INT_MAX)
+		long pid = strtol(tmp + 5, &end, 10);
+		if (errno || end == tmp + 5 || *end != '-' || pid <= 0 || pid > INT_MAX)
 			continue;
 		const char *num = end + 1;
 		strtoul(num, &end, 10);
@@ -151,8 +156,21 @@ size_t temp_remove_stale(const char *target)
 	}
 	if (d)
 		closedir(d);
+	return removed;
+}
+
+size_t temp_remove_stale(const char *target)
+{
+	char *dir = folder_of(target);
+	const char *slash = strrchr(target, '/');
+	size_t removed = remove_stale(dir, slash ? slash + 1 : target);
 	free(dir);
 	return removed;
+}
+
+size_t temp_remove_stale_in(const char *dir)
+{
+	return remove_stale(dir, NULL);
 }
 
 bool temp_check(const char *path, bool force, struct srt_error *err)
@@ -273,11 +291,11 @@ static bool write_beside(const struct temp_output *file, const char *target, cha
 
 bool temp_write_all(const struct temp_output *files, size_t n, struct srt_error *err)
 {
-	return temp_write_all_forced(files, n, false, err);
+	return temp_write_all_flags(files, n, 0, err);
 }
 
-bool temp_write_all_forced(const struct temp_output *files, size_t n, bool force,
-			   struct srt_error *err)
+bool temp_write_all_flags(const struct temp_output *files, size_t n, unsigned flags,
+			  struct srt_error *err)
 {
 	char **tmp = calloc(n ? n : 1, sizeof *tmp);
 	char **target = calloc(n ? n : 1, sizeof *target);
@@ -286,8 +304,8 @@ bool temp_write_all_forced(const struct temp_output *files, size_t n, bool force
 		error_fail(err, SRT_ERR_NOMEM, "out of memory writing files");
 	for (size_t k = 0; ok && k < n; k++) {
 		ok = temp_resolve(files[k].path, &target[k], err) &&
-		     check_replace(files[k].path, target[k], force, err);
-		if (ok)
+		     check_replace(files[k].path, target[k], flags & TEMP_FORCE, err);
+		if (ok && !(flags & TEMP_KEEP_STALE))
 			temp_remove_stale(target[k]);
 	}
 	/* every file is written before any is renamed into place */

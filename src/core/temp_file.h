@@ -52,6 +52,9 @@ bool temp_check(const char *path, bool force, struct srt_error *err);
  * power cut left mid-write. Temporaries of live processes, this one's
  * among them, and other names are left alone. The count removed. */
 size_t temp_remove_stale(const char *target);
+/* The same for every name in folder dir: for a caller that writes many
+ * files there (a dataset), once, instead of a scan of the folder a file. */
+size_t temp_remove_stale_in(const char *dir);
 
 /* Writes each of the n files to a temporary beside it (beside the target
  * of a symbolic link; temp_resolve), and only when all are written renames
@@ -62,7 +65,10 @@ size_t temp_remove_stale(const char *target);
  * library: images, ground truth and camera files go through it. */
 bool temp_write_all(const struct temp_output *files, size_t n, struct srt_error *err);
 /* The same; force: replace read-only files too (temp_check). */
-bool temp_write_all_forced(const struct temp_output *files, size_t n, bool force,
-			   struct srt_error *err);
+/* flags of temp_write_all_flags */
+#define TEMP_FORCE 1u      /* replace read-only files too */
+#define TEMP_KEEP_STALE 2u /* no scan for stale temporaries (the caller made it) */
+bool temp_write_all_flags(const struct temp_output *files, size_t n, unsigned flags,
+			  struct srt_error *err);
 
 #endif

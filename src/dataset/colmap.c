@@ -42,6 +42,17 @@ bool export_colmap_accept(struct export_cam *c, const char **why)
 		return true;
 	case CALIB_KB4:
 	case CALIB_FOV:
+		/* COLMAP's FOVCameraModel (camera_models.h, 3.8) replaces the
+		 * formula by its Taylor series for omega^2 < 1e-4, written
+		 * 1 - omega^2/12 + omega^2 r^2/3; the series of atan(2 r
+		 * tan(omega/2)) / (r omega) is 1 + omega^2/12 - omega^2 r^2/3,
+		 * so below omega = 0.01 COLMAP would not project as sewerrt */
+		if (c->calib.family == CALIB_FOV && c->calib.w * c->calib.w < 1e-4) {
+			*why = "has w below 0.01, where COLMAP's FOV model takes a Taylor series "
+			       "whose omega^2 terms have the opposite sign of the model's; give w "
+			       "at least 0.01";
+			return false;
+		}
 		if (c->theta_image <= PI / 2)
 			return true;
 		*why = c->calib.family == CALIB_KB4

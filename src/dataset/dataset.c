@@ -474,6 +474,11 @@ static bool load_frames(struct run *r, const struct srt_trajectory *traj, struct
 	r->nframes = traj ? srt_trajectory_count(traj) : 1;
 	if (r->nframes == 0)
 		return error_fail(err, SRT_ERR_INVALID, "the trajectory has no poses");
+	if (r->nframes > SRT_DATASET_MAX_FRAMES)
+		return error_fail(err, SRT_ERR_INVALID,
+				  "%s: the trajectory has %zu poses; a dataset holds at most %d "
+				  "frames (split the trajectory)", r->ds->dir, r->nframes,
+				  SRT_DATASET_MAX_FRAMES);
 	r->frames = calloc(r->nframes, sizeof *r->frames);
 	if (!r->frames)
 		return error_fail(err, SRT_ERR_NOMEM, "out of memory for %zu frames", r->nframes);
@@ -524,13 +529,24 @@ static bool choose_exports(struct run *r, struct srt_error *err)
 						   .body_from_camera = r->rig[c].body_from_camera};
 	unsigned asked = r->ds->exports;
 	bool automatic = asked & SRT_DATASET_EXPORTS_AUTO;
+	/* COLMAP's images.txt and nerfstudio's frames name each frame's image */
+	bool images = false;
+	for (size_t f = 0; f < NFILES; f++)
+		images = images || ((r->files & image_files[f].flag) &&
+				    image_files[f].kind == SRT_OUTPUT_COLOR);
 	for (int f = 0; f < SRT_EXPORT_COUNT; f++) {
 		if (!automatic && !(asked & (1u << f)))
 			continue;
 		struct srt_error why = {0};
-		if (srt_export_check(f, ec, (size_t)r->ncams, &why)) {
+		if ((f == SRT_EXPORT_COLMAP || f == SRT_EXPORT_NERFSTUDIO) && !images) {
+			error_fail(&why, SRT_ERR_INVALID,
+				   "%s export: names each frame's image, and the dataset writes "
+				   "none (its files have neither png nor exr)", srt_export_name(f));
+		} else if (srt_export_check(f, ec, (size_t)r->ncams, &why)) {
 			r->exports |= 1u << f;
-		} else if (automatic) {
+			continue;
+		}
+		if (automatic) {
 			snprintf(r->skipped[f], sizeof r->skipped[f], "%s", why.message);
 		} else {
 			if (err)
@@ -601,7 +617,13 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 	if (!(ds->depth_scale >= 0) || !isfinite(ds->depth_scale))
 		return error_fail(err, SRT_ERR_INVALID, "%s: depth_scale must be finite and >= 0",
 				  ds->dir);
-	if (!load_frames(r, traj, err) || !make_cameras(r, st, err) || !choose_exports(r, err))
+	if (!load_frames(r, traj, err) || !make_cameras(r, st, err))
+		return false;
+	if (r->nframes * (size_t)r->ncams > SRT_DATASET_MAX_IMAGES)
+		return error_fail(err, SRT_ERR_INVALID,
+				  "%s: %zu frames x %d cameras is past the %d images a dataset holds",
+				  ds->dir, r->nframes, r->ncams, SRT_DATASET_MAX_IMAGES);
+	if (!choose_exports(r, err))
 		return false;
 	char *manifest = manifest_text(r, st);
 	if (!manifest)
@@ -620,6 +642,10 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 				continue;
 			snprintf(rel, sizeof rel, "%s/%s", r->rig[c].name, image_files[f].folder);
 			ok = full_path(r, rel, path, err) && make_dirs(path, err);
+			/* what a killed run left mid-write, once for the folder
+			 * (the writes themselves skip the scan) */
+			if (ok)
+				temp_remove_stale_in(path);
 		}
 	char path[PATH_SIZE];
 	if (ok && !resume) {
@@ -627,8 +653,11 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 		ok = join(path, ds->dir, MANIFEST, err);
 		struct temp_output file = {path, write_text, manifest};
 		ok = ok && temp_write_all(&file, 1, err);
-		ok = ok && write_exports(r, err);
 	}
+	/* the exports are a function of dataset.json's content, written all
+	 * or nothing: a resume writes them again, the same bytes, so that one
+	 * a stopped run did not finish is there at the end */
+	ok = ok && write_exports(r, err);
 	free(manifest);
 
 	stats->frames = r->nframes;

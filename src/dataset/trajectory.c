@@ -251,8 +251,10 @@ static bool read_number(struct field f, double *out)
 	return end == buf + f.n;
 }
 
-/* A time stamp: digits with at most one '.' (TUM's seconds), digits only
- * (EuRoC's nanoseconds); no sign, no exponent, at least one digit. */
+/* A time stamp: digits with at most one '.', with digits on both sides of
+ * it (TUM's seconds; "5." and ".5" would name files "000000_5..png" and
+ * "000000_.5.png"), digits only (EuRoC's nanoseconds); no sign, no
+ * exponent. */
 static bool stamp_valid(struct field f, bool integer)
 {
 	size_t digits = 0, points = 0;
@@ -266,6 +268,8 @@ static bool stamp_valid(struct field f, bool integer)
 		else
 			return false;
 	}
+	if (points == 1 && (f.s[0] == '.' || f.s[f.n - 1] == '.'))
+		return false;
 	return digits > 0 && points <= 1;
 }
 
@@ -595,6 +599,12 @@ static bool generator_valid(int n, int min_n, double fps, struct srt_vec3 up,
 	if (!isfinite(fps) || !(fps > 0) || fps > 1e9)
 		return error_fail_field(err, SRT_ERR_INVALID, "fps",
 					"must be a finite number > 0 and at most 1e9, got %g", fps);
+	/* the last stamp at most 1e12 s, so that every stamp's "%.9f" fits
+	 * MAX_STAMP characters */
+	if ((n - 1) / fps > 1e12)
+		return error_fail_field(err, SRT_ERR_INVALID, "fps",
+					"%g puts pose %d at %g s, past 1e12 s", fps, n - 1,
+					(n - 1) / fps);
 	if (!vfinite(up) || vmaxabs(up) == 0)
 		return error_fail_field(err, SRT_ERR_INVALID, "up",
 					"must be finite and not the zero vector");
@@ -608,6 +618,9 @@ static bool append_generated(struct srt_trajectory *t, int i, double fps, struct
 {
 	char stamp[64];
 	int len = snprintf(stamp, sizeof stamp, "%.9f", i / fps);
+	if (len < 0 || len > MAX_STAMP) /* generator_valid bounds i / fps */
+		return error_fail_field(err, SRT_ERR_INVALID, "fps",
+					"pose %d's stamp would pass %d characters", i, MAX_STAMP);
 	if (!append(t, strtod(stamp, NULL), stamp, (size_t)len, p, 0))
 		return error_fail(err, SRT_ERR_NOMEM, "out of memory for a trajectory");
 	return true;

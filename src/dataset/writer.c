@@ -1,5 +1,6 @@
 /* The dataset's writer thread (writer.h): one job at a time, each image's
  * files one output set of srt_write_outputs, all or nothing. */
+#include <signal.h>
 #include <string.h>
 #include <time.h>
 
@@ -29,7 +30,11 @@ static void *writer_main(void *arg)
 		pthread_mutex_unlock(&w->lock);
 		struct srt_error e = {0};
 		double t0 = clock_seconds();
-		bool ok = skip || srt_write_outputs(p->img, p->cam, p->out, p->n, &e);
+		/* the run removed the folders' stale temporaries once, at its start:
+		 * a scan of a folder of 10^5 frames a write would make the run
+		 * quadratic */
+		bool ok = skip || srt_write_outputs_flags(p->img, p->cam, p->out, p->n,
+							  SRT_WRITE_KEEP_STALE, &e);
 		double dt = clock_seconds() - t0;
 		pending_clear(p);
 		pthread_mutex_lock(&w->lock);
@@ -76,7 +81,14 @@ bool writer_start(struct writer *w, struct srt_error *err)
 	*w = (struct writer){0};
 	pthread_mutex_init(&w->lock, NULL);
 	pthread_cond_init(&w->changed, NULL);
-	if (pthread_create(&w->thread, NULL, writer_main, w) != 0) {
+	/* the thread takes no signal: they go to the caller's threads, and a
+	 * write is never interrupted halfway (EINTR) on their account */
+	sigset_t all, old;
+	sigfillset(&all);
+	pthread_sigmask(SIG_BLOCK, &all, &old);
+	int failed = pthread_create(&w->thread, NULL, writer_main, w);
+	pthread_sigmask(SIG_SETMASK, &old, NULL);
+	if (failed) {
 		pthread_mutex_destroy(&w->lock);
 		pthread_cond_destroy(&w->changed);
 		return error_fail(err, SRT_ERR_NOMEM, "dataset: cannot start the writer thread");

@@ -209,7 +209,10 @@ bool srt_write_outputs_flags(const struct srt_image *img, const struct srt_camer
 			files[k] = (struct temp_output){out[k].path, write_output, &ctx[k]};
 		}
 	}
-	ok = ok ? temp_write_all_forced(files, n, flags & SRT_WRITE_FORCE, err)
+	ok = ok ? temp_write_all_flags(files, n,
+					   (flags & SRT_WRITE_FORCE ? TEMP_FORCE : 0) |
+						   (flags & SRT_WRITE_KEEP_STALE ? TEMP_KEEP_STALE : 0),
+					   err)
 		: error_fail(err, SRT_ERR_NOMEM, "out of memory writing images");
 	free(files);
 	free(ctx);

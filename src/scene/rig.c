@@ -122,6 +122,11 @@ int srt_scene_rig_count(const struct srt_scene *s)
 	return s->nrig ? s->nrig : 1;
 }
 
+bool srt_scene_has_rig(const struct srt_scene *s)
+{
+	return s->nrig > 0;
+}
+
 bool srt_scene_rig_camera(const struct srt_scene *s, int index, struct srt_rig_camera *out)
 {
 	if (index < 0 || index >= srt_scene_rig_count(s))
