@@ -454,13 +454,18 @@ static bool parse_name_list(const char *opt, const char *arg, const struct name 
 		fprintf(stderr, "sewerrt: %s: '%s' is not a list of names\n", opt, arg);
 		return false;
 	}
-	for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+	/* every item a name: "a,,b" and "," are refused, not read as fewer */
+	for (char *tok = buf, *next;; tok = next + 1) {
+		next = strchr(tok, ',');
+		if (next)
+			*next = '\0';
 		int v = parse_name(opt, tok, names, n);
 		if (v < 0)
 			return false;
 		*bits |= (unsigned)v;
+		if (!next)
+			return true;
 	}
-	return true;
 }
 
 static bool parse_files(struct options *o, const char *arg)
