@@ -10,13 +10,13 @@
 #                      and so the importer's isolation; part of fuzz-replay
 #                      (FUZZ_MESH_CRASHES=0 leaves them out).
 # Knobs: FUZZ_SECONDS, FUZZ_CC (clang), FUZZ_ARGS (extra libFuzzer flags),
-# FUZZ_HARNESSES (which of scene render mesh to run).
+# FUZZ_HARNESSES (which of scene render mesh trajectory to run).
 
 FUZZ_OUT       ?= $(BUILD)/fuzz
 FUZZ_CC        ?= clang
 FUZZ_SECONDS   ?= 600
 FUZZ_ARGS      ?=
-FUZZ_HARNESSES ?= scene render mesh
+FUZZ_HARNESSES ?= scene render mesh trajectory
 FUZZ_MESH_CRASHES ?= 1
 FUZZ_SAN  := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_OPT  := -O1 -g $(FUZZ_SAN)
@@ -48,6 +48,10 @@ $(FUZZ_OUT)/fuzz_render: $(FUZZ_OUT)/obj/$(FUZZ_DIR)/fuzz_render.o $(FUZZ_COMMON
 $(FUZZ_OUT)/fuzz_mesh: $(FUZZ_OUT)/obj/$(FUZZ_DIR)/fuzz_mesh.o $(FUZZ_COMMON) $(FUZZ_LIB_OBJ)
 	$(FUZZ_CC) $(FUZZ_OPT) -fsanitize=fuzzer $^ -o $@ $(LDLIBS_ALL)
 
+$(FUZZ_OUT)/fuzz_trajectory: $(FUZZ_OUT)/obj/$(FUZZ_DIR)/fuzz_trajectory.o $(FUZZ_COMMON) \
+		$(FUZZ_LIB_OBJ)
+	$(FUZZ_CC) $(FUZZ_OPT) -fsanitize=fuzzer $^ -o $@ $(LDLIBS_ALL)
+
 # The dictionary: the format's keys by hand, the camera's from the registry.
 $(FUZZ_OUT)/gen_dict: $(FUZZ_DIR)/gen_dict.c $(BUILD)/libsewerrt.a
 	@mkdir -p $(dir $@)
@@ -56,7 +60,8 @@ $(FUZZ_OUT)/gen_dict: $(FUZZ_DIR)/gen_dict.c $(BUILD)/libsewerrt.a
 $(FUZZ_OUT)/scene.dict: $(FUZZ_DIR)/scene-format.dict $(FUZZ_OUT)/gen_dict
 	{ cat $(FUZZ_DIR)/scene-format.dict; $(FUZZ_OUT)/gen_dict; } >$@.tmp && mv $@.tmp $@
 
-FUZZ_BINS := $(FUZZ_OUT)/fuzz_scene $(FUZZ_OUT)/fuzz_render $(FUZZ_OUT)/fuzz_mesh
+FUZZ_BINS := $(FUZZ_OUT)/fuzz_scene $(FUZZ_OUT)/fuzz_render $(FUZZ_OUT)/fuzz_mesh \
+	     $(FUZZ_OUT)/fuzz_trajectory
 
 .PHONY: fuzz fuzz-build fuzz-replay fuzz-replay-mesh-crashes
 
@@ -70,9 +75,11 @@ fuzz-build: $(FUZZ_BINS) $(FUZZ_OUT)/scene.dict
 FUZZ_SEEDS_scene  := $(FUZZ_DIR)/corpus/scene
 FUZZ_SEEDS_render := $(FUZZ_DIR)/corpus/scene
 FUZZ_SEEDS_mesh   := $(FUZZ_DIR)/corpus/mesh
+FUZZ_SEEDS_trajectory := $(FUZZ_DIR)/corpus/trajectory
 FUZZ_FLAGS_scene  := -max_len=8192 -timeout=10 -dict=$(FUZZ_OUT)/scene.dict
 FUZZ_FLAGS_render := -max_len=8192 -timeout=10 -dict=$(FUZZ_OUT)/scene.dict
 FUZZ_FLAGS_mesh   := -max_len=16384 -timeout=3 -dict=$(FUZZ_DIR)/mesh.dict
+FUZZ_FLAGS_trajectory := -max_len=8192 -timeout=10 -dict=$(FUZZ_DIR)/trajectory.dict
 # assimp's leaks on failed imports are not sewerrt's (lsan-assimp.supp)
 FUZZ_ENV_mesh     := LSAN_OPTIONS=suppressions=$(abspath $(FUZZ_DIR)/lsan-assimp.supp) \
 		     ASAN_OPTIONS=fast_unwind_on_malloc=0
@@ -92,6 +99,7 @@ FUZZ_UBSAN := UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 FUZZ_MODE_scene  :=
 FUZZ_MODE_render :=
 FUZZ_MODE_mesh   := -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1
+FUZZ_MODE_trajectory :=
 fuzz: fuzz-build
 	@for h in $(FUZZ_HARNESSES); do \
 		mkdir -p $(FUZZ_OUT)/corpus/$$h $(FUZZ_OUT)/findings/$$h; \
@@ -99,6 +107,7 @@ fuzz: fuzz-build
 		scene) seeds="$(FUZZ_SEEDS_scene)"; flags="$(FUZZ_FLAGS_scene) $(FUZZ_MODE_scene)"; env=;; \
 		render) seeds="$(FUZZ_SEEDS_render)"; flags="$(FUZZ_FLAGS_render) $(FUZZ_MODE_render)"; env=;; \
 		mesh) seeds="$(FUZZ_SEEDS_mesh)"; flags="$(FUZZ_FLAGS_mesh) $(FUZZ_MODE_mesh)"; env="$(FUZZ_ENV_mesh)";; \
+		trajectory) seeds="$(FUZZ_SEEDS_trajectory)"; flags="$(FUZZ_FLAGS_trajectory) $(FUZZ_MODE_trajectory)"; env=;; \
 		esac; \
 		echo "fuzz: $$h for $(FUZZ_SECONDS) s, log in $(FUZZ_OUT)/$$h.log"; \
 		timeout -k 30 $$(($(FUZZ_SECONDS) + 300)) \
@@ -117,15 +126,19 @@ fuzz: fuzz-build
 FUZZ_REPLAY_scene := $(wildcard $(FUZZ_DIR)/corpus/scene/*) $(wildcard $(FUZZ_DIR)/crashes-found/scene/*)
 FUZZ_REPLAY_render := $(wildcard $(FUZZ_DIR)/corpus/scene/*) $(wildcard $(FUZZ_DIR)/crashes-found/render/*)
 FUZZ_REPLAY_mesh := $(wildcard $(FUZZ_DIR)/corpus/mesh/*) $(wildcard $(FUZZ_DIR)/crashes-found/mesh/*)
+FUZZ_REPLAY_trajectory := $(wildcard $(FUZZ_DIR)/corpus/trajectory/*) \
+			  $(wildcard $(FUZZ_DIR)/crashes-found/trajectory/*)
 
 fuzz-replay: fuzz-build $(if $(filter 1,$(FUZZ_MESH_CRASHES)),fuzz-replay-mesh-crashes)
-	@echo "fuzz-replay: $(words $(FUZZ_REPLAY_scene)) scenes, $(words $(FUZZ_REPLAY_render)) renders, $(words $(FUZZ_REPLAY_mesh)) meshes"
+	@echo "fuzz-replay: $(words $(FUZZ_REPLAY_scene)) scenes, $(words $(FUZZ_REPLAY_render)) renders, $(words $(FUZZ_REPLAY_mesh)) meshes, $(words $(FUZZ_REPLAY_trajectory)) trajectories"
 	@$(FUZZ_UBSAN) $(FUZZ_OUT)/fuzz_scene -timeout=10 $(FUZZ_REPLAY_scene) \
 		2>$(FUZZ_OUT)/replay-scene.log || { tail -n 40 $(FUZZ_OUT)/replay-scene.log; exit 1; }
 	@$(FUZZ_UBSAN) $(FUZZ_OUT)/fuzz_render -timeout=20 $(FUZZ_REPLAY_render) \
 		2>$(FUZZ_OUT)/replay-render.log || { tail -n 40 $(FUZZ_OUT)/replay-render.log; exit 1; }
 	@$(FUZZ_ENV_mesh) $(FUZZ_UBSAN) $(FUZZ_OUT)/fuzz_mesh -timeout=20 $(FUZZ_REPLAY_mesh) \
 		2>$(FUZZ_OUT)/replay-mesh.log || { tail -n 40 $(FUZZ_OUT)/replay-mesh.log; exit 1; }
+	@$(FUZZ_UBSAN) $(FUZZ_OUT)/fuzz_trajectory -timeout=10 $(FUZZ_REPLAY_trajectory) \
+		2>$(FUZZ_OUT)/replay-trajectory.log || { tail -n 40 $(FUZZ_OUT)/replay-trajectory.log; exit 1; }
 	@echo "fuzz-replay: every input passed its harnesses under ASan+UBSan+LSan"
 
 # Crash libassimp (SIGSEGV, SIGBUS, abort, endless loops): each must come
