@@ -26,8 +26,10 @@
 #include "core/clock.h"
 #include "camera/camera.h"
 #include "core/error.h"
+#include "core/folder.h"
 #include "core/temp_file.h"
 #include "dataset/writer.h"
+#include "load/file_check.h"
 
 #define MANIFEST "dataset.json"
 
@@ -81,29 +83,6 @@ static bool join(char *out, const char *a, const char *b, struct srt_error *err)
 	int n = snprintf(out, PATH_SIZE, "%s/%s", a, b);
 	return (n > 0 && n < PATH_SIZE) ||
 	       error_fail(err, SRT_ERR_INVALID, "%s: the path %s/%s is too long", a, a, b);
-}
-
-/* mkdir -p: each missing folder of path in turn. */
-static bool make_dirs(const char *path, struct srt_error *err)
-{
-	char buf[PATH_SIZE];
-	if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
-		return error_fail(err, SRT_ERR_INVALID, "%s: path too long", path);
-	for (char *p = buf + 1;; p++) {
-		if (*p != '/' && *p != '\0')
-			continue;
-		char c = *p;
-		*p = '\0';
-		struct stat s;
-		if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-			return error_fail(err, SRT_ERR_IO, "%s: cannot make the folder: %s", buf,
-					  strerror(errno));
-		if (stat(buf, &s) != 0 || !S_ISDIR(s.st_mode))
-			return error_fail(err, SRT_ERR_IO, "%s: is not a folder", buf);
-		*p = c;
-		if (c == '\0')
-			return true;
-	}
 }
 
 /* INDEX_STAMP, the name of frame i's files. */
@@ -239,47 +218,7 @@ static bool write_text(FILE *f, const char *path, void *ctx, struct srt_error *e
 	       error_fail(err, SRT_ERR_IO, "%s: write failed: %s", path, strerror(errno));
 }
 
-static char *read_small_file(const char *path)
-{
-	FILE *f = fopen(path, "rb");
-	if (!f)
-		return NULL;
-	size_t cap = 1 << 16, len = 0;
-	char *buf = malloc(cap);
-	while (buf) {
-		len += fread(buf + len, 1, cap - len - 1, f);
-		if (len < cap - 1)
-			break;
-		if (cap > ((size_t)1 << 30)) { /* no manifest is a gigabyte */
-			free(buf);
-			buf = NULL;
-			break;
-		}
-		char *bigger = realloc(buf, cap *= 2);
-		if (!bigger)
-			free(buf);
-		buf = bigger;
-	}
-	if (buf)
-		buf[len] = '\0';
-	fclose(f);
-	return buf;
-}
-
 /* ---- the folder --------------------------------------------------------- */
-
-static bool folder_empty(const char *dir)
-{
-	DIR *d = opendir(dir);
-	if (!d)
-		return true;
-	struct dirent *e;
-	bool empty = true;
-	while (empty && (e = readdir(d)))
-		empty = !strcmp(e->d_name, ".") || !strcmp(e->d_name, "..");
-	closedir(d);
-	return empty;
-}
 
 /* A frame file's name: six or more digits, '_', a stamp, .png or .exr. */
 static bool frame_file_name(const char *name)
@@ -346,7 +285,11 @@ static bool check_folder(const struct run *r, const char *manifest, char **old_t
 		return error_fail(err, SRT_ERR_INVALID, "%s: is not a folder", dir);
 	bool resume = r->ds->flags & SRT_DATASET_RESUME;
 	bool overwrite = r->ds->flags & SRT_DATASET_OVERWRITE;
-	*old_text = exists(path) ? read_small_file(path) : NULL;
+	size_t old_len;
+	/* one that cannot be read holds no dataset, as one that is not there */
+	*old_text = exists(path) ? file_read_text(path, "the dataset's description", 1u << 30,
+						   &old_len, NULL)
+				 : NULL;
 	if (*old_text) {
 		/* the file is the text and a newline (write_text) */
 		size_t len = strlen(manifest);
@@ -631,7 +574,7 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 	char *old = NULL;
 	bool ok = check_folder(r, manifest, &old, err);
 	bool resume = ok && old && (ds->flags & SRT_DATASET_RESUME);
-	ok = ok && make_dirs(ds->dir, err);
+	ok = ok && folder_make(ds->dir, err);
 	if (ok && old && !resume)
 		ok = remove_old(ds->dir, old, err);
 	free(old);
@@ -641,7 +584,7 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 			if (!(r->files & image_files[f].flag))
 				continue;
 			snprintf(rel, sizeof rel, "%s/%s", r->rig[c].name, image_files[f].folder);
-			ok = full_path(r, rel, path, err) && make_dirs(path, err);
+			ok = full_path(r, rel, path, err) && folder_make(path, err);
 			/* what a killed run left mid-write, once for the folder
 			 * (the writes themselves skip the scan) */
 			if (ok)

@@ -6,10 +6,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "camera/model.h"
 #include "core/error.h"
+#include "core/folder.h"
 #include "core/temp_file.h"
 #include "dataset/export_format.h"
 
@@ -126,25 +126,7 @@ char *export_path(const char *dir, const char *rel, struct srt_error *err)
 bool export_make_folders(const char *dir, const char *rel, struct srt_error *err)
 {
 	char *path = export_path(dir, rel, err);
-	if (!path)
-		return false;
-	bool ok = true;
-	/* each prefix of rel in turn: dir/a, dir/a/b, ... */
-	for (char *s = path + strlen(path) - strlen(rel); ok; s++) {
-		if (*s != '/' && *s != '\0')
-			continue;
-		char c = *s;
-		*s = '\0';
-		struct stat st;
-		if (mkdir(path, 0777) != 0 && errno != EEXIST)
-			ok = error_fail(err, SRT_ERR_IO, "%s: cannot create the folder: %s", path,
-					strerror(errno));
-		else if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode))
-			ok = error_fail(err, SRT_ERR_IO, "%s: is not a folder", path);
-		*s = c;
-		if (!c)
-			break;
-	}
+	bool ok = path && folder_make(path, err);
 	free(path);
 	return ok;
 }
