@@ -15,7 +15,8 @@
  * Told apart by content: a pose line holding a comma is EuRoC's. Every
  * line is checked (count of numbers, each a finite number, the stamp's
  * form, the quaternion's norm, increasing stamps) and a failure names the
- * file, the line and the column: "poses.txt:12: qw: ...". */
+ * file, the line and the column: "poses.txt:12: qw: ...". The generators
+ * are in trajectory_gen.c. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -23,6 +24,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "dataset/trajectory.h"
 #include "load/file_check.h"
 #include "math/pose.h"
 
@@ -32,15 +34,13 @@
 /* a pose line is under 100 bytes; EuRoC's 17 columns under 300 */
 #define MAX_LINE_BYTES 4096
 /* what a generator makes, and a file holds */
-#define MAX_POSES 10000000
+#define MAX_POSES TRAJECTORY_MAX_POSES
 /* EuRoC's CSV may carry more columns after the pose; this many at most */
 #define MAX_COLUMNS 64
 /* a time stamp's text: TUM's "1305031102.175304", EuRoC's 19 digits */
-#define MAX_STAMP 40
+#define MAX_STAMP TRAJECTORY_MAX_STAMP
 /* the norm a unit quaternion may be off by, as written */
 #define NORM_TOLERANCE 1e-6
-
-#define PI 3.14159265358979323846
 
 struct srt_trajectory {
 	size_t n, cap;
@@ -56,7 +56,7 @@ struct srt_trajectory {
 
 enum format { FORMAT_UNKNOWN, FORMAT_TUM, FORMAT_EUROC };
 
-static struct srt_trajectory *trajectory_new(struct srt_error *err)
+struct srt_trajectory *trajectory_new(struct srt_error *err)
 {
 	struct srt_trajectory *t = calloc(1, sizeof *t);
 	if (!t)
@@ -85,9 +85,8 @@ static bool grow(void **p, size_t cap, size_t elem)
 	return true;
 }
 
-/* Appends a pose; false when out of memory. */
-static bool append(struct srt_trajectory *t, double seconds, const char *stamp,
-		   size_t stamp_len, struct srt_pose pose, int line)
+bool trajectory_append(struct srt_trajectory *t, double seconds, const char *stamp,
+		       size_t stamp_len, struct srt_pose pose, int line)
 {
 	if (t->n == t->cap) {
 		size_t nc = t->cap ? t->cap * 2 : 256;
@@ -470,7 +469,7 @@ static bool read_pose_line(struct reader *r, int line, const char *s, size_t n)
 	}
 	if (r->t->n == MAX_POSES)
 		return fail_at(r->err, r->path, line, "", "over %d poses", MAX_POSES);
-	if (!append(r->t, seconds, stamp, f[0].n, p, line))
+	if (!trajectory_append(r->t, seconds, stamp, f[0].n, p, line))
 		return error_fail(r->err, SRT_ERR_NOMEM, "%s: out of memory", r->path);
 	r->prev_line = line;
 	return true;
@@ -538,202 +537,4 @@ struct srt_trajectory *srt_trajectory_load(const char *path, unsigned flags,
 		return NULL;
 	}
 	return r.t;
-}
-
-/* ---- generators ------------------------------------------------------------- */
-
-static struct srt_vec3 vsub(struct srt_vec3 a, struct srt_vec3 b)
-{
-	return (struct srt_vec3){a.x - b.x, a.y - b.y, a.z - b.z};
-}
-
-static struct srt_vec3 vcross(struct srt_vec3 a, struct srt_vec3 b)
-{
-	return (struct srt_vec3){a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z,
-				 a.x * b.y - a.y * b.x};
-}
-
-static double vdot(struct srt_vec3 a, struct srt_vec3 b)
-{
-	return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-
-static double vmaxabs(struct srt_vec3 a)
-{
-	return fmax(fabs(a.x), fmax(fabs(a.y), fabs(a.z)));
-}
-
-/* a / |a|, scaled first so that no square overflows; a must be non-zero */
-static struct srt_vec3 vnorm(struct srt_vec3 a)
-{
-	double m = vmaxabs(a);
-	struct srt_vec3 b = {a.x / m, a.y / m, a.z / m};
-	double l = sqrt(vdot(b, b));
-	return (struct srt_vec3){b.x / l, b.y / l, b.z / l};
-}
-
-static bool vfinite(struct srt_vec3 a)
-{
-	return isfinite(a.x) && isfinite(a.y) && isfinite(a.z);
-}
-
-/* The camera-frame orientation looking along fwd with up up (both unit,
- * not parallel): x right = fwd x up, y down = fwd x right, z = fwd, as
- * the camera's own set-up makes them. */
-static void look_rotation(struct srt_vec3 fwd, struct srt_vec3 up, double q[4])
-{
-	struct srt_vec3 right = vnorm(vcross(fwd, up)), down = vcross(fwd, right);
-	double r[3][3] = {{right.x, down.x, fwd.x}, {right.y, down.y, fwd.y},
-			  {right.z, down.z, fwd.z}};
-	pose_quat_from_rotation(r, q);
-}
-
-/* The common checks of a generator's n, fps and up. */
-static bool generator_valid(int n, int min_n, double fps, struct srt_vec3 up,
-			    struct srt_error *err)
-{
-	if (n < min_n || n > MAX_POSES)
-		return error_fail_field(err, SRT_ERR_INVALID, "n",
-					"must be from %d to %d poses, got %d", min_n, MAX_POSES, n);
-	/* stamps are written with 9 decimals: a frame at least 1 ns apart */
-	if (!isfinite(fps) || !(fps > 0) || fps > 1e9)
-		return error_fail_field(err, SRT_ERR_INVALID, "fps",
-					"must be a finite number > 0 and at most 1e9, got %g", fps);
-	/* the last stamp at most 1e12 s, so that every stamp's "%.9f" fits
-	 * MAX_STAMP characters */
-	if ((n - 1) / fps > 1e12)
-		return error_fail_field(err, SRT_ERR_INVALID, "fps",
-					"%g puts pose %d at %g s, past 1e12 s", fps, n - 1,
-					(n - 1) / fps);
-	if (!vfinite(up) || vmaxabs(up) == 0)
-		return error_fail_field(err, SRT_ERR_INVALID, "up",
-					"must be finite and not the zero vector");
-	return true;
-}
-
-/* Appends pose i at time i / fps, its stamp "%.9f" of that, and seconds
- * read back from the stamp, so that time and text agree. */
-static bool append_generated(struct srt_trajectory *t, int i, double fps, struct srt_pose p,
-			     struct srt_error *err)
-{
-	char stamp[64];
-	int len = snprintf(stamp, sizeof stamp, "%.9f", i / fps);
-	if (len < 0 || len > MAX_STAMP) /* generator_valid bounds i / fps */
-		return error_fail_field(err, SRT_ERR_INVALID, "fps",
-					"pose %d's stamp would pass %d characters", i, MAX_STAMP);
-	if (!append(t, strtod(stamp, NULL), stamp, (size_t)len, p, 0))
-		return error_fail(err, SRT_ERR_NOMEM, "out of memory for a trajectory");
-	return true;
-}
-
-static bool coord_ok(struct srt_vec3 a)
-{
-	return vfinite(a) && vmaxabs(a) <= SRT_MAX_COORD;
-}
-
-struct srt_trajectory *srt_trajectory_orbit(struct srt_vec3 center, double radius,
-					    double height, struct srt_vec3 up, int n,
-					    double fps, struct srt_error *err)
-{
-	error_clear(err);
-	if (!generator_valid(n, 1, fps, up, err))
-		return NULL;
-	if (!coord_ok(center)) {
-		error_fail_field(err, SRT_ERR_INVALID, "center", "must be finite, within +-%g",
-				 SRT_MAX_COORD);
-		return NULL;
-	}
-	if (!isfinite(radius) || !(radius > 0) || radius > SRT_MAX_COORD) {
-		error_fail_field(err, SRT_ERR_INVALID, "radius",
-				 "must be a finite number > 0 and at most %g, got %g",
-				 SRT_MAX_COORD, radius);
-		return NULL;
-	}
-	if (!isfinite(height) || fabs(height) > SRT_MAX_COORD) {
-		error_fail_field(err, SRT_ERR_INVALID, "height", "must be finite, within +-%g",
-				 SRT_MAX_COORD);
-		return NULL;
-	}
-	struct srt_trajectory *t = trajectory_new(err);
-	if (!t)
-		return NULL;
-	/* the circle's plane: e1 the world's z (x when up is near z) made
-	 * normal to up, e2 = up x e1, so the orbit starts on e1 and turns
-	 * counter-clockwise seen from up's side (right-handed about up) */
-	struct srt_vec3 u = vnorm(up);
-	struct srt_vec3 a = fabs(u.z) > 0.9 ? (struct srt_vec3){1, 0, 0}
-					    : (struct srt_vec3){0, 0, 1};
-	double d = vdot(a, u);
-	struct srt_vec3 e1 = vnorm((struct srt_vec3){a.x - d * u.x, a.y - d * u.y, a.z - d * u.z});
-	struct srt_vec3 e2 = vcross(u, e1);
-	for (int i = 0; i < n; i++) {
-		double phi = 2 * PI * i / n, c = cos(phi), s = sin(phi);
-		struct srt_pose p = {.t = {
-			center.x + radius * (c * e1.x + s * e2.x) + height * u.x,
-			center.y + radius * (c * e1.y + s * e2.y) + height * u.y,
-			center.z + radius * (c * e1.z + s * e2.z) + height * u.z,
-		}};
-		struct srt_vec3 fwd = vsub(center, p.t);
-		struct srt_vec3 side = vfinite(fwd) && vmaxabs(fwd) > 0
-					       ? vcross(vnorm(fwd), u)
-					       : (struct srt_vec3){0, 0, 0};
-		/* looking along up (a radius lost beside the height) has no
-		 * "right": 1e-9 rad is parallel, as the camera's set-up says */
-		if (!vfinite(p.t) || !(sqrt(vdot(side, side)) > 1e-9)) {
-			error_fail_field(err, SRT_ERR_INVALID, "radius",
-					 "%g beside height %g puts pose %d looking along up", radius,
-					 height, i);
-			srt_trajectory_destroy(t);
-			return NULL;
-		}
-		look_rotation(vnorm(fwd), u, p.q);
-		if (!append_generated(t, i, fps, p, err)) {
-			srt_trajectory_destroy(t);
-			return NULL;
-		}
-	}
-	return t;
-}
-
-struct srt_trajectory *srt_trajectory_line(struct srt_vec3 a, struct srt_vec3 b,
-					   struct srt_vec3 up, int n, double fps,
-					   struct srt_error *err)
-{
-	error_clear(err);
-	if (!generator_valid(n, 2, fps, up, err))
-		return NULL;
-	if (!coord_ok(a) || !coord_ok(b)) {
-		error_fail_field(err, SRT_ERR_INVALID, coord_ok(a) ? "b" : "a",
-				 "must be finite, within +-%g", SRT_MAX_COORD);
-		return NULL;
-	}
-	struct srt_vec3 d = vsub(b, a);
-	if (!vfinite(d) || vmaxabs(d) == 0) {
-		error_fail_field(err, SRT_ERR_INVALID, "b",
-				 "must differ from a (the line's direction is b - a)");
-		return NULL;
-	}
-	struct srt_vec3 fwd = vnorm(d), u = vnorm(up);
-	/* |fwd x up| = sin(angle): 1e-9 rad is parallel, as the camera says */
-	struct srt_vec3 side = vcross(fwd, u);
-	if (!(sqrt(vdot(side, side)) > 1e-9)) {
-		error_fail_field(err, SRT_ERR_INVALID, "up", "is parallel to the line b - a");
-		return NULL;
-	}
-	struct srt_trajectory *t = trajectory_new(err);
-	if (!t)
-		return NULL;
-	struct srt_pose p;
-	look_rotation(fwd, u, p.q);
-	for (int i = 0; i < n; i++) {
-		/* (1 - s) a + s b: a and b exactly at the ends */
-		double s = (double)i / (n - 1);
-		p.t = (struct srt_vec3){(1 - s) * a.x + s * b.x, (1 - s) * a.y + s * b.y,
-					(1 - s) * a.z + s * b.z};
-		if (!append_generated(t, i, fps, p, err)) {
-			srt_trajectory_destroy(t);
-			return NULL;
-		}
-	}
-	return t;
 }
