@@ -78,6 +78,10 @@ bool options_apply(const struct options *o, struct srt_camera_desc *cam,
 const char *options_option_for(const struct options *o, enum srt_camera_kind kind,
 			       const char *field);
 
+/* The command-line option of a camera parameter: its group's or its own
+ * key, '_' written '-' ("focus_distance": focus-distance). */
+void cli_option_name(const struct srt_camera_param *p, char *buf, size_t size);
+
 /* The adaptive threshold --adaptive takes without a value. */
 #define CLI_ADAPTIVE_DEFAULT 0.03
 
