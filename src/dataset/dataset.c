@@ -348,8 +348,7 @@ static bool render_image(struct run *r, const struct srt_render_settings *base, 
 			 struct srt_dataset_stats *stats, struct srt_error *err)
 {
 	struct srt_camera_desc desc;
-	int cw, ch;
-	if (!srt_scene_rig_camera_at(r->scene, c, r->frames[i].body, &desc, &cw, &ch, err))
+	if (!srt_scene_rig_camera_at(r->scene, c, r->frames[i].body, &desc, NULL, NULL, err))
 		return false;
 	struct srt_render_settings st = *base;
 	st.width = r->width[c];
@@ -448,11 +447,8 @@ static bool make_cameras(struct run *r, const struct srt_render_settings *st,
 		if (!srt_scene_rig_camera(r->scene, c, &r->rig[c]))
 			return error_fail(err, SRT_ERR_STATE, "rig camera %d is missing", c);
 		struct srt_camera_desc d;
-		int w, h;
-		if (!srt_scene_rig_camera_at(r->scene, c, srt_pose_identity(), &d, &w, &h, err))
+		if (!srt_scene_rig_camera_at(r->scene, c, srt_pose_identity(), &d, NULL, NULL, err))
 			return false;
-		(void)w;
-		(void)h;
 		/* the camera's own size, else the settings' */
 		r->width[c] = r->rig[c].width > 0 ? r->rig[c].width : st->width;
 		r->height[c] = r->rig[c].height > 0 ? r->rig[c].height : st->height;

@@ -43,7 +43,6 @@ static void *writer_main(void *arg)
 			w->failed = true;
 			w->err = e;
 		}
-		w->written += ok && !skip;
 		w->job = NULL;
 		pthread_cond_broadcast(&w->changed);
 	}

@@ -15,7 +15,8 @@
 /* One image's files, handed to the writer: the render of image i + 1
  * goes on while image i is encoded (PNG, OpenEXR's ZIP), so the encoders
  * cost the run little beyond the render. Two slots alternate: one being
- * written, one being filled. Each image is written whole, as before. */
+ * written, one being filled. Each image's files are one output set, all
+ * or nothing. */
 struct pending {
 	struct srt_image *img;
 	struct srt_camera *cam;
@@ -32,7 +33,6 @@ struct writer {
 	bool quit, failed;
 	struct srt_error err;
 	double seconds;
-	size_t written;
 };
 
 /* Frees p's image and camera. */
