@@ -68,7 +68,7 @@ static bool file_checksum(const char *path, uint64_t *sum)
 	FILE *f = fopen(path, "rb");
 	if (!f)
 		return false;
-	uint64_t h = 1469598103934665603ull;
+	uint64_t h = 14695981039346656037ull; /* the 64-bit offset basis */
 	unsigned char buf[65536];
 	size_t n;
 	while ((n = fread(buf, 1, sizeof buf, f)) > 0)
