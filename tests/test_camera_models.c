@@ -42,12 +42,6 @@ static bool make(struct camera *cam, struct srt_camera_desc d, int w, int h)
 	return true;
 }
 
-/* The angle between two directions, accurate at small angles. */
-static double angle(struct vec3 a, struct vec3 b)
-{
-	return atan2(v3_len(v3_cross(a, b)), v3_dot(a, b));
-}
-
 /* ---- the parameter sets ---------------------------------------------------- */
 
 struct model_case {
@@ -245,7 +239,7 @@ static void round_trip_direction(void)
 				struct vec3 off = v3_sub(p, r.origin);
 				e = v3_len(v3_cross(off, r.dir)) / fmax(1.0, v3_len(off));
 			} else {
-				e = angle(r.dir, dir);
+				e = v3_angle(r.dir, dir);
 			}
 			worst = fmax(worst, e);
 			if (!(e <= 1e-9))
@@ -279,7 +273,7 @@ static void expect_pixel(const struct camera *cam, struct vec3 dir, double wx, d
 	CHECK_NEAR(py, wy, 1e-9);
 	struct ray r;
 	if (CHECK(camera_generate(cam, wx, wy, 0.5, 0.5, &r)))
-		CHECK_NEAR(angle(r.dir, v3_norm(dir)), 0, 1e-12);
+		CHECK_NEAR(v3_angle(r.dir, v3_norm(dir)), 0, 1e-12);
 }
 
 static void hand_fisheye_laws(void)
@@ -522,7 +516,7 @@ static void thesis_models_as_vision_models(void)
 		struct ray ra, rb;
 		if (!camera_generate(&a, px, py, 0.5, 0.5, &ra) ||
 		    !camera_generate(&b, px, py, 0.5, 0.5, &rb) ||
-		    angle(ra.dir, rb.dir) > 1e-14 || v3_len(v3_sub(ra.origin, rb.origin)) > 1e-14)
+		    v3_angle(ra.dir, rb.dir) > 1e-14 || v3_len(v3_sub(ra.origin, rb.origin)) > 1e-14)
 			bad++;
 	}
 	CHECK(bad == 0);
@@ -539,7 +533,7 @@ static void thesis_models_as_vision_models(void)
 		struct ray ra, rb;
 		bool ga = camera_generate(&a, px, py, 0.5, 0.5, &ra);
 		bool gb = camera_generate(&b, px, py, 0.5, 0.5, &rb);
-		if (ga != gb || (ga && angle(ra.dir, rb.dir) > 1e-14))
+		if (ga != gb || (ga && v3_angle(ra.dir, rb.dir) > 1e-14))
 			bad++;
 	}
 	CHECK(bad == 0);
@@ -657,7 +651,7 @@ static void thin_lens_converges(void)
 	CHECK(camera_generate(&c, 100.5, 60.5, 0.5, 0.5, &a));
 	CHECK(camera_generate(&pin, 100.5, 60.5, 0.5, 0.5, &b));
 	CHECK_VEC(a.origin, b.origin.x, b.origin.y, b.origin.z, 1e-12);
-	CHECK(angle(a.dir, b.dir) < 1e-12);
+	CHECK(v3_angle(a.dir, b.dir) < 1e-12);
 	double px, py;
 	CHECK(camera_project(&c, ray_at(&b, 3), &px, &py));
 	CHECK_NEAR(px, 100.5, 1e-6);

@@ -63,16 +63,6 @@ static bool unproject(const struct camera *cam, double px, double py, struct vec
 	return camera_model_mei.unproject(cam, px, py, d);
 }
 
-static double angle(struct vec3 a, struct vec3 b)
-{
-	return atan2(v3_len(v3_cross(a, b)), v3_dot(a, b));
-}
-
-static double theta_of(struct vec3 d)
-{
-	return atan2(hypot(d.x, d.y), d.z);
-}
-
 static struct vec3 sphere_dir(struct test_rng *rng)
 {
 	double z = 2 * test_rand(rng) - 1, phi = 2 * PI * test_rand(rng);
@@ -88,7 +78,7 @@ static void expect_pixel(const struct camera *cam, struct vec3 dir, double wx, d
 	CHECK_NEAR(py, wy, 1e-9);
 	struct vec3 back;
 	if (CHECK(unproject(cam, wx, wy, &back)))
-		CHECK_NEAR(angle(back, dir), 0, 1e-12);
+		CHECK_NEAR(v3_angle(back, dir), 0, 1e-12);
 }
 
 /* ---- values worked out by hand ------------------------------------------- */
@@ -151,7 +141,7 @@ static void hand_values(void)
 		struct vec3 dir;
 		CHECK(unproject(&cam, 200 + 57.73, 200, &dir));
 		/* r(theta) is flat at the fold: 1e-4 px inside it is 119.34 degrees */
-		CHECK(theta_of(dir) > 2 * PI / 3 - 0.02 && theta_of(dir) < 2 * PI / 3);
+		CHECK(camera_theta_of(dir) > 2 * PI / 3 - 0.02 && camera_theta_of(dir) < 2 * PI / 3);
 		CHECK(!unproject(&cam, 200 + 57.74, 200, &dir));
 	}
 }
@@ -335,7 +325,7 @@ static void ucm_is_mei_without_distortion(void)
 			b = camera_eucm_unproject(&ucm, px, py, &rb);
 			CHECK(a == b);
 			if (a && b)
-				CHECK_NEAR(angle(ra, rb), 0, 1e-12);
+				CHECK_NEAR(v3_angle(ra, rb), 0, 1e-12);
 		}
 		CHECK(both > 1000);
 
@@ -452,7 +442,7 @@ static void round_trip_directions(void)
 			seen++;
 			behind += dir.z < 0;
 			struct vec3 back;
-			double e = unproject(&cam, px, py, &back) ? angle(back, dir) : INFINITY;
+			double e = unproject(&cam, px, py, &back) ? v3_angle(back, dir) : INFINITY;
 			worst = fmax(worst, e);
 			bad += !(e <= 1e-9);
 		}
@@ -485,7 +475,7 @@ static void field_edges(void)
 		CHECK(!project(&cam, at_theta(2 * PI / 3 + 1e-6, 0.3), &px, &py));
 		/* far out in the image, still a ray, just inside the field */
 		CHECK(unproject(&cam, 200 + 1e7, 200, &dir));
-		CHECK(theta_of(dir) < 2 * PI / 3 && theta_of(dir) > 2 * PI / 3 - 1e-4);
+		CHECK(camera_theta_of(dir) < 2 * PI / 3 && camera_theta_of(dir) > 2 * PI / 3 - 1e-4);
 	}
 	/* xi = 0: the pinhole sees only z > 0 */
 	d = mei_desc(0);
@@ -544,7 +534,7 @@ static void nothing_outside(void)
 			if (!unproject(&cam, px, py, &dir))
 				continue;
 			double len = v3_len(dir);
-			bad += !v3_finite(dir) || !(len > 0) || !(theta_of(dir) <= cam.theta_max) ||
+			bad += !v3_finite(dir) || !(len > 0) || !(camera_theta_of(dir) <= cam.theta_max) ||
 			       !(dir.z / len > -cam.w_valid);
 		}
 		if (!CHECK(bad == 0))
@@ -806,7 +796,7 @@ static void public_api_round_trips(void)
 			continue;
 		seen++;
 		bool ok = srt_camera_ray(cam, px, py, 0.5, 0.5, &o, &d);
-		double e = ok ? angle(v3(d.x, d.y, d.z), dir) : INFINITY;
+		double e = ok ? v3_angle(v3(d.x, d.y, d.z), dir) : INFINITY;
 		bad += !(e <= 1e-9) || !(o.x == 3 && o.y == -2 && o.z == 7);
 	}
 	CHECK(bad == 0);

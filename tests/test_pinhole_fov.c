@@ -69,16 +69,6 @@ static bool make_fov(struct camera *cam, struct srt_camera_desc d, int width, in
 	return true;
 }
 
-static double angle(struct vec3 a, struct vec3 b)
-{
-	return atan2(v3_len(v3_cross(a, b)), v3_dot(a, b));
-}
-
-static double theta_of(struct vec3 d)
-{
-	return atan2(hypot(d.x, d.y), d.z);
-}
-
 /* ---- the paper's radial map, by hand ---------------------------------------- */
 
 /* r_d = atan(2 r_u tan(w/2)) / w:
@@ -146,7 +136,7 @@ static void expect_scaled(const struct camera *cam, struct vec3 dir, double scal
 	CHECK_NEAR(py, wy, 1e-10);
 	struct vec3 back = v3(NAN, NAN, NAN);
 	if (CHECK(M.unproject(cam, wx, wy, &back)))
-		CHECK_NEAR(angle(back, dir), 0, 1e-13);
+		CHECK_NEAR(v3_angle(back, dir), 0, 1e-13);
 }
 
 static void expect(const struct camera *cam, struct vec3 dir, double wx, double wy)
@@ -265,7 +255,7 @@ static void basalt_and_kalibr(void)
 			double k = sin(r * w) / (2 * r * tw);
 			struct vec3 db = v3(mx * k, my * k, cos(r * w)), ours;
 			if (CHECK(M.unproject(&cam, ub + 0.5, vb + 0.5, &ours)))
-				worst_u = fmax(worst_u, angle(ours, db));
+				worst_u = fmax(worst_u, v3_angle(ours, db));
 		}
 		if (!CHECK(compared > 2000) || !CHECK(kalibr > 1000) || !CHECK(worst_b <= 1e-9) ||
 		    !CHECK(worst_k <= 1e-9) || !CHECK(worst_u <= 1e-12))
@@ -334,7 +324,7 @@ static void round_trip_direction(void)
 			seen++;
 			behind += z < 0;
 			double e = M.unproject(&cam, px, py, &back) && v3_finite(back)
-					   ? angle(back, d)
+					   ? v3_angle(back, d)
 					   : INFINITY;
 			worst = fmax(worst, e);
 			bad += !(e <= 1e-9);
@@ -400,7 +390,7 @@ static void field_limit(void)
 	CHECK_NEAR(cam.radius_max, rd, 1e-15);
 	struct vec3 d;
 	CHECK(M.unproject(&cam, 400 + 200 * rd * (1 - 1e-9), 400, &d));
-	CHECK_NEAR(theta_of(d), 100 * PI / 180, 1e-6);
+	CHECK_NEAR(camera_theta_of(d), 100 * PI / 180, 1e-6);
 	CHECK(!M.unproject(&cam, 400 + 200 * rd * (1 + 1e-9), 400, &d));
 	CHECK(!M.unproject(&cam, 400, 400 - 200 * rd * 1.01, &d));
 	/* bad input */
@@ -428,7 +418,7 @@ static void straight_back(void)
 		CHECK(rd < PI / 0.9);
 		CHECK_NEAR(rd, (PI - 2 * tan(0.45) * sqrt(5e-12)) / 0.9, 1e-12);
 		CHECK(M.unproject(&cam, px, py, &back));
-		CHECK_NEAR(angle(back, d), 0, 1e-9);
+		CHECK_NEAR(v3_angle(back, d), 0, 1e-9);
 	}
 	/* the rim itself, r_d = pi / w, has no ray */
 	CHECK(!M.unproject(&cam, 200 + 100 * PI / 0.9, 200, &back));
@@ -702,7 +692,7 @@ static void public_round_trips(void)
 		seen++;
 		behind += v3_dot(u, fwd) < 0;
 		double e = srt_camera_ray(cam, px, py, 0.5, 0.5, &o, &dir)
-				   ? angle(v3(dir.x, dir.y, dir.z), u)
+				   ? v3_angle(v3(dir.x, dir.y, dir.z), u)
 				   : INFINITY;
 		worst_dir = fmax(worst_dir, e);
 		bad_dir += !(e <= 1e-9);

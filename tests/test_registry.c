@@ -485,7 +485,7 @@ static void every_model_at_its_defaults_inverts_itself(void)
 				continue;
 			}
 			seen++;
-			double e = atan2(v3_len(v3_cross(r.dir, dir)), v3_dot(r.dir, dir));
+			double e = v3_angle(r.dir, dir);
 			worst_rad = fmax(worst_rad, e);
 			bad_dir += !(e <= 1e-9);
 		}

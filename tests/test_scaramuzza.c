@@ -80,11 +80,6 @@ static bool unproject(const struct camera *cam, double px, double py, struct vec
 	return camera_model_scaramuzza.unproject(cam, px, py, d);
 }
 
-static double angle(struct vec3 a, struct vec3 b)
-{
-	return atan2(v3_len(v3_cross(a, b)), v3_dot(a, b));
-}
-
 /* dir lands on (wx, wy) to 1e-9 pixel, and (wx, wy)'s ray is dir. */
 static void expect_pixel(const struct camera *cam, struct vec3 dir, double wx, double wy)
 {
@@ -94,7 +89,7 @@ static void expect_pixel(const struct camera *cam, struct vec3 dir, double wx, d
 	CHECK_NEAR(px, wx, 1e-9);
 	CHECK_NEAR(py, wy, 1e-9);
 	if (CHECK(unproject(cam, wx, wy, &back)))
-		CHECK_NEAR(angle(back, dir), 0, 1e-12);
+		CHECK_NEAR(v3_angle(back, dir), 0, 1e-12);
 }
 
 /* ---- values derived by hand ------------------------------------------------ */
@@ -122,16 +117,16 @@ static void hand_simple_polynomial(void)
 	CHECK_NEAR(cam.extra[SCARA_RHO_MAX], 400, 1e-12);
 	struct vec3 r;
 	if (CHECK(unproject(&cam, 420, 240, &r)))
-		CHECK_NEAR(angle(r, v3(100, 0, 50)), 0, 1e-15);
+		CHECK_NEAR(v3_angle(r, v3(100, 0, 50)), 0, 1e-15);
 	if (CHECK(unproject(&cam, 320, 440, &r)))
-		CHECK_NEAR(angle(r, v3(0, 200, -100)), 0, 1e-15);
+		CHECK_NEAR(v3_angle(r, v3(0, 200, -100)), 0, 1e-15);
 	expect_pixel(&cam, v3(1, 0, 0), 320 + 141.42135623730950, 240);
 	expect_pixel(&cam, v3(0, 1, 1), 320, 240 + 73.205080756887729);
 	expect_pixel(&cam, v3(-1, 0, -1), 320 - 273.20508075688772, 240);
 	expect_pixel(&cam, v3(0, 0, 3), 320, 240);
 	/* every corner is inside the field: the top-left one's ray */
 	if (CHECK(unproject(&cam, 0, 0, &r)))
-		CHECK_NEAR(angle(r, v3(-320, -240, -700)), 0, 1e-15);
+		CHECK_NEAR(v3_angle(r, v3(-320, -240, -700)), 0, 1e-15);
 }
 
 /* a1 = 0.2 and an affine stretch c = 1.01, d = 0.002, e = -0.003 about
@@ -242,7 +237,7 @@ static void published_cam2world(void)
 	for (size_t k = 0; k < sizeof pts / sizeof pts[0]; k++) {
 		struct vec3 r;
 		if (CHECK(unproject(&cam, pts[k].col + 0.5, pts[k].row + 0.5, &r)))
-			CHECK_NEAR(angle(r, v3(pts[k].x, pts[k].y, pts[k].z)), 0, 1e-12);
+			CHECK_NEAR(v3_angle(r, v3(pts[k].x, pts[k].y, pts[k].z)), 0, 1e-12);
 	}
 	/* the view axis lands on the centre */
 	double px, py;
@@ -433,7 +428,7 @@ static void round_trip_direction(void)
 			if (!CHECK(project(&cam, dir, &px, &py)))
 				break;
 			seen++;
-			double e = unproject(&cam, px, py, &back) ? angle(back, dir) : INFINITY;
+			double e = unproject(&cam, px, py, &back) ? v3_angle(back, dir) : INFINITY;
 			worst = fmax(worst, e);
 			bad += !(e <= 1e-9);
 		}
@@ -758,7 +753,7 @@ static void api_round_trips(void)
 			continue;
 		seen++;
 		double e = srt_camera_ray(cam, px, py, 0.5, 0.5, &o, &dir)
-				   ? angle(v3(dir.x, dir.y, dir.z), u)
+				   ? v3_angle(v3(dir.x, dir.y, dir.z), u)
 				   : INFINITY;
 		worst_dir = fmax(worst_dir, e);
 		bad_dir += !(e <= 1e-9);

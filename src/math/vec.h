@@ -61,6 +61,12 @@ static inline struct vec3 v3_norm(struct vec3 a)
 	double l = v3_len(a);
 	return l > 0.0 ? v3_scale(a, 1.0 / l) : a;
 }
+/* The angle between a and b (any lengths > 0), accurate near 0 and pi as
+ * acos of the dot product is not. */
+static inline double v3_angle(struct vec3 a, struct vec3 b)
+{
+	return atan2(v3_len(v3_cross(a, b)), v3_dot(a, b));
+}
 static inline double v3_maxabs(struct vec3 a)
 {
 	return fmax(fabs(a.x), fmax(fabs(a.y), fabs(a.z)));
