@@ -37,6 +37,10 @@ const struct camera *camera_of(const struct srt_camera *c, const struct srt_came
 /* The camera file's text (docs/cameras.md), malloc'd; NULL when out of
  * memory. d is the description cam was made from. */
 char *camera_json_text(const struct camera *cam, const struct srt_camera_desc *d);
+/* The same as a cJSON tree, for a document that holds it (cJSON_Delete
+ * it, or hand it to its parent); NULL out of memory. */
+struct cJSON;
+struct cJSON *camera_json_document(const struct camera *cam, const struct srt_camera_desc *d);
 /* Writes the camera file of ctx, a const struct srt_camera *, into f (a
  * temp_write_fn, for output sets). */
 bool camera_json_write(FILE *f, const char *path, void *ctx, struct srt_error *err);

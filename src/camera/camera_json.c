@@ -74,7 +74,7 @@ static void add_extrinsics(cJSON *root, const struct camera *cam)
 	cJSON_AddItemToObject(e, "camera_center", vec_json(cam->center));
 }
 
-static cJSON *camera_document(const struct camera *cam, const struct srt_camera_desc *d)
+cJSON *camera_json_document(const struct camera *cam, const struct srt_camera_desc *d)
 {
 	cJSON *root = cJSON_CreateObject();
 	if (!root)
@@ -111,7 +111,7 @@ static cJSON *camera_document(const struct camera *cam, const struct srt_camera_
 
 char *camera_json_text(const struct camera *cam, const struct srt_camera_desc *d)
 {
-	cJSON *root = camera_document(cam, d);
+	cJSON *root = camera_json_document(cam, d);
 	char *text = root ? cJSON_Print(root) : NULL;
 	cJSON_Delete(root);
 	return text;

@@ -175,9 +175,7 @@ static char *manifest_text(const struct run *r, const struct srt_render_settings
 		cJSON_AddItemToObject(o, "body_from_camera", pose_json(r->rig[c].body_from_camera));
 		const struct srt_camera_desc *d;
 		const struct camera *made = camera_of(r->intrinsic[c], &d);
-		char *text = camera_json_text(made, d);
-		cJSON *camfile = text ? cJSON_Parse(text) : NULL;
-		free(text);
+		cJSON *camfile = camera_json_document(made, d);
 		if (camfile)
 			cJSON_AddItemToObject(o, "camera_at_body_origin", camfile);
 		cJSON_AddItemToArray(cams, o);
