@@ -223,10 +223,12 @@ static exr_result_t exr_add_camera(exr_context_t ctx, int part, const struct srt
 	if (rv == EXR_ERR_SUCCESS)
 		rv = exr_attr_set_string(ctx, part, "sewerrt/model",
 					 srt_camera_model_name(srt_camera_kind_of(c)));
-	char *text = rv == EXR_ERR_SUCCESS ? camera_json_text(cam, d) : NULL;
-	cJSON *doc = text ? cJSON_Parse(text) : NULL;
-	if (rv == EXR_ERR_SUCCESS && !doc)
-		rv = EXR_ERR_OUT_OF_MEMORY; /* the text is ours: only memory fails */
+	/* the camera file's tree: its text for sewerrt/camera, its intrinsics
+	 * for the doubles */
+	cJSON *doc = rv == EXR_ERR_SUCCESS ? camera_json_document(cam, d) : NULL;
+	char *text = doc ? cJSON_Print(doc) : NULL;
+	if (rv == EXR_ERR_SUCCESS && !text)
+		rv = EXR_ERR_OUT_OF_MEMORY; /* the document is ours: only memory fails */
 	if (rv == EXR_ERR_SUCCESS)
 		rv = exr_attr_set_string(ctx, part, "sewerrt/camera", text);
 	const cJSON *in = cJSON_GetObjectItemCaseSensitive(doc, "intrinsics");
