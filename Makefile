@@ -31,6 +31,11 @@ CPPFLAGS   = -Iinclude -Isrc -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS) $(EXR_CFLAG
 CFLAGS_ALL = $(WARN) $(OPT) -fvisibility=hidden -MMD -MP $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) $(EXR_LIBS) -lpthread -lm $(LDLIBS)
 
+# The version, written once in the public header; the shared library's
+# soname carries its major number (libsewerrt.so.0).
+VERSION  := $(shell sed -n 's/^\#define SRT_VERSION_STRING "\(.*\)"/\1/p' include/sewerrt/sewerrt.h)
+SOMAJOR  := $(firstword $(subst ., ,$(VERSION)))
+
 LIB_SRC  := $(sort $(wildcard src/*/*.c))
 CLI_SRC  := $(sort $(wildcard cli/*.c))
 TEST_SRC := $(sort $(wildcard tests/*.c))
@@ -41,7 +46,7 @@ TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 .PHONY: all deps run test test-fast test-san test-tsan clean
 .DEFAULT_GOAL := all
 
-all: deps $(BUILD)/sewerrt $(BUILD)/run_tests
+all: deps $(BUILD)/sewerrt $(BUILD)/run_tests $(BUILD)/libsewerrt.so
 
 deps:
 	@sh tools/install-deps.sh
@@ -50,7 +55,13 @@ deps:
 # are there.
 $(BUILD)/obj/%.o: %.c | deps
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(CFLAGS_ALL) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(CFLAGS_ALL) $(PIC) -c $< -o $@
+
+# The library's objects serve the shared library too, so they are
+# position-independent; with hidden visibility their calls to one another
+# stay direct, so this costs the renderer nothing measurable
+# (docs/benchmarks.md).
+$(LIB_OBJ): PIC := -fPIC
 
 # The library is one relocatable object whose hidden symbols are made
 # local, so only the srt_ API is visible to programs that link it. The
@@ -63,6 +74,16 @@ $(BUILD)/sewerrt-lib.o: $(LIB_OBJ)
 $(BUILD)/libsewerrt.a: $(BUILD)/sewerrt-lib.o
 	@rm -f $@
 	ar rcs $@ $^
+
+# The shared library, for programs and bindings (the Python package)
+# that load it: libsewerrt.so.VERSION, its soname libsewerrt.so.MAJOR,
+# and the libsewerrt.so link that -lsewerrt finds.
+$(BUILD)/libsewerrt.so.$(VERSION): $(BUILD)/sewerrt-lib.o
+	$(CC) $(OPT) -shared -Wl,-soname,libsewerrt.so.$(SOMAJOR) -Wl,-z,defs $^ -o $@ $(LDLIBS_ALL)
+
+$(BUILD)/libsewerrt.so: $(BUILD)/libsewerrt.so.$(VERSION)
+	ln -sf libsewerrt.so.$(VERSION) $(BUILD)/libsewerrt.so.$(SOMAJOR)
+	ln -sf libsewerrt.so.$(VERSION) $@
 
 $(BUILD)/sewerrt: $(CLI_OBJ) $(BUILD)/libsewerrt.a
 	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)

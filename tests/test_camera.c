@@ -593,7 +593,54 @@ static void init_accepts_limits(void)
 	CHECK(camera_init(&c, &d, 1, 1, &err));
 }
 
+/* The array calls are the single calls n times: a 180-degree fisheye's
+ * image corners give no ray (NaN, valid 0), the rest give the ray of
+ * srt_camera_ray, and projecting those rays' points 3 along them comes
+ * back to the pixels; a point behind gives NaN. */
+static void arrays_are_the_single_calls(void)
+{
+	struct srt_camera_desc d = {.kind = SRT_CAMERA_FISHEYE, .position = {1, 2, 3},
+				    .look_at = {1, 2, 0}, .up = {0, 1, 0}};
+	struct srt_camera *cam = srt_camera_create(&d, 64, 48, NULL);
+	if (!CHECK(cam != NULL))
+		return;
+	enum { N = 7 };
+	const double px[2 * N] = {0.5, 0.5, 32, 24, 10.25, 30.5, 63.5, 47.5, 40, 2, 1e300, 5, 20, 20};
+	double o[3 * N], dir[3 * N], pts[3 * N], back[2 * N];
+	uint8_t ok[N], ok2[N];
+	size_t good = srt_camera_rays(cam, N, px, o, dir, ok);
+	size_t want = 0;
+	for (int i = 0; i < N; i++) {
+		struct srt_vec3 so, sd;
+		bool one = srt_camera_ray(cam, px[2 * i], px[2 * i + 1], 0.5, 0.5, &so, &sd);
+		want += one;
+		CHECK(ok[i] == one);
+		if (one)
+			CHECK(o[3 * i] == so.x && o[3 * i + 1] == so.y && o[3 * i + 2] == so.z &&
+			      dir[3 * i] == sd.x && dir[3 * i + 1] == sd.y && dir[3 * i + 2] == sd.z);
+		else
+			CHECK(isnan(o[3 * i]) && isnan(dir[3 * i + 2]));
+		for (int c = 0; c < 3; c++)
+			pts[3 * i + c] = ok[i] ? o[3 * i + c] + 3 * dir[3 * i + c] : 10; /* behind */
+	}
+	CHECK(good == want && good == 4 && !ok[0] && !ok[3] && !ok[5]);
+	/* the seventh ray's point, moved behind the camera (it looks down -z
+	 * from z = 3) */
+	pts[3 * 6 + 2] = 3.5;
+	CHECK(srt_camera_project_points(cam, N, pts, back, ok2) == 3);
+	for (int i = 0; i < N; i++)
+		if (ok[i] && i != 6) {
+			CHECK(ok2[i]);
+			CHECK_NEAR(back[2 * i], px[2 * i], 1e-9);
+			CHECK_NEAR(back[2 * i + 1], px[2 * i + 1], 1e-9);
+		}
+	CHECK(!ok2[6] && isnan(back[12]) && isnan(back[13]));
+	CHECK(srt_camera_rays(cam, N, px, NULL, NULL, NULL) == 4);
+	srt_camera_destroy(cam);
+}
+
 const struct test_case tests_camera[] = {
+	{"arrays_are_the_single_calls", arrays_are_the_single_calls},
 	{"basis_down_z", basis_down_z},
 	{"basis_rotated_and_oblique_up", basis_rotated_and_oblique_up},
 	{"pixel_coordinates", pixel_coordinates},

@@ -279,7 +279,82 @@ static void hits_reproject_onto_their_pixel_centres(void)
 	srt_scene_destroy(s);
 }
 
+/* srt_image_copy gives each plane as the per-pixel calls do, and refuses
+ * what the render did not keep or a short buffer; srt_image_picture is
+ * the sRGB of the colour and the grey preview of depth (nearest hit 255,
+ * farthest 0.15 of it, no hit black). */
+static void planes_copy_as_the_pixel_calls_give(void)
+{
+	int id;
+	struct srt_image *img = render_spheres(33, 21, SRT_AOV_ALL, &id);
+	if (!img)
+		return;
+	size_t n = 33 * 21;
+	double *rgb = malloc(n * 3 * sizeof *rgb), *pos = malloc(n * 3 * sizeof *pos);
+	double *dep = malloc(n * sizeof *dep), *ids = malloc(n * sizeof *ids);
+	uint8_t *pic = malloc(n * 3);
+	struct srt_error e;
+	CHECK(srt_image_channels(SRT_OUTPUT_COLOR) == 3 && srt_image_channels(SRT_OUTPUT_DEPTH) == 1 &&
+	      srt_image_channels(SRT_OUTPUT_CAMERA) == 0 && srt_image_channels(SRT_OUTPUT_DEPTH16) == 0);
+	CHECK(srt_image_copy(img, SRT_OUTPUT_COLOR, rgb, n * 3, NULL));
+	CHECK(srt_image_copy(img, SRT_OUTPUT_POSITION, pos, n * 3, NULL));
+	CHECK(srt_image_copy(img, SRT_OUTPUT_DEPTH, dep, n, NULL));
+	CHECK(srt_image_copy(img, SRT_OUTPUT_OBJECT_ID, ids, n, NULL));
+	int bad = 0, hits = 0;
+	double nearest = INFINITY, farthest = 0;
+	for (int y = 0; y < 21; y++)
+		for (int x = 0; x < 33; x++) {
+			size_t k = (size_t)y * 33 + x;
+			struct srt_color c = srt_image_pixel(img, x, y);
+			struct srt_ground_truth g = srt_image_ground_truth(img, x, y);
+			bad += rgb[3 * k] != c.r || rgb[3 * k + 1] != c.g || rgb[3 * k + 2] != c.b;
+			bad += pos[3 * k] != g.position.x && !(isinf(pos[3 * k]) && isinf(g.position.x));
+			bad += dep[k] != g.depth && !(isinf(dep[k]) && isinf(g.depth));
+			bad += ids[k] != g.object_id;
+			if (isfinite(dep[k])) {
+				hits++;
+				nearest = fmin(nearest, dep[k]);
+				farthest = fmax(farthest, dep[k]);
+			}
+		}
+	CHECK(bad == 0 && hits > 50);
+	CHECK(srt_image_picture(img, SRT_OUTPUT_COLOR, pic, n * 3, NULL));
+	bad = 0;
+	for (size_t k = 0; k < n * 3; k++)
+		bad += pic[k] != image_srgb8(rgb[k]);
+	CHECK(bad == 0);
+	CHECK(srt_image_picture(img, SRT_OUTPUT_DEPTH, pic, n * 3, NULL));
+	int grey = 0, top = 0, low = 0, black = 0;
+	for (size_t k = 0; k < n; k++) {
+		grey += pic[3 * k] == pic[3 * k + 1] && pic[3 * k] == pic[3 * k + 2];
+		top += dep[k] == nearest && pic[3 * k] == 255;
+		low += dep[k] == farthest && pic[3 * k] == (uint8_t)(0.15 * 255 + 0.5);
+		black += isinf(dep[k]) && pic[3 * k] == 0;
+	}
+	CHECK(grey == (int)n && top >= 1 && low >= 1 && black == (int)n - hits);
+	/* refusals: a kind that is no plane, a short buffer, a plane not kept */
+	CHECK(!srt_image_copy(img, SRT_OUTPUT_CAMERA, rgb, n * 3, &e) && e.code == SRT_ERR_INVALID);
+	CHECK(!srt_image_copy(img, SRT_OUTPUT_COLOR, rgb, n * 3 - 1, &e) &&
+	      strstr(e.message, "2079 doubles"));
+	CHECK(!srt_image_picture(img, SRT_OUTPUT_NORMAL, pic, n * 3 - 1, &e) &&
+	      e.code == SRT_ERR_INVALID);
+	srt_image_destroy(img);
+	img = render_spheres(8, 8, SRT_AOV_DEPTH, &id);
+	if (img) {
+		CHECK(!srt_image_copy(img, SRT_OUTPUT_NORMAL, rgb, n * 3, &e) &&
+		      strstr(e.message, "no normal plane"));
+		CHECK(srt_image_copy(img, SRT_OUTPUT_MASK, dep, n, NULL) && dep[0] == 1.0);
+		srt_image_destroy(img);
+	}
+	free(rgb);
+	free(pos);
+	free(dep);
+	free(ids);
+	free(pic);
+}
+
 const struct test_case tests_truth[] = {
+	{"planes_copy_as_the_pixel_calls_give", planes_copy_as_the_pixel_calls_give},
 	{"hits_reproject_onto_their_pixel_centres", hits_reproject_onto_their_pixel_centres},
 	{"centre_pixel_hits_the_sphere_front", centre_pixel_hits_the_sphere_front},
 	{"depth_is_along_the_axis_distance_along_the_ray",

@@ -244,6 +244,17 @@ SRT_API bool srt_camera_ray(const struct srt_camera *cam, double px, double py,
  * its image). A thin lens projects through its centre. */
 SRT_API bool srt_camera_project(const struct srt_camera *cam, struct srt_vec3 point,
 				double *px, double *py);
+/* The same for n points at once (bindings such as the Python package,
+ * and tools, call these instead of n calls). srt_camera_rays: the
+ * centre-of-lens ray through each image point pixels[2i], pixels[2i+1];
+ * srt_camera_project_points: where each world point points[3i..3i+2]
+ * appears. Where the camera gives no ray or does not see the point,
+ * valid[i] is 0 and the outputs hold NaN. Any of origins, dirs, valid may
+ * be NULL. Returns how many were valid. */
+SRT_API size_t srt_camera_rays(const struct srt_camera *cam, size_t n, const double *pixels,
+			       double *origins, double *dirs, uint8_t *valid);
+SRT_API size_t srt_camera_project_points(const struct srt_camera *cam, size_t n,
+					 const double *points, double *pixels, uint8_t *valid);
 /* Writes the camera, every intrinsic and extrinsic in the conventions of
  * its model's origin (OpenCV's for its models), as JSON (docs/cameras.md). */
 SRT_API bool srt_camera_write_json(const struct srt_camera *cam, const char *path,
@@ -652,6 +663,24 @@ enum srt_output_kind {
 	 * (behind the camera) or passes 65535. Needs SRT_AOV_DEPTH. */
 	SRT_OUTPUT_DEPTH16
 };
+
+/* A whole plane of img as doubles, row-major from the top row,
+ * srt_image_channels(kind) a pixel: COLOR linear RGB (3), MASK 1 or 0,
+ * DISTANCE and DEPTH (1), NORMAL (3), OBJECT_ID (1), POSITION (3), with
+ * the values the PFM outputs hold (NaN where there is no ray, +inf, 0 or
+ * -1 where the ray hits nothing). n is dst's length in doubles, at least
+ * width x height x channels. Refused (SRT_ERR_INVALID) for a kind that is not
+ * a plane (SRT_OUTPUT_CAMERA, SRT_OUTPUT_DEPTH16), a plane the render did
+ * not keep, or a short dst. */
+SRT_API int srt_image_channels(enum srt_output_kind kind);
+SRT_API bool srt_image_copy(const struct srt_image *img, enum srt_output_kind kind,
+			    double *dst, size_t n, struct srt_error *err);
+/* The 8-bit picture of a plane for people, 3 bytes (RGB) a pixel,
+ * row-major from the top row: COLOR sRGB-encoded as the PNG output,
+ * the others as their PNG previews (docs/rendering.md, "Ground truth").
+ * n is dst's length in bytes, at least width x height x 3. */
+SRT_API bool srt_image_picture(const struct srt_image *img, enum srt_output_kind kind,
+			       uint8_t *dst, size_t n, struct srt_error *err);
 
 /* srt_output.flags */
 #define SRT_OUTPUT_HALF 1u /* OpenEXR: 16-bit half floats, not 32-bit floats */

@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "camera/camera.h"
 #include "camera/model.h"
@@ -280,6 +281,47 @@ bool srt_camera_project(const struct srt_camera *cam, struct srt_vec3 point, dou
 	if (py)
 		*py = y;
 	return true;
+}
+
+size_t srt_camera_rays(const struct srt_camera *cam, size_t n, const double *pixels,
+		       double *origins, double *dirs, uint8_t *valid)
+{
+	size_t good = 0;
+	for (size_t i = 0; i < n; i++) {
+		struct srt_vec3 o = {NAN, NAN, NAN}, d = {NAN, NAN, NAN};
+		bool ok = srt_camera_ray(cam, pixels[2 * i], pixels[2 * i + 1], 0.5, 0.5, &o, &d);
+		if (!ok)
+			o = d = (struct srt_vec3){NAN, NAN, NAN};
+		good += ok;
+		if (origins)
+			memcpy(origins + 3 * i, (double[3]){o.x, o.y, o.z}, sizeof(double[3]));
+		if (dirs)
+			memcpy(dirs + 3 * i, (double[3]){d.x, d.y, d.z}, sizeof(double[3]));
+		if (valid)
+			valid[i] = ok;
+	}
+	return good;
+}
+
+size_t srt_camera_project_points(const struct srt_camera *cam, size_t n, const double *points,
+				 double *pixels, uint8_t *valid)
+{
+	size_t good = 0;
+	for (size_t i = 0; i < n; i++) {
+		struct srt_vec3 p = {points[3 * i], points[3 * i + 1], points[3 * i + 2]};
+		double x = NAN, y = NAN;
+		bool ok = srt_camera_project(cam, p, &x, &y);
+		if (!ok)
+			x = y = NAN;
+		good += ok;
+		if (pixels) {
+			pixels[2 * i] = x;
+			pixels[2 * i + 1] = y;
+		}
+		if (valid)
+			valid[i] = ok;
+	}
+	return good;
 }
 
 bool srt_camera_desc_place(struct srt_camera_desc *d, struct srt_pose world_from_camera)

@@ -108,6 +108,47 @@ int image_png_channels(enum srt_output_kind kind)
 	return kind == SRT_OUTPUT_OBJECT_ID ? 3 : image_output_channels(kind);
 }
 
+int srt_image_channels(enum srt_output_kind kind)
+{
+	switch (kind) {
+	case SRT_OUTPUT_COLOR:
+	case SRT_OUTPUT_NORMAL:
+	case SRT_OUTPUT_POSITION:
+		return 3;
+	case SRT_OUTPUT_MASK:
+	case SRT_OUTPUT_DISTANCE:
+	case SRT_OUTPUT_DEPTH:
+	case SRT_OUTPUT_OBJECT_ID:
+		return 1;
+	case SRT_OUTPUT_CAMERA:
+	case SRT_OUTPUT_DEPTH16:
+		break; /* a file, not a plane */
+	}
+	return 0;
+}
+
+bool srt_image_copy(const struct srt_image *img, enum srt_output_kind kind, double *dst,
+		    size_t n, struct srt_error *err)
+{
+	int ch = srt_image_channels(kind);
+	size_t pixels = (size_t)img->width * img->height;
+	if (ch == 0 || !image_has_output(img, kind))
+		return error_fail(err, SRT_ERR_INVALID, "image: no %s plane in this render",
+				  image_output_name(kind));
+	if (!dst || n < pixels * ch)
+		return error_fail(err, SRT_ERR_INVALID,
+				  "image: a %d x %d %s plane needs %zu doubles, given %zu",
+				  img->width, img->height, image_output_name(kind),
+				  pixels * ch, n);
+	for (size_t k = 0; k < pixels; k++) {
+		double v[3];
+		image_output_values(img, kind, k, v);
+		for (int c = 0; c < ch; c++)
+			dst[k * ch + c] = v[c];
+	}
+	return true;
+}
+
 struct srt_ground_truth srt_image_ground_truth(const struct srt_image *img, int x, int y)
 {
 	size_t k = (size_t)y * img->width + x;

@@ -33,6 +33,8 @@ bool image_alloc_aovs(struct srt_image *img, unsigned aovs, struct srt_error *er
 /* The values an output of kind holds at pixel index k (1 or 3 used). */
 void image_output_values(const struct srt_image *img, enum srt_output_kind kind,
 			 size_t k, double v[3]);
+/* The name of kind in messages ("distance"). */
+const char *image_output_name(enum srt_output_kind kind);
 /* Does img hold what an output of kind needs? */
 bool image_has_output(const struct srt_image *img, enum srt_output_kind kind);
 

@@ -25,14 +25,13 @@ static void id_color(int32_t id, uint8_t *px)
 	px[2] = (uint8_t)(64 + (h >> 8) % 192);
 }
 
-bool image_write_preview_png(const struct srt_image *img, enum srt_output_kind kind,
-			     FILE *f, const char *path, struct srt_error *err)
+/* The preview of plane kind into buf, ch bytes a pixel: the PNG's
+ * channels (image_png_channels), or 3 for a picture on a screen (a grey
+ * value then fills all three). */
+static void preview_fill(const struct srt_image *img, enum srt_output_kind kind, uint8_t *buf,
+			 int ch)
 {
 	size_t n = (size_t)img->width * img->height;
-	int ch = image_png_channels(kind);
-	uint8_t *buf = malloc(n * ch);
-	if (!buf)
-		return error_fail(err, SRT_ERR_NOMEM, "%s: out of memory encoding PNG", path);
 	/* range of the finite values, per channel */
 	double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
 	for (size_t k = 0; k < n; k++) {
@@ -73,8 +72,40 @@ bool image_write_preview_png(const struct srt_image *img, enum srt_output_kind k
 			}
 			break;
 		}
+		/* a grey plane shown in colour */
+		if (ch == 3 && image_png_channels(kind) == 1)
+			px[1] = px[2] = px[0];
 	}
+}
+
+bool image_write_preview_png(const struct srt_image *img, enum srt_output_kind kind,
+			     FILE *f, const char *path, struct srt_error *err)
+{
+	size_t n = (size_t)img->width * img->height;
+	int ch = image_png_channels(kind);
+	uint8_t *buf = malloc(n * ch);
+	if (!buf)
+		return error_fail(err, SRT_ERR_NOMEM, "%s: out of memory encoding PNG", path);
+	preview_fill(img, kind, buf, ch);
 	bool ok = image_png_encode(f, path, img->width, img->height, ch, buf, err);
 	free(buf);
 	return ok;
+}
+
+bool srt_image_picture(const struct srt_image *img, enum srt_output_kind kind, uint8_t *dst,
+		       size_t n, struct srt_error *err)
+{
+	size_t pixels = (size_t)img->width * img->height;
+	if (srt_image_channels(kind) == 0 || !image_has_output(img, kind))
+		return error_fail(err, SRT_ERR_INVALID, "image: no %s plane in this render",
+				  image_output_name(kind));
+	if (!dst || n < 3 * pixels)
+		return error_fail(err, SRT_ERR_INVALID,
+				  "image: a %d x %d picture needs %zu bytes, given %zu",
+				  img->width, img->height, 3 * pixels, n);
+	if (kind == SRT_OUTPUT_COLOR)
+		image_srgb8_encode(img->rgb, dst, 3 * pixels);
+	else
+		preview_fill(img, kind, dst, 3);
+	return true;
 }

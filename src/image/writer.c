@@ -58,6 +58,11 @@ static const char *const kind_names[] = {
 };
 #define LAST_KIND SRT_OUTPUT_DEPTH16
 
+const char *image_output_name(enum srt_output_kind kind)
+{
+	return kind >= SRT_OUTPUT_COLOR && kind <= LAST_KIND ? kind_names[kind] : "unknown";
+}
+
 static bool has_extension(const char *path, const char *ext)
 {
 	const char *dot = strrchr(path, '.');
