@@ -204,7 +204,7 @@ int dataset_main(const struct options *o)
 	char source[1024];
 	describe_source(o, source, sizeof source);
 	struct progress_line progress = {.tty = isatty(STDERR_FILENO), .quiet = o->quiet,
-					 .next = 1.0};
+					 .next = o->progress ? 0.0 : 1.0};
 	unsigned exports = o->ds.no_exports ? 0
 			   : o->ds.exports ? o->ds.exports
 					   : SRT_DATASET_EXPORTS_AUTO;

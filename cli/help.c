@@ -79,6 +79,7 @@ static const char usage_tracing[] =
 	"      --no-bounds          linear walk without the bounding-sphere tests\n"
 	"      --allow-long         render even when the work's bound is beyond 10^12 ray tests\n"
 	"      --quiet              no progress line, no summary (errors only)\n"
+	"      --progress           the progress line from the start (else after 1 s)\n"
 	"  -h, --help               this text\n"
 	"      --version            the version\n";
 

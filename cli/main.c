@@ -12,7 +12,7 @@
 #include "sewerrt/sewerrt.h"
 
 /* The progress line (docs/rendering.md, "Progress"): nothing for the
- * first second, so short renders stay silent; then on a terminal one line
+ * first second, so short renders stay silent (--progress: from the start); then on a terminal one line
  * redrawn at most 4 times a second, elsewhere (a log, a pipe) a plain line
  * every 10 s. The library serialises the calls, so no lock is needed. */
 struct progress_line {
@@ -120,7 +120,8 @@ int main(int argc, char **argv)
 		goto fail;
 	if (!srt_scene_commit(scene, &err))
 		goto fail;
-	struct progress_line progress = {.tty = isatty(STDERR_FILENO), .next = 1.0};
+	struct progress_line progress = {.tty = isatty(STDERR_FILENO),
+					 .next = o.progress ? 0.0 : 1.0};
 	if (!o.quiet) {
 		st.progress = show_progress;
 		st.progress_ctx = &progress;

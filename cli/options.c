@@ -16,7 +16,7 @@ enum {
 	OPT_MASK = 256, OPT_AOV, OPT_CAMERA_FILE, OPT_WIDTH, OPT_HEIGHT, OPT_SAMPLES,
 	OPT_FILTER, OPT_SEED, OPT_ADAPTIVE, OPT_CAMERA, OPT_POSITION, OPT_CENTER, OPT_LOOK_AT,
 	OPT_DIRECTION, OPT_UP, OPT_DEPTH, OPT_THREADS, OPT_MIN_WEIGHT, OPT_ACCEL,
-	OPT_NO_BOUNDS, OPT_VERSION, OPT_FORCE, OPT_ALLOW_LONG, OPT_QUIET, OPT_DEPTH16,
+	OPT_NO_BOUNDS, OPT_VERSION, OPT_FORCE, OPT_ALLOW_LONG, OPT_QUIET, OPT_PROGRESS, OPT_DEPTH16,
 	OPT_DEPTH_SCALE, OPT_HALF,
 	/* sewerrt dataset alone */
 	OPT_TRAJECTORY, OPT_ORBIT, OPT_LINE, OPT_FRAMES, OPT_FPS, OPT_NORMALISE, OPT_FILES,
@@ -52,6 +52,7 @@ static const struct option fixed_options[] = {
 	{"force", no_argument, NULL, OPT_FORCE},
 	{"allow-long", no_argument, NULL, OPT_ALLOW_LONG},
 	{"quiet", no_argument, NULL, OPT_QUIET},
+	{"progress", no_argument, NULL, OPT_PROGRESS},
 	{"help", no_argument, NULL, 'h'},
 	{"version", no_argument, NULL, OPT_VERSION},
 	{"trajectory", required_argument, NULL, OPT_TRAJECTORY},
@@ -402,6 +403,7 @@ static bool parse_one(struct options *o, int c, char *arg)
 	case OPT_FORCE: o->force = true; return true;
 	case OPT_ALLOW_LONG: o->allow_long = true; return true;
 	case OPT_QUIET: o->quiet = true; return true;
+	case OPT_PROGRESS: o->progress = true; return true;
 	case OPT_TRAJECTORY: o->ds.trajectory = arg; return true;
 	case OPT_ORBIT:
 		o->ds.has_orbit = (o->ds.norbit = cli_parse_list("--orbit", arg, o->ds.orbit, 4, 5)) > 0;
@@ -528,6 +530,10 @@ int options_parse(int argc, char **argv, struct options *o)
 	}
 	if (!o->dataset && !output_options(o))
 		return 2;
+	if (o->quiet && o->progress) {
+		fprintf(stderr, "sewerrt: give either --quiet or --progress, not both\n");
+		return 2;
+	}
 	if (o->cam.has_look_at && o->cam.has_direction) {
 		fprintf(stderr, "sewerrt: give either --look-at or --direction, not both\n");
 		return 2;

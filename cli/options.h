@@ -55,6 +55,7 @@ struct options {
 	bool force;                       /* --force: replace read-only outputs */
 	bool allow_long;                  /* --allow-long: past SRT_WORK_LIMIT */
 	bool quiet;                       /* --quiet: errors only */
+	bool progress;                    /* --progress: from the start, however short */
 	bool half;                        /* --half: .exr outputs in half floats */
 	double depth_scale;               /* --depth-scale; NAN: not given */
 	struct cli_camera cam;

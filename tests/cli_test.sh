@@ -1023,5 +1023,34 @@ cmp -s "$out/built-in.png" "$out/center.png" || bad "the two images differ"
 cmp -s "$out/built-in.png" "$out/moved.png" && bad "--center 0,7,16 is --position 0,7,16"
 end
 
+# The progress line (docs/rendering.md, "Progress"). A short render says
+# only its summary; --progress shows the line from the first tile: to a
+# file plain lines "sewerrt:  NN% done, R rays/s, T s left", on a terminal
+# (script(1) gives one) a line redrawn with \r and erased before the
+# summary (on stdout); --quiet says nothing, and with --progress is refused.
+begin progress_line
+run 0 --width 64 --height 48 --threads 2 -o "$out/short.png"
+[ -s "$stderr" ] && bad "a short render printed a progress line"
+grep -q 'short.png: 64x48, ' "$stdout" || bad "no summary"
+run 0 --width 320 --height 240 --threads 1 --progress -o "$out/p.png"
+grep -E -q '^sewerrt: +[0-9]{1,2}% done, [0-9.e+]+ rays/s, [0-9]+ s left$' "$stderr" ||
+	bad "no plain progress line"
+grep -q 'p.png: 320x240, ' "$stdout" || bad "no summary"
+grep -q "$(printf '\r')" "$stderr" && bad "a carriage return in a file's progress lines"
+run 0 --width 320 --height 240 --threads 1 --quiet -o "$out/q.png"
+[ -s "$stderr" ] || [ -s "$stdout" ] && bad "--quiet said something"
+run 2 --quiet --progress -o "$out/x.png"
+says "give either --quiet or --progress"
+if script -qec "'$BIN' --width 320 --height 240 --threads 1 --progress -o '$out/t.png'" \
+	/dev/null >"$TMP/progress.tty" 2>&1; then
+	# the line was drawn, then erased, then the summary written over it
+	grep -q "$(printf '\rsewerrt: ')" "$TMP/progress.tty" || bad "no redrawn line on a terminal"
+	grep -q "$(printf '\r\033\[Kt.png\|\r\033\[K.*t.png: 320x240')" "$TMP/progress.tty" ||
+		bad "the line is not erased before the summary"
+else
+	bad "script(1) could not run the program on a terminal"
+fi
+end
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
