@@ -425,7 +425,96 @@ static void vision_tools_read_the_dataset_back(void)
 	remove_tree(dir);
 }
 
+/* The images handed out: every second one from `first`, as a worker of
+ * a spread run would be given them. */
+struct hand_out {
+	long next, step, total;
+	int calls;
+};
+
+static long hand_out_next(void *ctx)
+{
+	struct hand_out *h = ctx;
+	h->calls++;
+	if (h->next >= h->total)
+		return -1;
+	long k = h->next;
+	h->next += h->step;
+	return k;
+}
+
+/* A run spread over processes, as the MPI driver makes it: one call lays
+ * the folder out (dataset.json, the exports) and renders nothing, two
+ * more render the even and the odd images alone (SRT_DATASET_IMAGES_ONLY),
+ * in any order. The folder is the one-process run's, byte for byte; images
+ * alone are refused in a folder holding no dataset or another one. */
+static void spread_over_callers_is_one_run(void)
+{
+	char dir[] = "/tmp/sewerrt-dataset-XXXXXX";
+	if (!CHECK(mkdtemp(dir) != NULL))
+		return;
+	char whole[64], spread[64], empty[64];
+	snprintf(whole, sizeof whole, "%s/whole", dir);
+	snprintf(spread, sizeof spread, "%s/spread", dir);
+	snprintf(empty, sizeof empty, "%s/empty", dir);
+	struct srt_scene *scene = rig_scene();
+	struct srt_trajectory *traj = orbit(3);
+	struct srt_render_settings st = small_settings(scene);
+	struct srt_dataset_settings ds = {
+		.dir = whole,
+		.files = SRT_DATASET_PNG | SRT_DATASET_DEPTH16 | SRT_DATASET_MASK,
+		.exports = 1u << SRT_EXPORT_TUM,
+		.source = "test",
+	};
+	struct srt_dataset_stats stats;
+	struct srt_error err = {0};
+	CHECK(srt_dataset_write(scene, traj, &st, &ds, &stats, &err));
+
+	/* images alone where there is no dataset yet */
+	struct hand_out none = {.next = 0, .step = 1, .total = 0};
+	ds.dir = empty;
+	ds.flags = SRT_DATASET_IMAGES_ONLY;
+	ds.next_image = hand_out_next;
+	ds.image_ctx = &none;
+	CHECK(!srt_dataset_write(scene, traj, &st, &ds, &stats, &err) &&
+	      strstr(err.message, "holds no dataset") != NULL);
+	ds.flags = SRT_DATASET_IMAGES_ONLY | SRT_DATASET_OVERWRITE;
+	CHECK(!srt_dataset_write(scene, traj, &st, &ds, &stats, &err));
+
+	/* the coordinator's call: the layout, no image */
+	ds.dir = spread;
+	ds.flags = 0;
+	CHECK(srt_dataset_write(scene, traj, &st, &ds, &stats, &err));
+	CHECK(none.calls == 1 && stats.images_rendered == 0 && stats.images == 6 &&
+	      stats.exports == 1u << SRT_EXPORT_TUM);
+	/* the odd images, then the even, as two workers */
+	struct hand_out odd = {.next = 1, .step = 2, .total = 6};
+	struct hand_out even = {.next = 0, .step = 2, .total = 6};
+	ds.flags = SRT_DATASET_IMAGES_ONLY;
+	ds.image_ctx = &odd;
+	CHECK(srt_dataset_write(scene, traj, &st, &ds, &stats, &err));
+	CHECK(stats.images_rendered == 3 && stats.exports == 0 && odd.calls == 4);
+	ds.image_ctx = &even;
+	CHECK(srt_dataset_write(scene, traj, &st, &ds, &stats, &err));
+	CHECK(stats.images_rendered == 3 && stats.images_kept == 0);
+	static const char *const cams[] = {"front", "side", NULL};
+	static const char *const folders[] = {"color", "depth", "mask", NULL};
+	check_same_tree(whole, spread, cams, folders, 3);
+	char x[128], y[128];
+	snprintf(x, sizeof x, "%s/poses/side.txt", whole); /* the TUM export's */
+	snprintf(y, sizeof y, "%s/poses/side.txt", spread);
+	CHECK(same_bytes(x, y));
+	/* a resumed worker keeps what is there */
+	even = (struct hand_out){.next = 0, .step = 2, .total = 6};
+	CHECK(srt_dataset_write(scene, traj, &st, &ds, &stats, &err));
+	CHECK(stats.images_rendered == 0 && stats.images_kept == 3);
+	srt_trajectory_destroy(traj);
+	srt_scene_destroy(scene);
+	remove_tree(dir);
+}
+
 const struct test_case tests_dataset[] = {
+	{"spread_over_callers_is_one_run", spread_over_callers_is_one_run},
 	{"vision_tools_read_the_dataset_back", vision_tools_read_the_dataset_back},
 	{"images_are_their_renders", images_are_their_renders},
 	{"cancelled_then_resumed", cancelled_then_resumed},

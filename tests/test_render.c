@@ -172,6 +172,112 @@ static void same_image_for_any_thread_count(void)
 	srt_scene_destroy(s);
 }
 
+/* Tiles handed out: those of one residue of `step`, in reverse order. */
+struct tile_picker {
+	int next, step;
+	int given[64], ngiven;
+};
+
+static int pick_tile(void *ctx)
+{
+	struct tile_picker *p = ctx;
+	if (p->next < 0)
+		return -1;
+	int t = p->next;
+	p->next -= p->step;
+	p->given[p->ngiven++] = t;
+	return t;
+}
+
+/* One image spread over three renders, each tracing every third tile (in
+ * reverse order, on 2 threads), its tiles packed and unpacked into one
+ * image: the same bytes in every plane as one render of all, with
+ * adaptive subsampling and with 4 tent samples a pixel. The tiles by hand;
+ * pack and unpack refuse what does not fit. */
+static void tiles_spread_over_renders_are_one_render(void)
+{
+	CHECK(srt_render_tile_count(130, 70) == 6 && srt_render_tile_count(64, 64) == 1 &&
+	      srt_render_tile_count(0, 5) == 0);
+	struct srt_rect t5 = srt_render_tile(130, 70, 5), t6 = srt_render_tile(130, 70, 6);
+	CHECK(t5.x0 == 128 && t5.y0 == 64 && t5.x1 == 130 && t5.y1 == 70);
+	CHECK(t6.x0 == 0 && t6.x1 == 0 && t6.y1 == 0);
+	struct srt_scene *s = srt_scene_create_default(NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	struct srt_camera_desc c = srt_scene_camera(s);
+	for (int mode = 0; mode < 2; mode++) {
+		struct srt_render_settings st = srt_scene_settings(s);
+		st.width = 200;
+		st.height = 150; /* 4 x 3 tiles, the last row and column partial */
+		st.threads = 2;
+		st.aovs = SRT_AOV_ALL;
+		if (mode == 0) {
+			st.adaptive = 0.05;
+		} else {
+			st.samples = 4;
+			st.filter = SRT_FILTER_TENT;
+		}
+		struct srt_image *all = test_render(s, &c, &st, NULL, NULL);
+		struct srt_image *joined = srt_image_create(200, 150, NULL);
+		int tiles = srt_render_tile_count(200, 150), traced = 0;
+		CHECK(tiles == 12);
+		for (int part = 0; part < 3; part++) {
+			struct tile_picker pick = {.next = tiles - 1 - part, .step = 3};
+			st.next_tile = pick_tile;
+			st.tile_ctx = &pick;
+			struct srt_render_stats stats;
+			struct srt_image *one = test_render(s, &c, &st, &stats, NULL);
+			if (!CHECK(one && joined))
+				break;
+			CHECK(pick.ngiven == 4);
+			for (int k = 0; k < pick.ngiven; k++) {
+				struct srt_rect r = srt_render_tile(200, 150, pick.given[k]);
+				size_t n = srt_image_pack_size(one, r);
+				char *buf = malloc(n);
+				CHECK(n > 0 && srt_image_pack(one, r, buf, n, NULL) &&
+				      srt_image_unpack(joined, buf, n, NULL));
+				free(buf);
+				traced++;
+			}
+			/* a tile not traced here is still "no ray" */
+			struct srt_rect other = srt_render_tile(200, 150, (tiles - part) % tiles);
+			CHECK(srt_image_mask(one, other.x0, other.y0) == 0 &&
+			      isnan(srt_image_ground_truth(one, other.x0, other.y0).depth));
+			srt_image_destroy(one);
+		}
+		CHECK(traced == 12);
+		struct srt_rect whole = {0, 0, 200, 150};
+		size_t n = srt_image_pack_size(all, whole);
+		char *a = malloc(n), *b = malloc(n);
+		CHECK(n == srt_image_pack_size(joined, whole));
+		CHECK(srt_image_pack(all, whole, a, n, NULL) &&
+		      srt_image_pack(joined, whole, b, n, NULL));
+		if (!CHECK(!memcmp(a, b, n)))
+			fprintf(stderr, "  mode %d: the joined image differs\n", mode);
+		/* refusals */
+		struct srt_error e;
+		CHECK(!srt_image_pack(all, (struct srt_rect){0, 0, 201, 10}, a, n, &e) &&
+		      strstr(e.message, "outside the 200 x 150 image"));
+		CHECK(!srt_image_pack(all, whole, a, n - 1, &e) && e.code == SRT_ERR_INVALID);
+		CHECK(!srt_image_unpack(joined, b, n - 1, &e) && strstr(e.message, "bytes"));
+		struct srt_image *small = srt_image_create(100, 150, NULL);
+		CHECK(!srt_image_unpack(small, b, n, &e) && strstr(e.message, "not of this 100 x 150"));
+		b[0] ^= 1;
+		CHECK(!srt_image_unpack(joined, b, n, &e) && strstr(e.message, "no packed"));
+		/* colour alone into an image holding every ground truth */
+		struct srt_image *bare = srt_image_create(200, 150, NULL);
+		size_t nb = srt_image_pack_size(bare, whole);
+		CHECK(nb < n && srt_image_pack(bare, whole, a, nb, NULL));
+		CHECK(!srt_image_unpack(joined, a, nb, &e) && strstr(e.message, "holds ground truth"));
+		srt_image_destroy(bare);
+		srt_image_destroy(small);
+		free(a);
+		free(b);
+		srt_image_destroy(all);
+		srt_image_destroy(joined);
+	}
+	srt_scene_destroy(s);
+}
+
 /* ---- the work's bound and progress ---- */
 
 static struct srt_scene *tree_scene(struct srt_material glass, struct srt_material mirror)
@@ -607,6 +713,7 @@ done:
 }
 
 const struct test_case tests_render[] = {
+	{"tiles_spread_over_renders_are_one_render", tiles_spread_over_renders_are_one_render},
 	{"the_camera_renders_and_writes_itself", the_camera_renders_and_writes_itself},
 	{"srgb_levels_match_the_transfer_function", srgb_levels_match_the_transfer_function},
 	{"outputs_are_all_or_nothing", outputs_are_all_or_nothing},

@@ -461,6 +461,20 @@ struct srt_render_settings {
 	 * "cancelled"). NULL: no reports. The image never depends on it. */
 	bool (*progress)(void *ctx, const struct srt_progress *progress);
 	void *progress_ctx;
+	/* Which tiles this render traces, to spread one image over
+	 * processes (docs/distributed.md): NULL traces them all. Otherwise
+	 * each worker thread calls it for its next tile (the calls are
+	 * serialised, with the progress calls) and traces the tile it
+	 * returns, 0 .. srt_render_tile_count - 1, until it returns -1 (or
+	 * any value outside that range). The tiles it never returns keep "no
+	 * ray": black, mask 0, ground truth NaN. A tile's pixels do not
+	 * depend on which other tiles are traced, here or elsewhere, so
+	 * tiles traced in several renders and carried over with
+	 * srt_image_pack / srt_image_unpack make the image one render of
+	 * all would, bit for bit. Progress then counts the tiles traced of
+	 * all the image's. */
+	int (*next_tile)(void *ctx);
+	void *tile_ctx;
 };
 
 #define SRT_MAX_IMAGE_SIDE 65536
@@ -682,6 +696,29 @@ SRT_API bool srt_image_copy(const struct srt_image *img, enum srt_output_kind ki
 SRT_API bool srt_image_picture(const struct srt_image *img, enum srt_output_kind kind,
 			       uint8_t *dst, size_t n, struct srt_error *err);
 
+/* A rectangle of pixels: x0 <= x < x1, y0 <= y < y1. */
+struct srt_rect {
+	int x0, y0, x1, y1;
+};
+/* The render's tiles: 64 x 64 pixels (smaller at the right and bottom
+ * edges), numbered row by row from the top left. */
+SRT_API int srt_render_tile_count(int width, int height);
+SRT_API struct srt_rect srt_render_tile(int width, int height, int tile);
+/* Every plane of img inside r, as bytes to carry to another image of the
+ * same size (between processes: the MPI driver sends them): a small
+ * header (the rectangle, the planes) and each plane's pixels as stored.
+ * srt_image_pack_size gives the bytes, 0 for a rectangle that is empty or
+ * not inside the image. srt_image_unpack writes them into img at the same
+ * place. img must be of the same size and hold no ground truth yet (its
+ * planes are then made, as "no ray") or the same planes; refused
+ * otherwise, and when the bytes are not a packed rectangle of this size.
+ * Packed and unpacked on one machine, or machines of one byte order. */
+SRT_API size_t srt_image_pack_size(const struct srt_image *img, struct srt_rect r);
+SRT_API bool srt_image_pack(const struct srt_image *img, struct srt_rect r, void *buf,
+			    size_t n, struct srt_error *err);
+SRT_API bool srt_image_unpack(struct srt_image *img, const void *buf, size_t n,
+			      struct srt_error *err);
+
 /* srt_output.flags */
 #define SRT_OUTPUT_HALF 1u /* OpenEXR: 16-bit half floats, not 32-bit floats */
 
@@ -886,6 +923,11 @@ enum srt_dataset_file {
 #define SRT_DATASET_OVERWRITE 1u /* replace the dataset the folder holds */
 #define SRT_DATASET_RESUME 2u    /* go on with it: render the images missing */
 #define SRT_DATASET_HALF 4u      /* OpenEXR colour and normals as half floats */
+/* Images alone: the folder must hold this dataset already (its
+ * dataset.json, as a resume needs); neither dataset.json nor the exports
+ * are written. For the workers of a run spread over processes, while one
+ * process writes the rest. */
+#define SRT_DATASET_IMAGES_ONLY 8u
 
 struct srt_dataset_progress {
 	size_t images_done, images; /* images (frames x cameras) finished, of all */
@@ -910,6 +952,15 @@ struct srt_dataset_settings {
 	 * "cancelled") leaving the images finished so far, each complete. */
 	bool (*progress)(void *ctx, const struct srt_dataset_progress *progress);
 	void *progress_ctx;
+	/* Which images this call renders, to spread a dataset over processes
+	 * (docs/distributed.md): NULL renders them all, in order. Otherwise
+	 * it is called for the next image (from the calling thread) and the
+	 * image it returns is rendered, frame = image / cameras, camera =
+	 * image % cameras, until it returns -1 (or any value outside 0 ..
+	 * frames x cameras - 1). An image the folder already holds complete
+	 * is kept under SRT_DATASET_RESUME, as always. */
+	long (*next_image)(void *ctx);
+	void *image_ctx;
 };
 
 struct srt_dataset_stats {

@@ -281,7 +281,8 @@ static bool check_folder(const struct run *r, const char *manifest, char **old_t
 	struct stat s;
 	if (stat(dir, &s) == 0 && !S_ISDIR(s.st_mode))
 		return error_fail(err, SRT_ERR_INVALID, "%s: is not a folder", dir);
-	bool resume = r->ds->flags & SRT_DATASET_RESUME;
+	/* images alone go on with the dataset another process laid out */
+	bool resume = r->ds->flags & (SRT_DATASET_RESUME | SRT_DATASET_IMAGES_ONLY);
 	bool overwrite = r->ds->flags & SRT_DATASET_OVERWRITE;
 	size_t old_len;
 	/* one that cannot be read holds no dataset, as one that is not there */
@@ -353,6 +354,8 @@ static bool render_image(struct run *r, const struct srt_render_settings *base, 
 	st.height = r->height[c];
 	st.progress = tile_done;
 	st.progress_ctx = r;
+	st.next_tile = NULL; /* the dataset spreads images, not tiles */
+	st.tile_ctx = NULL;
 	p->n = 0;
 	for (size_t f = 0; f < NFILES; f++) {
 		if (!(r->files & image_files[f].flag))
@@ -549,8 +552,10 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 				    SRT_DATASET_MASK))
 		return error_fail(err, SRT_ERR_INVALID, "%s: unknown file kinds 0x%x", ds->dir,
 				  r->files);
-	if ((ds->flags & SRT_DATASET_RESUME) && (ds->flags & SRT_DATASET_OVERWRITE))
+	if ((ds->flags & (SRT_DATASET_RESUME | SRT_DATASET_IMAGES_ONLY)) &&
+	    (ds->flags & SRT_DATASET_OVERWRITE))
 		return error_fail(err, SRT_ERR_INVALID, "%s: resume or overwrite, not both", ds->dir);
+	bool images_only = ds->flags & SRT_DATASET_IMAGES_ONLY;
 	if (!(ds->depth_scale >= 0) || !isfinite(ds->depth_scale))
 		return error_fail(err, SRT_ERR_INVALID, "%s: depth_scale must be finite and >= 0",
 				  ds->dir);
@@ -567,7 +572,7 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 		return error_fail(err, SRT_ERR_NOMEM, "out of memory for %s", MANIFEST);
 	char *old = NULL;
 	bool ok = check_folder(r, manifest, &old, err);
-	bool resume = ok && old && (ds->flags & SRT_DATASET_RESUME);
+	bool resume = ok && old && (ds->flags & (SRT_DATASET_RESUME | SRT_DATASET_IMAGES_ONLY));
 	ok = ok && folder_make(ds->dir, err);
 	if (ok && old && !resume)
 		ok = remove_old(ds->dir, old, err);
@@ -580,8 +585,10 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 			snprintf(rel, sizeof rel, "%s/%s", r->rig[c].name, image_files[f].folder);
 			ok = full_path(r, rel, path, err) && folder_make(path, err);
 			/* what a killed run left mid-write, once for the folder
-			 * (the writes themselves skip the scan) */
-			if (ok)
+			 * (the writes themselves skip the scan); not by the
+			 * workers of a spread run, which would take another
+			 * machine's live temporaries for a dead process's */
+			if (ok && !images_only)
 				temp_remove_stale_in(path);
 		}
 	char path[PATH_SIZE];
@@ -594,13 +601,13 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 	/* the exports are a function of dataset.json's content, written all
 	 * or nothing: a resume writes them again, the same bytes, so that one
 	 * a stopped run did not finish is there at the end */
-	ok = ok && write_exports(r, err);
+	ok = ok && (images_only || write_exports(r, err));
 	free(manifest);
 
 	stats->frames = r->nframes;
 	stats->cameras = (size_t)r->ncams;
 	stats->images = r->nframes * (size_t)r->ncams;
-	stats->exports = r->exports;
+	stats->exports = images_only ? 0 : r->exports;
 	r->progress.images = stats->images;
 	struct writer w;
 	if (!ok || !writer_start(&w, err))
@@ -609,22 +616,34 @@ static bool run_dataset(struct run *r, const struct srt_trajectory *traj,
 	if (!slots)
 		ok = error_fail(err, SRT_ERR_NOMEM, "dataset: out of memory");
 	size_t next = 0;
-	for (size_t i = 0; ok && i < r->nframes; i++)
-		for (int c = 0; ok && c < r->ncams; c++) {
-			if (resume && image_complete(r, c, i)) {
-				r->progress.images_kept++;
-				stats->images_kept++;
-			} else {
-				ok = render_image(r, st, c, i, &slots[next], &w, stats, err);
-				next ^= 1;
-				stats->images_rendered += ok;
-			}
-			r->progress.images_done += ok;
-			if (ok && !report(r))
-				ok = error_fail(err, SRT_ERR_STATE,
-						"%s: cancelled after %zu of %zu images", ds->dir,
-						r->progress.images_done, r->progress.images);
+	/* the images in order, or those the caller hands out */
+	size_t total = r->nframes * (size_t)r->ncams;
+	for (size_t k = 0; ok;) {
+		if (ds->next_image) {
+			long given = ds->next_image(ds->image_ctx);
+			if (given < 0 || (size_t)given >= total)
+				break;
+			k = (size_t)given;
+		} else if (k >= total) {
+			break;
 		}
+		size_t i = k / (size_t)r->ncams;
+		int c = (int)(k % (size_t)r->ncams);
+		k++;
+		if (resume && image_complete(r, c, i)) {
+			r->progress.images_kept++;
+			stats->images_kept++;
+		} else {
+			ok = render_image(r, st, c, i, &slots[next], &w, stats, err);
+			next ^= 1;
+			stats->images_rendered += ok;
+		}
+		r->progress.images_done += ok;
+		if (ok && !report(r))
+			ok = error_fail(err, SRT_ERR_STATE,
+					"%s: cancelled after %zu of %zu images", ds->dir,
+					r->progress.images_done, r->progress.images);
+	}
 	/* the last image's write, or the one under way when stopped */
 	struct srt_error werr = {0};
 	if (!writer_stop(&w, &werr) && ok) {

@@ -179,18 +179,49 @@ static void report_tile(struct worker *w)
 	pthread_mutex_unlock(&job->lock);
 }
 
+/* The next tile to trace, -1 for none: from the counter, or from the
+ * caller's next_tile under the lock its progress calls take. */
+static int take_tile(struct job *job)
+{
+	const struct srt_render_settings *st = job->settings;
+	if (!st->next_tile) {
+		int t = atomic_fetch_add(&job->next_tile, 1);
+		return t < job->tiles ? t : -1;
+	}
+	pthread_mutex_lock(&job->lock);
+	int t = atomic_load(&job->cancelled) ? -1 : st->next_tile(st->tile_ctx);
+	pthread_mutex_unlock(&job->lock);
+	return t >= 0 && t < job->tiles ? t : -1;
+}
+
 static void *render_tiles(void *arg)
 {
 	struct worker *w = arg;
 	struct job *job = w->job;
 	int tile;
-	while (!atomic_load(&job->cancelled) &&
-	       (tile = atomic_fetch_add(&job->next_tile, 1)) < job->tiles) {
+	while (!atomic_load(&job->cancelled) && (tile = take_tile(job)) >= 0) {
 		render_tile(w, tile);
 		if (job->settings->progress)
 			report_tile(w);
 	}
 	return NULL;
+}
+
+int srt_render_tile_count(int width, int height)
+{
+	if (width <= 0 || height <= 0 || width > SRT_MAX_IMAGE_SIDE || height > SRT_MAX_IMAGE_SIDE)
+		return 0;
+	return ((width + TILE - 1) / TILE) * ((height + TILE - 1) / TILE);
+}
+
+struct srt_rect srt_render_tile(int width, int height, int tile)
+{
+	if (tile < 0 || tile >= srt_render_tile_count(width, height))
+		return (struct srt_rect){0, 0, 0, 0};
+	int tiles_x = (width + TILE - 1) / TILE;
+	int x0 = tile % tiles_x * TILE, y0 = tile / tiles_x * TILE;
+	return (struct srt_rect){x0, y0, x0 + TILE < width ? x0 + TILE : width,
+				 y0 + TILE < height ? y0 + TILE : height};
 }
 
 static bool settings_valid(const struct srt_render_settings *st, struct srt_error *err)
