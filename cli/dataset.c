@@ -145,16 +145,25 @@ static bool camera_options_given(const struct options *o)
 	       k->nparams > 0;
 }
 
-int dataset_main(const struct options *o)
+/* The images a layout-only run renders: none. */
+static long no_image(void *ctx)
+{
+	(void)ctx;
+	return -1;
+}
+
+int dataset_main(const struct options *o, struct cli_spread *sp)
 {
 	signal(SIGXFSZ, SIG_IGN);
 	struct srt_error err = {0};
-	struct srt_scene *scene = o->scene_path ? srt_scene_load_file(o->scene_path, &err)
-						: srt_scene_create_default(&err);
+	struct srt_scene *scene = !o->scene_path ? srt_scene_create_default(&err)
+				  : sp && sp->load_scene ? sp->load_scene(sp, o->scene_path, &err)
+							 : srt_scene_load_file(o->scene_path, &err);
 	struct srt_trajectory *traj = NULL;
 	int rc = 1;
+	bool told = false; /* the failure is said, not in err */
 	if (!scene)
-		goto fail;
+		goto ready;
 	bool own_rig = srt_scene_has_rig(scene);
 	struct srt_camera_desc cam = srt_scene_camera(scene);
 	struct srt_render_settings st = srt_scene_settings(scene);
@@ -163,18 +172,20 @@ int dataset_main(const struct options *o)
 				"are for a scene with one camera (change the rig in the scene)\n",
 			o->scene_path ? o->scene_path : "the scene");
 		rc = 2;
-		goto done;
+		told = true;
+		goto ready;
 	}
 	if (!options_apply(o, &cam, &st)) {
 		rc = 2;
-		goto done;
+		told = true;
+		goto ready;
 	}
 	if (!own_rig)
 		srt_scene_set_camera(scene, &cam);
 	if (o->ds.trajectory || o->ds.has_orbit || o->ds.has_line) {
 		if (!(traj = make_trajectory(o, scene, &err))) {
 			if (o->ds.trajectory)
-				goto fail;
+				goto ready;
 			/* a generator's value: bad usage, named by its option */
 			const char *gen = o->ds.has_orbit ? "--orbit" : "--line";
 			const char *opt = !strcmp(err.field, "fps")   ? "--fps"
@@ -189,7 +200,8 @@ int dataset_main(const struct options *o)
 					strcmp(opt, gen) ? "" : err.field,
 					strcmp(opt, gen) ? "" : ": ", srt_error_detail(&err));
 			rc = 2;
-			goto done;
+			told = true;
+			goto ready;
 		}
 		int line = 0;
 		size_t fixed = srt_trajectory_normalised(traj, &line);
@@ -199,7 +211,25 @@ int dataset_main(const struct options *o)
 				o->ds.trajectory, fixed, line);
 	}
 	if (!srt_scene_commit(scene, &err))
+		goto ready;
+	rc = 0;
+ready:
+	/* every rank ready, or none goes on: the first failure is said once
+	 * (rc != 0: this rank's, said when told, else in err) */
+	if (sp && !sp->agree(sp, rc == 0, told, &err)) {
+		if (rc == 0) { /* another rank's failure: rank 0's err says it */
+			rc = 1;
+			told = false;
+		}
+		if (sp->rank != 0)
+			told = true; /* rank 0 speaks for all */
+	}
+	if (rc) {
+		if (told)
+			goto done;
 		goto fail;
+	}
+	rc = 1;
 
 	char source[1024];
 	describe_source(o, source, sizeof source);
@@ -228,7 +258,36 @@ int dataset_main(const struct options *o)
 	sigaction(SIGTERM, &sa, NULL);
 	sigaction(SIGHUP, &sa, NULL);
 	struct srt_dataset_stats stats;
-	bool ok = srt_dataset_write(scene, traj, &st, &ds, &stats, &err);
+	bool ok;
+	if (!sp) {
+		ok = srt_dataset_write(scene, traj, &st, &ds, &stats, &err);
+	} else {
+		/* rank 0 lays the folder out (dataset.json and the exports;
+		 * an overwrite clears it, a resume checks it), then every rank
+		 * renders the images it is handed, into that folder */
+		unsigned written = 0;
+		ok = true;
+		if (sp->rank == 0) {
+			struct srt_dataset_settings layout = ds;
+			layout.next_image = no_image;
+			layout.progress = NULL;
+			ok = srt_dataset_write(scene, traj, &st, &layout, &stats, &err);
+			written = stats.exports;
+		}
+		if (!sp->agree(sp, ok, false, &err)) {
+			if (sp->rank != 0)
+				goto done; /* rank 0 speaks for all */
+			goto fail;
+		}
+		ds.flags = SRT_DATASET_IMAGES_ONLY | (o->half ? SRT_DATASET_HALF : 0);
+		ds.next_image = sp->next_image;
+		ds.image_ctx = sp;
+		ok = srt_dataset_write(scene, traj, &st, &ds, &stats, &err);
+		ok = sp->join_dataset(sp, ok, &stats, &err);
+		stats.exports = written;
+		if (!ok && sp->rank != 0)
+			goto done;
+	}
 	if (progress.shown && progress.tty)
 		fputs("\r\033[K", stderr);
 	if (!ok && stop_asked) {
