@@ -37,7 +37,8 @@ VERSION  := $(shell sed -n 's/^\#define SRT_VERSION_STRING "\(.*\)"/\1/p' includ
 SOMAJOR  := $(firstword $(subst ., ,$(VERSION)))
 
 LIB_SRC  := $(sort $(wildcard src/*/*.c))
-CLI_SRC  := $(sort $(wildcard cli/*.c))
+# cli/mpi.c is the MPI driver's main (mk/mpi.mk), not the program's
+CLI_SRC  := $(sort $(filter-out cli/mpi.c,$(wildcard cli/*.c)))
 TEST_SRC := $(sort $(wildcard tests/*.c))
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)

@@ -254,9 +254,13 @@ ready:
 	 * call says stop */
 	struct sigaction sa = {.sa_handler = ask_stop};
 	sigemptyset(&sa.sa_mask);
-	sigaction(SIGINT, &sa, NULL);
-	sigaction(SIGTERM, &sa, NULL);
-	sigaction(SIGHUP, &sa, NULL);
+	/* spread over processes, the driver answers signals: a rank waiting
+	 * on one that died cannot finish its image */
+	if (!sp) {
+		sigaction(SIGINT, &sa, NULL);
+		sigaction(SIGTERM, &sa, NULL);
+		sigaction(SIGHUP, &sa, NULL);
+	}
 	struct srt_dataset_stats stats;
 	bool ok;
 	if (!sp) {
@@ -273,6 +277,7 @@ ready:
 			layout.progress = NULL;
 			ok = srt_dataset_write(scene, traj, &st, &layout, &stats, &err);
 			written = stats.exports;
+			sp->images = stats.images;
 		}
 		if (!sp->agree(sp, ok, false, &err)) {
 			if (sp->rank != 0)

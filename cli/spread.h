@@ -32,7 +32,8 @@ struct cli_spread {
 	long (*next_image)(void *sp);
 	bool (*join_dataset)(struct cli_spread *sp, bool ok, struct srt_dataset_stats *stats,
 			     struct srt_error *err);
-	void *ctx; /* the driver's own */
+	size_t images; /* a dataset's images in all, once rank 0 laid it out */
+	void *ctx;     /* the driver's own */
 };
 
 #endif

@@ -1,0 +1,447 @@
+/* sewerrt-mpi: the program spread over the ranks of an MPI job
+ * (docs/distributed.md). `mpirun -np N build/sewerrt-mpi [options]` takes
+ * the options of `sewerrt`, plus --broadcast-scene. Every rank loads the
+ * scene and renders with all its threads; the work is handed out as it is
+ * asked for, from one counter in rank 0's memory that every rank takes the
+ * next index from (MPI-3 one-sided MPI_Fetch_and_op, so rank 0 needs no
+ * thread to answer): the tiles of one image (srt_render_settings.next_tile)
+ * or the images of a dataset (srt_dataset_settings.next_image). Rank 0
+ * joins the tiles and writes the image; a dataset's ranks write their
+ * images into the shared folder rank 0 laid out. Only the MPI standard's
+ * calls: Open MPI and MPICH both build it. */
+#include <limits.h>
+#include <mpi.h>
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "dataset.h"
+#include "options.h"
+#include "render.h"
+#include "spread.h"
+#include "sewerrt/sewerrt.h"
+
+#define TAG_TILE 1
+#define TAG_MESSAGE 2
+
+/* The counters in rank 0's window: the next tile, the next image. */
+enum { NEXT_TILE, NEXT_IMAGE, COUNTERS };
+
+/* What rank 0's signal handler reads (on_stop): its counters, the
+ * tiles or images in all, and which. */
+static long *stop_counters;
+static volatile long stop_total;
+static int stop_dataset;
+
+struct mpi_run {
+	MPI_Win win;
+	long *counters;   /* rank 0's window memory, COUNTERS longs */
+	/* the program's progress line, shown by rank 0 for the whole image */
+	bool (*progress)(void *ctx, const struct srt_progress *p);
+	void *progress_ctx;
+	long handed;      /* the tiles handed out, as the last take saw */
+	int tiles;        /* of the image being rendered */
+	int *taken;       /* the tiles this rank traced, in order */
+	int ntaken;
+	bool broadcast;   /* --broadcast-scene */
+	bool quiet;
+};
+
+static struct mpi_run *run_of(struct cli_spread *sp)
+{
+	return sp->ctx;
+}
+
+/* The next index of counter k, from whichever rank asks. */
+static long take(struct mpi_run *m, int k)
+{
+	long one = 1, got = -1;
+	MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, m->win);
+	MPI_Fetch_and_op(&one, &got, MPI_LONG, 0, k, MPI_SUM, m->win);
+	MPI_Win_unlock(0, m->win);
+	return got;
+}
+
+/* ---- agreeing, and saying the first failure once ---- */
+
+static bool mpi_agree(struct cli_spread *sp, bool ok, bool said, struct srt_error *err)
+{
+	int mine = ok ? sp->size : sp->rank, first;
+	MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+	if (first == sp->size)
+		return true;
+	if (first == 0)
+		return false; /* rank 0's own failure: it says it */
+	char text[sizeof err->message];
+	if (sp->rank == first) {
+		snprintf(text, sizeof text, "%s", said ? "failed (bad usage)" : err->message);
+		MPI_Send(text, (int)sizeof text, MPI_CHAR, 0, TAG_MESSAGE, MPI_COMM_WORLD);
+	} else if (sp->rank == 0) {
+		MPI_Recv(text, (int)sizeof text, MPI_CHAR, first, TAG_MESSAGE, MPI_COMM_WORLD,
+			 MPI_STATUS_IGNORE);
+		text[sizeof text - 1] = '\0';
+		*err = (struct srt_error){.code = SRT_ERR_STATE};
+		snprintf(err->message, sizeof err->message, "rank %d: %.900s", first, text);
+	}
+	return false;
+}
+
+/* ---- the scene ---- */
+
+/* Rank 0 reads the scene file and sends its bytes; every rank parses
+ * them, with the file's folder for the paths it names (its meshes must
+ * still be there for each rank). */
+static struct srt_scene *mpi_load_scene(struct cli_spread *sp, const char *path,
+					struct srt_error *err)
+{
+	if (!run_of(sp)->broadcast)
+		return srt_scene_load_file(path, err);
+	long len = -1;
+	char *text = NULL;
+	if (sp->rank == 0) {
+		FILE *f = fopen(path, "rb");
+		/* the loader's own limit refuses what is too large; this one
+		 * keeps the length an int for MPI_Bcast */
+		if (f && fseek(f, 0, SEEK_END) == 0 && (len = ftell(f)) >= 0 && len < INT_MAX &&
+		    fseek(f, 0, SEEK_SET) == 0 && (text = malloc((size_t)len + 1)) &&
+		    fread(text, 1, (size_t)len, f) == (size_t)len) {
+			text[len] = '\0';
+		} else {
+			free(text);
+			text = NULL;
+			len = -1;
+		}
+		if (f)
+			fclose(f);
+	}
+	MPI_Bcast(&len, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+	if (len < 0) {
+		*err = (struct srt_error){.code = SRT_ERR_IO};
+		snprintf(err->message, sizeof err->message, "%s: cannot be read by rank 0", path);
+		return NULL;
+	}
+	if (sp->rank != 0 && !(text = malloc((size_t)len + 1))) {
+		/* the others' broadcast still needs this rank */
+		char sink;
+		for (long k = 0; k < len; k++)
+			MPI_Bcast(&sink, 1, MPI_CHAR, 0, MPI_COMM_WORLD);
+		*err = (struct srt_error){.code = SRT_ERR_NOMEM};
+		snprintf(err->message, sizeof err->message, "%s: out of memory", path);
+		return NULL;
+	}
+	MPI_Bcast(text, (int)len, MPI_CHAR, 0, MPI_COMM_WORLD);
+	text[len] = '\0';
+	char dir[4096];
+	snprintf(dir, sizeof dir, "%s", path);
+	char *slash = strrchr(dir, '/');
+	if (slash)
+		*slash = '\0';
+	else
+		snprintf(dir, sizeof dir, ".");
+	struct srt_scene *scene = srt_scene_load_json(text, (size_t)len, path, dir, err);
+	free(text);
+	return scene;
+}
+
+/* ---- one image: tiles ---- */
+
+static int next_tile(void *ctx)
+{
+	struct cli_spread *sp = ctx;
+	struct mpi_run *m = run_of(sp);
+	long t = take(m, NEXT_TILE);
+	m->handed = t + 1;
+	if (t < 0 || t >= m->tiles)
+		return -1;
+	m->taken[m->ntaken++] = (int)t;
+	return (int)t;
+}
+
+/* Rank 0's line for the whole job: the tiles handed out (which run ahead
+ * of those finished by a tile a rendering thread), rank 0's rays. */
+static bool whole_progress(void *ctx, const struct srt_progress *p)
+{
+	struct mpi_run *m = run_of(ctx);
+	struct srt_progress all = *p;
+	long handed = m->handed < m->tiles ? m->handed : m->tiles;
+	if (p->tiles_done < p->tiles)
+		all.tiles_done = handed < m->tiles ? (int)handed : m->tiles - 1;
+	return m->progress(m->progress_ctx, &all);
+}
+
+static void mpi_tiles(struct cli_spread *sp, struct srt_render_settings *st)
+{
+	struct mpi_run *m = run_of(sp);
+	m->tiles = srt_render_tile_count(st->width, st->height);
+	stop_total = m->tiles;
+	m->taken = calloc((size_t)m->tiles + 1, sizeof *m->taken);
+	m->ntaken = 0;
+	/* without its list a rank traces every tile, and the join fails it */
+	st->next_tile = m->taken ? next_tile : NULL;
+	st->tile_ctx = sp;
+	if (st->progress) {
+		m->progress = st->progress;
+		m->progress_ctx = st->progress_ctx;
+		st->progress = whole_progress;
+		st->progress_ctx = sp;
+	}
+}
+
+/* Sums, and the slowest rank's seconds. */
+static void sum_stats(struct srt_render_stats *s)
+{
+	uint64_t v[5] = {s->primary_rays, s->secondary_rays, s->shadow_rays, s->pixels_traced,
+			 s->pixels_with_ray};
+	uint64_t sum[5];
+	double secs;
+	MPI_Allreduce(v, sum, 5, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+	MPI_Allreduce(&s->seconds, &secs, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+	*s = (struct srt_render_stats){sum[0], sum[1], sum[2], sum[3], sum[4], secs};
+}
+
+/* How the work went round: each rank's count, on stdout. */
+static void say_shares(struct cli_spread *sp, long mine, const char *what)
+{
+	long *all = sp->rank == 0 ? calloc((size_t)sp->size, sizeof *all) : NULL;
+	MPI_Gather(&mine, 1, MPI_LONG, all, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+	if (all && !run_of(sp)->quiet) {
+		printf("sewerrt-mpi: %d ranks, %s each:", sp->size, what);
+		for (int r = 0; r < sp->size; r++)
+			printf(" %ld", all[r]);
+		printf("\n");
+	}
+	free(all);
+}
+
+static bool mpi_join(struct cli_spread *sp, struct srt_image *img, bool rendered,
+		     struct srt_render_stats *stats, struct srt_error *err)
+{
+	struct mpi_run *m = run_of(sp);
+	bool ok = mpi_agree(sp, rendered && m->taken, false, err);
+	if (ok) {
+		sum_stats(stats);
+		int w = srt_image_width(img), h = srt_image_height(img);
+		if (sp->rank != 0) {
+			/* each tile a message: about 280 KB with every plane */
+			for (int k = 0; ok && k < m->ntaken; k++) {
+				struct srt_rect r = srt_render_tile(w, h, m->taken[k]);
+				size_t n = srt_image_pack_size(img, r);
+				void *buf = malloc(n);
+				ok = buf && srt_image_pack(img, r, buf, n, err);
+				if (ok)
+					MPI_Send(buf, (int)n, MPI_BYTE, 0, TAG_TILE, MPI_COMM_WORLD);
+				free(buf);
+			}
+		} else {
+			for (int k = m->ntaken; ok && k < m->tiles; k++) {
+				MPI_Status status;
+				int n = 0;
+				MPI_Probe(MPI_ANY_SOURCE, TAG_TILE, MPI_COMM_WORLD, &status);
+				MPI_Get_count(&status, MPI_BYTE, &n);
+				void *buf = malloc((size_t)n);
+				if (!buf) {
+					snprintf(err->message, sizeof err->message,
+						 "rank 0: out of memory for a tile");
+					ok = false;
+					break;
+				}
+				MPI_Recv(buf, n, MPI_BYTE, status.MPI_SOURCE, TAG_TILE, MPI_COMM_WORLD,
+					 MPI_STATUS_IGNORE);
+				ok = srt_image_unpack(img, buf, (size_t)n, err);
+				free(buf);
+			}
+		}
+		/* a rank that could not send, or rank 0 that could not take a
+		 * tile, fails them all */
+		ok = mpi_agree(sp, ok, false, err);
+		/* the last call, which rank 0's own tiles did not make: it
+		 * clears the line for the summary */
+		if (m->progress)
+			m->progress(m->progress_ctx, &(struct srt_progress){
+				.tiles_done = m->tiles, .tiles = m->tiles,
+				.rays = stats->primary_rays + stats->secondary_rays +
+					stats->shadow_rays, .seconds = stats->seconds});
+		say_shares(sp, m->ntaken, "tiles");
+	}
+	free(m->taken);
+	m->taken = NULL;
+	return ok;
+}
+
+/* ---- a dataset: images ---- */
+
+static long next_image(void *ctx)
+{
+	struct cli_spread *sp = ctx;
+	stop_total = (long)sp->images;
+	return take(run_of(ctx), NEXT_IMAGE);
+}
+
+static bool mpi_join_dataset(struct cli_spread *sp, bool ok, struct srt_dataset_stats *s,
+			     struct srt_error *err)
+{
+	if (!mpi_agree(sp, ok, false, err))
+		return false;
+	long mine = (long)(s->images_rendered + s->images_kept);
+	unsigned long long v[4] = {s->images_rendered, s->images_kept,
+				   (unsigned long long)s->rays, 0};
+	unsigned long long sum[4];
+	double t[3] = {s->seconds, s->render_seconds, s->write_seconds}, tmax[3];
+	MPI_Allreduce(v, sum, 4, MPI_UNSIGNED_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+	MPI_Allreduce(t, tmax, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+	s->images_rendered = sum[0];
+	s->images_kept = sum[1];
+	s->rays = sum[2];
+	s->seconds = tmax[0];
+	s->render_seconds = tmax[1];
+	s->write_seconds = tmax[2];
+	say_shares(sp, mine, "images");
+	return true;
+}
+
+/* ---- a rank that ends ---- */
+
+/* When a rank dies, mpirun names it and stops the others (SIGTERM, then
+ * SIGKILL). Rank 0 then says what is lost from what its counters hold:
+ * nothing is written of an image whose tiles are not all joined, and a
+ * dataset's images written are complete (each is renamed into place whole)
+ * while those in flight are not. Only async-signal-safe calls here. */
+
+static size_t put(char *at, const char *s)
+{
+	size_t n = strlen(s);
+	memcpy(at, s, n);
+	return n;
+}
+
+static size_t put_long(char *at, long v)
+{
+	char digits[24];
+	int n = 0;
+	do
+		digits[n++] = (char)('0' + v % 10);
+	while ((v /= 10) > 0 && n < 23);
+	for (int k = 0; k < n; k++)
+		at[k] = digits[n - 1 - k];
+	return (size_t)n;
+}
+
+static void on_stop(int sig)
+{
+	char msg[512];
+	size_t n = put(msg, "sewerrt-mpi: rank 0: the job was stopped (mpirun names the rank "
+			    "that ended): ");
+	long handed = stop_counters ? stop_counters[stop_dataset ? NEXT_IMAGE : NEXT_TILE] : 0;
+	if (handed > stop_total)
+		handed = stop_total;
+	if (stop_dataset) {
+		n += put(msg + n, "of ");
+		n += put_long(msg + n, stop_total);
+		n += put(msg + n, " images ");
+		n += put_long(msg + n, handed);
+		n += put(msg + n, " were handed out; each image written is complete, those in "
+				  "flight are lost; run again with --resume for them and the rest\n");
+	} else {
+		n += put(msg + n, "the image is not written (");
+		n += put_long(msg + n, handed);
+		n += put(msg + n, " of its ");
+		n += put_long(msg + n, stop_total);
+		n += put(msg + n, " tiles handed out, not joined)\n");
+	}
+	if (write(STDERR_FILENO, msg, n) < 0) {
+		/* nothing more to be done */
+	}
+	_exit(128 + sig);
+}
+
+/* ---- the program ---- */
+
+/* Takes --broadcast-scene out of argv (the one option of its own). */
+static bool take_broadcast(int *argc, char **argv)
+{
+	bool found = false;
+	int out = 1;
+	for (int k = 1; k < *argc; k++) {
+		if (!strcmp(argv[k], "--"))
+			break;
+		if (!strcmp(argv[k], "--broadcast-scene"))
+			found = true;
+		else
+			argv[out++] = argv[k];
+	}
+	for (int k = out; k < *argc; k++)
+		argv[k] = NULL;
+	*argc = out;
+	return found;
+}
+
+int main(int argc, char **argv)
+{
+	int provided = 0;
+	/* the render's worker threads take tiles one at a time, under the
+	 * render's lock, while the main thread waits in srt_render */
+	if (MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS) {
+		fprintf(stderr, "sewerrt-mpi: MPI_Init_thread failed\n");
+		return 1;
+	}
+	struct cli_spread sp = {0};
+	MPI_Comm_rank(MPI_COMM_WORLD, &sp.rank);
+	MPI_Comm_size(MPI_COMM_WORLD, &sp.size);
+	if (provided < MPI_THREAD_SERIALIZED) {
+		if (sp.rank == 0)
+			fprintf(stderr, "sewerrt-mpi: this MPI library offers no "
+					"MPI_THREAD_SERIALIZED, which the threaded ranks need\n");
+		MPI_Finalize();
+		return 1;
+	}
+	struct mpi_run m = {.broadcast = take_broadcast(&argc, argv)};
+	/* every rank parses the same arguments: rank 0 alone speaks */
+	if (sp.rank != 0) {
+		if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
+			return 1;
+	}
+	struct options o;
+	int rc = options_parse(argc, argv, &o);
+	if (rc) {
+		MPI_Finalize();
+		return rc == 1 ? 0 : 2;
+	}
+	MPI_Aint bytes = sp.rank == 0 ? (MPI_Aint)(COUNTERS * sizeof(long)) : 0;
+	MPI_Win_allocate(bytes, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD, &m.counters, &m.win);
+	if (sp.rank == 0) {
+		MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, m.win);
+		for (int k = 0; k < COUNTERS; k++)
+			m.counters[k] = 0;
+		MPI_Win_unlock(0, m.win);
+	}
+	MPI_Barrier(MPI_COMM_WORLD);
+	sp = (struct cli_spread){
+		.rank = sp.rank,
+		.size = sp.size,
+		.load_scene = mpi_load_scene,
+		.agree = mpi_agree,
+		.tiles = mpi_tiles,
+		.join = mpi_join,
+		.next_image = next_image,
+		.join_dataset = mpi_join_dataset,
+		.ctx = &m,
+	};
+	m.quiet = o.quiet;
+	struct sigaction sa = {.sa_handler = on_stop};
+	sigemptyset(&sa.sa_mask);
+	stop_counters = sp.rank == 0 ? m.counters : NULL;
+	stop_dataset = o.dataset;
+	sigaction(SIGINT, &sa, NULL);
+	sigaction(SIGTERM, &sa, NULL);
+	sigaction(SIGHUP, &sa, NULL);
+	rc = o.dataset ? dataset_main(&o, &sp) : render_main(&o, &sp);
+	/* one status for the job: the worst */
+	int worst;
+	MPI_Allreduce(&rc, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+	MPI_Win_free(&m.win);
+	MPI_Finalize();
+	return worst;
+}

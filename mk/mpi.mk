@@ -1,0 +1,30 @@
+# sewerrt-mpi (docs/distributed.md): the program spread over an MPI job's
+# ranks, built with the MPI compiler wrapper when there is one (Open MPI's
+# or MPICH's mpicc; `make MPICC=...` picks another). Without MPI, nothing
+# here is built and everything else works. make test runs test-mpi when
+# mpicc and mpirun are there (deps/ lists libopenmpi-dev and openmpi-bin,
+# so the project's set-up puts them there).
+MPICC   ?= mpicc
+MPIRUN  ?= mpirun
+HAVE_MPI := $(shell command -v $(MPICC) >/dev/null 2>&1 && command -v $(MPIRUN) >/dev/null 2>&1 && echo 1)
+
+MPI_CLI_OBJ := $(filter-out $(BUILD)/obj/cli/main.o,$(CLI_OBJ))
+
+$(BUILD)/mpi/cli/mpi.o: cli/mpi.c | deps
+	@mkdir -p $(dir $@)
+	$(MPICC) $(CPPFLAGS) $(CFLAGS_ALL) -c $< -o $@
+
+$(BUILD)/sewerrt-mpi: $(BUILD)/mpi/cli/mpi.o $(MPI_CLI_OBJ) $(BUILD)/libsewerrt.a
+	$(MPICC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
+
+.PHONY: mpi test-mpi
+mpi: $(BUILD)/sewerrt-mpi
+
+ifeq ($(HAVE_MPI),1)
+test-mpi: $(BUILD)/sewerrt-mpi $(BUILD)/sewerrt
+	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_MPI=$(BUILD)/sewerrt-mpi MPIRUN=$(MPIRUN) \
+		SEWERRT_BUILD=$(BUILD) sh tests/cli_mpi.sh
+else
+test-mpi:
+	@echo "test-mpi: no $(MPICC) and $(MPIRUN) here: the MPI driver is not built or tested"
+endif
