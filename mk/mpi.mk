@@ -28,3 +28,23 @@ else
 test-mpi:
 	@echo "test-mpi: no $(MPICC) and $(MPIRUN) here: the MPI driver is not built or tested"
 endif
+
+# The same driver against MPICH, when its wrapper is there: the issue asks
+# that the code build against both; the test runs it too. Only cli/mpi.c
+# is compiled again, the rest is MPI-free.
+MPICC_MPICH  ?= mpicc.mpich
+MPIRUN_MPICH ?= mpirun.mpich
+HAVE_MPICH := $(shell command -v $(MPICC_MPICH) >/dev/null 2>&1 && command -v $(MPIRUN_MPICH) >/dev/null 2>&1 && echo 1)
+
+$(BUILD)/mpich/cli/mpi.o: cli/mpi.c | deps
+	@mkdir -p $(dir $@)
+	$(MPICC_MPICH) $(CPPFLAGS) $(CFLAGS_ALL) -c $< -o $@
+
+$(BUILD)/mpich/sewerrt-mpi: $(BUILD)/mpich/cli/mpi.o $(MPI_CLI_OBJ) $(BUILD)/libsewerrt.a
+	$(MPICC_MPICH) $(OPT) $^ -o $@ $(LDLIBS_ALL)
+
+ifeq ($(HAVE_MPI)$(HAVE_MPICH),11)
+test-mpi: $(BUILD)/mpich/sewerrt-mpi
+test-mpi: export SEWERRT_MPICH := $(BUILD)/mpich/sewerrt-mpi
+test-mpi: export MPIRUN_MPICH := $(MPIRUN_MPICH)
+endif
