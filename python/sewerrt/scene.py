@@ -318,14 +318,21 @@ def _run(call, state):
     render to stop at its next tile and waits for it."""
     if threading.current_thread() is not threading.main_thread():
         return call()
-    box = []
-    worker = threading.Thread(target=lambda: box.append(call()), daemon=True,
-                              name="sewerrt render")
-    worker.start()
-    interrupted = None
-    while worker.is_alive():
+    box, done = [], threading.Event()
+
+    def work():
         try:
-            worker.join()
+            box.append(call())
+        finally:
+            done.set()
+
+    # an Event, not Thread.join: an interrupted join can take a running
+    # thread for finished (CPython gh-90882)
+    threading.Thread(target=work, daemon=True, name="sewerrt render").start()
+    interrupted = None
+    while not done.is_set():
+        try:
+            done.wait()
         except KeyboardInterrupt as e:
             interrupted = interrupted or e
             state.stop = True
