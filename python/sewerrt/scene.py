@@ -326,8 +326,8 @@ def _run(call, state):
         finally:
             done.set()
 
-    # an Event, not Thread.join: an interrupted join can take a running
-    # thread for finished (CPython gh-90882)
+    # an Event, not Thread.join: after a join interrupted by Ctrl-C,
+    # CPython 3.11 reports the still-running thread as finished
     threading.Thread(target=work, daemon=True, name="sewerrt render").start()
     interrupted = None
     while not done.is_set():
