@@ -100,11 +100,23 @@ $(BUILD)/header-check.o: include/sewerrt/sewerrt.h
 	printf '#include <sewerrt/sewerrt.h>\nint main(void) { return srt_status_name(SRT_OK) == 0; }\n' | \
 		$(CC) -std=c11 -Wall -Wextra -Wpedantic -Werror -Iinclude -x c -c - -o $@
 
-test-fast: all $(BUILD)/header-check.o
+test-fast: all $(BUILD)/header-check.o test-python
 	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) $(BUILD)/run_tests
 	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) sh tests/cli_test.sh
 	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) sh tests/cli_dataset.sh
 	/usr/bin/python3 tests/layering.py $(BUILD)
+
+# The Python package (python/sewerrt) against this build's library. A
+# sanitizer build's library needs the ASan runtime loaded first; leak
+# reports are off, as they would list the interpreter's own allocations
+# (tests/python/test_render.py checks the package's memory instead). No
+# bytecode or pytest cache is left in the source tree.
+.PHONY: test-python
+test-python: $(BUILD)/libsewerrt.so $(BUILD)/sewerrt
+	$(if $(filter 1,$(SAN)),LD_PRELOAD=$$($(CC) -print-file-name=libasan.so) ASAN_OPTIONS=detect_leaks=0) \
+	SEWERRT_LIBRARY=$(abspath $(BUILD))/libsewerrt.so.0 SEWERRT_BIN=$(BUILD)/sewerrt \
+	SEWERRT_BUILD=$(BUILD) PYTHONDONTWRITEBYTECODE=1 \
+		/usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python
 
 test-san:
 	$(MAKE) BUILD=$(BUILD)/san SAN=1 test-fast

@@ -29,8 +29,9 @@ docs/python.md shows the whole API.
 """
 from ._lib import Cancelled, Error, library_path
 from .camera import Camera, Model, Param, Projection, Rays, model, models
+from .dataset import DatasetStats, Pose, Trajectory, export_names
 from .scene import PASSES, Render, RenderSettings, RenderStats, Scene
 
-__all__ = ["Cancelled", "Camera", "Error", "Model", "PASSES", "Param", "Projection", "Rays",
-           "Render", "RenderSettings", "RenderStats", "Scene", "library_path", "model",
-           "models"]
+__all__ = ["Cancelled", "Camera", "DatasetStats", "Error", "Model", "PASSES", "Param", "Pose",
+           "Projection", "Rays", "Render", "RenderSettings", "RenderStats", "Scene",
+           "Trajectory", "export_names", "library_path", "model", "models"]

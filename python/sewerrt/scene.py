@@ -552,3 +552,51 @@ class Scene:
         return Render(img, camera, keep, RenderStats(
             s.primary_rays, s.secondary_rays, s.shadow_rays, s.pixels_traced,
             s.pixels_with_ray, s.seconds))
+
+    def dataset(self, dirname, trajectory=None, *, files=("png", "exr", "depth16"),
+                exports="auto", overwrite=False, resume=False, half=False, depth_scale=None,
+                source=None, progress=None, samples=None, depth=None, threads=None,
+                **settings):
+        """Renders every frame of trajectory (a Trajectory; None: one frame,
+        the body where the scene puts it) through every camera of the
+        scene's rig (its camera, when it has no rig) into the folder
+        dirname (srt_dataset_write; docs/datasets.md gives the layout).
+
+        - files: what each image writes, any of "png", "exr", "depth16", "mask"
+        - exports: "auto" (every format that expresses every camera), or
+          names from sewerrt.dataset.export_names() ("opencv", "colmap", ...)
+        - overwrite: replace the dataset the folder holds; resume: render the
+          images it is missing; half: OpenEXR colour and normals as half
+          floats; depth_scale: TUM depth units a scene unit (default 5000);
+          source: what the caller made it from, kept in dataset.json
+        - progress, samples, depth, threads, **settings: as render() takes them
+          (progress's share runs over the whole dataset)
+
+        Returns a DatasetStats; raises Cancelled when progress returned False
+        (the images finished so far stay, each complete; resume=True goes on).
+        """
+        from . import dataset as _dataset
+        settings.update(samples=samples, depth=depth, threads=threads)
+        st = ffi.new("struct srt_render_settings *", lib.srt_scene_settings(self._handle()))
+        for name, value in settings.items():
+            if value is not None:
+                _put(st, name, value)
+        if not self._committed:
+            self.commit()
+        state = _Progress(progress)
+        with self._lock:
+            self._renders += 1
+        try:
+            ok, err, stats = _dataset.write(
+                self._handle(), st, dirname, trajectory, files, exports, overwrite, resume,
+                half, depth_scale, source, state, _dataset_progress,
+                lambda call: _run(call, state))
+        finally:
+            with self._lock:
+                self._renders -= 1
+        if not ok:
+            _raise_stopped(state, err)
+            raise Error._from_c(err)
+        if state.exception is not None:
+            raise state.exception
+        return stats

@@ -10,6 +10,9 @@ import pytest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), os.pardir, os.pardir))
 sys.path.insert(0, os.path.join(ROOT, "python"))
+# absolute, for the programs the tests run in other folders
+if os.environ.get("SEWERRT_LIBRARY"):
+    os.environ["SEWERRT_LIBRARY"] = os.path.abspath(os.environ["SEWERRT_LIBRARY"])
 
 BUILD = os.path.abspath(os.environ.get("SEWERRT_BUILD", os.path.join(ROOT, "build")))
 BIN = os.path.abspath(os.environ.get("SEWERRT_BIN", os.path.join(BUILD, "sewerrt")))
