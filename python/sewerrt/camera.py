@@ -41,6 +41,9 @@ class Model(collections.namedtuple("Model", "kind name title doc aliases params 
     (a tuple of Param) and the pairs of keys it does not take together
     (``exclusive``, e.g. the pinhole's ("fov", "intrinsics"))."""
 
+    def __repr__(self):
+        return "sewerrt.Model(%r: %s)" % (self.name, ", ".join(self.keywords) or "no parameters")
+
     def param(self, key):
         """The Param of key (a member key or "group.key"), or None."""
         p = lib.srt_camera_model_find_param(self.kind, key.encode())

@@ -215,6 +215,9 @@ class Render:
     def keys(self):
         return self._planes.keys()
 
+    def __contains__(self, name):
+        return name in self._planes
+
     def preview(self, name="rgb"):
         """The 8-bit RGB picture of a pass, (H, W, 3) uint8, as its PNG
         shows it (srt_image_picture): rgb sRGB-encoded, the ground truth as
@@ -465,11 +468,20 @@ class Scene:
             raise Error._from_c(err)
         self._committed = True
 
-    def _render_settings(self, camera, passes, settings):
+    def _settings_with(self, settings):
+        """The scene's settings with those given (None: the scene's)."""
+        unknown = [k for k in settings if k not in _SETTINGS]
+        if unknown:
+            raise TypeError("unexpected keyword argument %r (the render settings: %s)"
+                            % (unknown[0], ", ".join(_SETTINGS)))
         st = ffi.new("struct srt_render_settings *", lib.srt_scene_settings(self._handle()))
         for name, value in settings.items():
             if value is not None:
                 _put(st, name, value)
+        return st
+
+    def _render_settings(self, camera, passes, settings):
+        st = self._settings_with(settings)
         st.width, st.height = camera.width, camera.height
         unknown = [p for p in passes if p not in _PASSES]
         if unknown or isinstance(passes, str):
@@ -484,7 +496,7 @@ class Scene:
         """An upper bound on a render's work (srt_render_estimate), from the
         settings and materials alone, in microseconds: a dict of
         primary_rays, rays_per_primary, depth, branching, ray_tests."""
-        camera = camera or self.camera()
+        camera = self.camera() if camera is None else camera
         st = self._render_settings(camera, passes, settings)
         e, err = ffi.new("struct srt_work_estimate *"), new_error()
         if not lib.srt_render_estimate(self._handle(), st, e, err):
@@ -512,7 +524,7 @@ class Scene:
 
         The scene is committed first when it needs to be.
         """
-        camera = camera or self.camera()
+        camera = self.camera() if camera is None else camera
         settings.update(samples=samples, depth=depth, threads=threads)
         st = self._render_settings(camera, passes, settings)
         if not allow_long:
@@ -577,10 +589,7 @@ class Scene:
         """
         from . import dataset as _dataset
         settings.update(samples=samples, depth=depth, threads=threads)
-        st = ffi.new("struct srt_render_settings *", lib.srt_scene_settings(self._handle()))
-        for name, value in settings.items():
-            if value is not None:
-                _put(st, name, value)
+        st = self._settings_with(settings)
         if not self._committed:
             self.commit()
         state = _Progress(progress)

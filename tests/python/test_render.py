@@ -264,3 +264,43 @@ def test_repeated_renders_do_not_leak(thesis):
     grown = rss_bytes() - before
     assert len(sums) == 1  # the same image every time
     assert grown < 8 << 20, "RSS grew by %.1f MB over 50 renders" % (grown / 2 ** 20)
+
+
+def test_renders_of_one_scene_may_run_from_several_threads_at_once(thesis):
+    import threading
+    cams = [sewerrt.Camera(m, 64, 48, center=(0, 2, 7), look_at=(0, 1, 0))
+            for m in ("pinhole", "fisheye", "equirectangular", "mei")]
+    alone = [thesis.render(c, passes=("depth",)) for c in cams]
+    together = [None] * len(cams)
+
+    def run(k):
+        together[k] = thesis.render(cams[k], passes=("depth",), threads=1)
+
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(len(cams))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(alone, together):
+        assert np.array_equal(a.rgb, b.rgb) and np.array_equal(a.depth, b.depth, equal_nan=True)
+
+
+def test_a_scene_cannot_change_while_it_renders(thesis):
+    refused = []
+
+    def change(*progress):  # runs while the render does
+        try:
+            thesis.settings.samples = 2
+        except sewerrt.Error as e:
+            refused.append(str(e))
+
+    thesis.render(progress=change)
+    assert refused and refused[0] == "scene: cannot change a scene while it renders"
+    assert thesis.settings.samples == 0
+    thesis.settings.samples = 2  # and can afterwards
+    assert thesis.settings.samples == 2
+
+
+def test_a_mistyped_setting_is_refused_naming_the_settings(thesis):
+    with pytest.raises(TypeError, match="'sample'.*samples"):
+        thesis.render(sample=4)
