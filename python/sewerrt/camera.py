@@ -225,6 +225,8 @@ def _apply(desc, model_, params, reset_partners):
     puts the other of an exclusive pair back to its default (replace())."""
     given = []
     for name, value in params.items():
+        if value is None:  # not given: the default
+            continue
         members = [p for p in model_.params if p.group == name]
         if members:
             if isinstance(value, dict):
@@ -342,7 +344,7 @@ class Camera:
       p2)``, ``intrinsics={"fx": 500}``) or member by member (``fx=500``).
       An unknown key raises Error naming it, the model and its keys; 0 for
       a parameter whose 0 means a derived default is refused (leave it
-      out), as in a scene file.
+      out), as in a scene file; one given as None is left at its default.
 
     Image coordinates are sewerrt's: continuous, (0, 0) the top-left
     corner of the image, x right, y down; pixel (i, j) covers [i, i+1) x

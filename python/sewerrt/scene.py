@@ -6,7 +6,7 @@ import threading
 import numpy as np
 
 from . import _cdef
-from ._lib import Cancelled, Error, ffi, lib, new_error, text
+from ._lib import Cancelled, Error, ffi, lib, new_error
 from .camera import Camera
 
 # name: (struct srt_render_settings field, how to read and write it)
@@ -379,10 +379,10 @@ class Scene:
         return cls(ptr)
 
     @classmethod
-    def from_json(cls, text_, name="<string>", base_dir=None):
-        """A scene from JSON text; name labels its messages, base_dir
-        resolves relative mesh paths (default: the current folder)."""
-        data = text_.encode() if isinstance(text_, str) else bytes(text_)
+    def from_json(cls, text, name="<string>", base_dir=None):
+        """A scene from JSON text (str or bytes); name labels its messages,
+        base_dir resolves relative mesh paths (default: the current folder)."""
+        data = text.encode() if isinstance(text, str) else bytes(text)
         err = new_error()
         ptr = lib.srt_scene_load_json(data, len(data), name.encode(),
                                       os.fsencode(base_dir) if base_dir is not None
