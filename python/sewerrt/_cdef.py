@@ -154,6 +154,8 @@ struct srt_render_settings {
 	unsigned aovs;
 	bool (*progress)(void *ctx, const struct srt_progress *progress);
 	void *progress_ctx;
+	int (*next_tile)(void *ctx);
+	void *tile_ctx;
 };
 
 #define SRT_MAX_IMAGE_SIDE 65536
@@ -229,6 +231,7 @@ enum srt_dataset_file {
 #define SRT_DATASET_OVERWRITE 1
 #define SRT_DATASET_RESUME 2
 #define SRT_DATASET_HALF 4
+#define SRT_DATASET_IMAGES_ONLY 8
 
 struct srt_dataset_progress {
 	size_t images_done, images;
@@ -247,6 +250,8 @@ struct srt_dataset_settings {
 	const char *source;
 	bool (*progress)(void *ctx, const struct srt_dataset_progress *progress);
 	void *progress_ctx;
+	long (*next_image)(void *ctx);
+	void *image_ctx;
 };
 
 struct srt_dataset_stats {
