@@ -128,7 +128,7 @@ test-tsan:
 	SEWERRT_BUILD=$(BUILD)/tsan $(BUILD)/tsan/run_tests render tracer scene sampling truth bvh dataset
 
 # fuzz-replay: every fuzz seed once through its harnesses (mk/fuzz.mk)
-test: test-fast test-san test-tsan fuzz-replay test-mpi
+test: test-fast test-san test-tsan fuzz-replay test-mpi test-mpi-san
 
 clean:
 	rm -rf build

@@ -70,6 +70,11 @@ static const char usage_dataset[] =
 	"      --overwrite          replace the dataset FOLDER holds\n"
 	"      --resume             go on with it: render the images it lacks\n";
 
+static const char usage_mpi[] =
+	"\nAcross a cluster (docs/distributed.md):\n"
+	"  mpirun -np N sewerrt-mpi [the options above]   the same bytes, on N ranks (make mpi)\n"
+	"      --broadcast-scene    rank 0 reads the scene file and sends it to the others\n";
+
 static const char usage_tracing[] =
 	"Tracing:\n"
 	"      --depth N            recursion depth limit (0 = primary rays only)\n"
@@ -162,4 +167,5 @@ void cli_print_help(char (*param_options)[48], size_t nparam_options)
 	}
 	fputs(usage_tracing, stdout);
 	fputs(usage_dataset, stdout);
+	fputs(usage_mpi, stdout);
 }

@@ -9,8 +9,10 @@
  * joins the tiles and writes the image; a dataset's ranks write their
  * images into the shared folder rank 0 laid out. Only the MPI standard's
  * calls: Open MPI and MPICH both build it. */
+#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
 #include <limits.h>
 #include <mpi.h>
+#include <sched.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -409,6 +411,12 @@ int main(int argc, char **argv)
 		MPI_Finalize();
 		return rc == 1 ? 0 : 2;
 	}
+	/* all the cores this rank is given, not the machine's: a rank bound
+	 * to some cores (mpirun's --map-by, Slurm's --cpus-per-task) would
+	 * otherwise crowd its threads onto them */
+	cpu_set_t cpus;
+	if (o.threads < 0 && sched_getaffinity(0, sizeof cpus, &cpus) == 0 && CPU_COUNT(&cpus) > 0)
+		o.threads = CPU_COUNT(&cpus);
 	MPI_Aint bytes = sp.rank == 0 ? (MPI_Aint)(COUNTERS * sizeof(long)) : 0;
 	MPI_Win_allocate(bytes, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD, &m.counters, &m.win);
 	if (sp.rank == 0) {

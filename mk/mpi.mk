@@ -17,16 +17,25 @@ $(BUILD)/mpi/cli/mpi.o: cli/mpi.c | deps
 $(BUILD)/sewerrt-mpi: $(BUILD)/mpi/cli/mpi.o $(MPI_CLI_OBJ) $(BUILD)/libsewerrt.a
 	$(MPICC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
 
-.PHONY: mpi test-mpi
+.PHONY: mpi test-mpi test-mpi-san
 mpi: $(BUILD)/sewerrt-mpi
 
 ifeq ($(HAVE_MPI),1)
 test-mpi: $(BUILD)/sewerrt-mpi $(BUILD)/sewerrt
 	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_MPI=$(BUILD)/sewerrt-mpi MPIRUN=$(MPIRUN) \
 		SEWERRT_BUILD=$(BUILD) sh tests/cli_mpi.sh
+# The same under ASan+UBSan (make test-san's build): every rank's leaks,
+# less what the MPI libraries keep to exit (tests/mpi/lsan-mpi.supp); the
+# killed ranks and MPICH are left to the release run.
+test-mpi-san:
+	$(MAKE) BUILD=$(BUILD)/san SAN=1 $(BUILD)/san/sewerrt-mpi $(BUILD)/san/sewerrt
+	LSAN_OPTIONS=suppressions=$(abspath tests/mpi/lsan-mpi.supp) \
+	ASAN_OPTIONS=fast_unwind_on_malloc=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	SEWERRT_MPI_QUICK=1 SEWERRT_BIN=$(BUILD)/san/sewerrt SEWERRT_MPI=$(BUILD)/san/sewerrt-mpi \
+		MPIRUN=$(MPIRUN) SEWERRT_BUILD=$(BUILD)/san sh tests/cli_mpi.sh
 else
-test-mpi:
-	@echo "test-mpi: no $(MPICC) and $(MPIRUN) here: the MPI driver is not built or tested"
+test-mpi test-mpi-san:
+	@echo "$@: no $(MPICC) and $(MPIRUN) here: the MPI driver is not built or tested"
 endif
 
 # The same driver against MPICH, when its wrapper is there: the issue asks
@@ -47,4 +56,18 @@ ifeq ($(HAVE_MPI)$(HAVE_MPICH),11)
 test-mpi: $(BUILD)/mpich/sewerrt-mpi
 test-mpi: export SEWERRT_MPICH := $(BUILD)/mpich/sewerrt-mpi
 test-mpi: export MPIRUN_MPICH := $(MPIRUN_MPICH)
+endif
+
+# make bench's MPI rows (bench/mpi.sh): the driver and the per-message
+# costs harness, when MPI is there (bench/mpi.sh says "skipped" else).
+$(BUILD)/bench/mpi_costs: bench/mpi_costs.c
+	@mkdir -p $(dir $@)
+	$(MPICC) $(WARN) $(OPT) $< -o $@
+
+ifeq ($(HAVE_MPI),1)
+bench: $(BUILD)/sewerrt-mpi $(BUILD)/bench/mpi_costs
+endif
+
+ifeq ($(HAVE_MPI),1)
+all: $(BUILD)/sewerrt-mpi
 endif

@@ -4,7 +4,9 @@
 # cannot read the scene, a rank killed mid-run. SEWERRT_BIN (the
 # single-process program), SEWERRT_MPI (the MPI driver), MPIRUN (its
 # launcher), SEWERRT_MPICH (optional: the driver built with MPICH, and
-# MPIRUN_MPICH its launcher).
+# MPIRUN_MPICH its launcher). SEWERRT_MPI_QUICK=1 (the sanitizer run)
+# runs 2 and 3 ranks alone and leaves out the tile count, the killed ranks
+# and MPICH.
 BIN=${SEWERRT_BIN:-build/sewerrt}
 MPI=${SEWERRT_MPI:-build/sewerrt-mpi}
 MPIRUN=${MPIRUN:-mpirun}
@@ -23,6 +25,8 @@ launcher_flags() {
 	fi
 }
 FLAGS=$(launcher_flags "$MPIRUN")
+RANKS="1 2 3 4"
+[ "${SEWERRT_MPI_QUICK:-0}" = 1 ] && RANKS="2 3"
 
 begin() {
 	name=$1
@@ -58,7 +62,7 @@ image_case() {
 	"$BIN" "$@" -o "$out/one/c.exr" --aov depth:"$out/one/d.pfm" \
 		--camera-file "$out/one/cam.json" --mask "$out/one/m.png" >/dev/null 2>&1 ||
 		bad "$label: the single-process render failed"
-	for n in 1 2 3 4; do
+	for n in $RANKS; do
 		mkdir -p "$out/n$n"
 		mpi "$n" "$@" -o "$out/n$n/c.exr" --aov depth:"$out/n$n/d.pfm" \
 			--camera-file "$out/n$n/cam.json" --mask "$out/n$n/m.png" ||
@@ -76,6 +80,7 @@ image_case samples --width 128 --height 96 --samples 4 --filter tent --threads 1
 end
 
 # With 80 tiles and two ranks, both take some: the work is handed out.
+if [ "${SEWERRT_MPI_QUICK:-0}" != 1 ]; then
 begin tiles_go_to_every_rank
 mpi 2 --width 640 --height 480 --threads 1 -o "$out/x.png" || bad "exit status $?"
 line=$(grep "tiles each:" "$stdout")
@@ -83,6 +88,7 @@ set -- $(echo "$line" | sed 's/.*tiles each://')
 [ "$#" -eq 2 ] && [ "$1" -gt 0 ] && [ "$2" -gt 0 ] && [ $(($1 + $2)) -eq 80 ] ||
 	bad "tiles not shared: $line"
 end
+fi
 
 # scenes/rig.json's three cameras, each at a tenth of its size
 sed -e 's/"width": 640, "height": 480/"width": 64, "height": 48/' \
@@ -96,7 +102,7 @@ sed -e 's/"width": 640, "height": 480/"width": 160, "height": 120/' \
 begin dataset_same_bytes_for_any_rank_count
 "$BIN" dataset "$TMP/rig.json" --orbit 0,1,0,6 --frames 2 --files png,exr,depth16 \
 	-o "$out/one" >/dev/null 2>&1 || bad "the single-process dataset failed"
-for n in 1 2 3 4; do
+for n in $RANKS; do
 	mpi "$n" dataset "$TMP/rig.json" --orbit 0,1,0,6 --frames 2 --files png,exr,depth16 \
 		-o "$out/n$n" || bad "$n ranks: exit status $?"
 	diff -r "$out/one" "$out/n$n" >/dev/null || bad "$n ranks: the folder differs"
@@ -127,6 +133,12 @@ timeout -k 5 60 "$MPIRUN" $FLAGS -np 1 "$MPI" --broadcast-scene "$TMP/thesis.jso
 	bad "--broadcast-scene: exit status $?"
 cmp -s "$out/one.png" "$out/two.png" || bad "--broadcast-scene: another image"
 end
+
+if [ "${SEWERRT_MPI_QUICK:-0}" = 1 ]; then
+	echo "$passed passed, $failed failed"
+	[ "$failed" -eq 0 ]
+	exit
+fi
 
 # A rank killed mid-dataset: the run ends non-zero, mpirun names the rank,
 # rank 0 says what is lost; every image there is whole; --resume on two
