@@ -24,6 +24,7 @@ static void ask_stop(int sig)
 struct progress_line {
 	bool tty, quiet, shown;
 	double next; /* seconds into the run of the next line */
+	const struct cli_spread *sp; /* spread over ranks: the job's share */
 };
 
 /* On a terminal one line redrawn at most 4 times a second; elsewhere a
@@ -33,6 +34,17 @@ static bool show_progress(void *ctx, const struct srt_dataset_progress *p)
 	struct progress_line *pl = ctx;
 	if (stop_asked)
 		return false;
+	/* over ranks, rank 0's line is the job's: the images handed out,
+	 * which run ahead of those finished by the ones in flight */
+	struct srt_dataset_progress job;
+	if (pl->sp && pl->sp->handed > 0) {
+		job = *p;
+		job.images_done = (size_t)pl->sp->handed < p->images ? (size_t)pl->sp->handed
+								     : p->images - 1;
+		job.images_kept = 0;
+		job.image_share = 0;
+		p = &job;
+	}
 	if (pl->quiet || p->seconds < pl->next || p->images_done == p->images)
 		return true; /* the summary follows the last */
 	size_t rendered = p->images_done - p->images_kept;
@@ -234,7 +246,7 @@ ready:
 	char source[1024];
 	describe_source(o, source, sizeof source);
 	struct progress_line progress = {.tty = isatty(STDERR_FILENO), .quiet = o->quiet,
-					 .next = o->progress ? 0.0 : 1.0};
+					 .next = o->progress ? 0.0 : 1.0, .sp = sp};
 	unsigned exports = o->ds.no_exports ? 0
 			   : o->ds.exports ? o->ds.exports
 					   : SRT_DATASET_EXPORTS_AUTO;

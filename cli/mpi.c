@@ -279,7 +279,9 @@ static long next_image(void *ctx)
 {
 	struct cli_spread *sp = ctx;
 	stop_total = (long)sp->images;
-	return take(run_of(ctx), NEXT_IMAGE);
+	long k = take(run_of(ctx), NEXT_IMAGE);
+	sp->handed = k + 1;
+	return k;
 }
 
 static bool mpi_join_dataset(struct cli_spread *sp, bool ok, struct srt_dataset_stats *s,

@@ -33,6 +33,7 @@ struct cli_spread {
 	bool (*join_dataset)(struct cli_spread *sp, bool ok, struct srt_dataset_stats *stats,
 			     struct srt_error *err);
 	size_t images; /* a dataset's images in all, once rank 0 laid it out */
+	long handed;   /* images handed out, as this rank's last hand-out saw */
 	void *ctx;     /* the driver's own */
 };
 
