@@ -108,6 +108,19 @@ int image_png_channels(enum srt_output_kind kind)
 	return kind == SRT_OUTPUT_OBJECT_ID ? 3 : image_output_channels(kind);
 }
 
+static const char *const kind_names[] = {
+	[SRT_OUTPUT_COLOR] = "colour", [SRT_OUTPUT_MASK] = "mask",
+	[SRT_OUTPUT_DISTANCE] = "distance", [SRT_OUTPUT_DEPTH] = "depth",
+	[SRT_OUTPUT_NORMAL] = "normal", [SRT_OUTPUT_OBJECT_ID] = "object id",
+	[SRT_OUTPUT_POSITION] = "position", [SRT_OUTPUT_CAMERA] = "camera",
+	[SRT_OUTPUT_DEPTH16] = "depth",
+};
+const char *image_output_name(enum srt_output_kind kind)
+{
+	return (unsigned)kind < sizeof kind_names / sizeof kind_names[0] && kind_names[kind]
+		       ? kind_names[kind] : "unknown";
+}
+
 int srt_image_channels(enum srt_output_kind kind)
 {
 	switch (kind) {

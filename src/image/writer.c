@@ -49,19 +49,7 @@ static const struct image_writer writers[] = {
 	{".exr", image_write_exr},
 };
 
-static const char *const kind_names[] = {
-	[SRT_OUTPUT_COLOR] = "colour", [SRT_OUTPUT_MASK] = "mask",
-	[SRT_OUTPUT_DISTANCE] = "distance", [SRT_OUTPUT_DEPTH] = "depth",
-	[SRT_OUTPUT_NORMAL] = "normal", [SRT_OUTPUT_OBJECT_ID] = "object id",
-	[SRT_OUTPUT_POSITION] = "position", [SRT_OUTPUT_CAMERA] = "camera",
-	[SRT_OUTPUT_DEPTH16] = "depth",
-};
 #define LAST_KIND SRT_OUTPUT_DEPTH16
-
-const char *image_output_name(enum srt_output_kind kind)
-{
-	return kind >= SRT_OUTPUT_COLOR && kind <= LAST_KIND ? kind_names[kind] : "unknown";
-}
 
 static bool has_extension(const char *path, const char *ext)
 {
@@ -199,7 +187,7 @@ bool srt_write_outputs_flags(const struct srt_image *img, const struct srt_camer
 					out[k].kind == SRT_OUTPUT_CAMERA
 					? "%s: a camera file needs the camera (srt_write_outputs)"
 					: "%s: the render kept no %s (ask for it in the "
-					  "settings' aovs)", out[k].path, kind_names[out[k].kind]);
+					  "settings' aovs)", out[k].path, image_output_name(out[k].kind));
 	}
 	struct temp_output *files = calloc(n ? n : 1, sizeof *files);
 	struct output_ctx *ctx = calloc(n ? n : 1, sizeof *ctx);
