@@ -1,7 +1,10 @@
 # sewerrt: `make run` renders the default scene to build/default.png,
 # `make test` builds and runs the whole test suite (also under ASan+UBSan,
 # and the threaded suites under TSan).
-# The Debian packages in deps/debian-packages.txt are installed when missing.
+# make install puts the program, the library, its header, sewerrt.pc, the
+# man pages and the example scenes under PREFIX (mk/install.mk).
+# The Debian packages a target needs (deps/*.txt) are installed when
+# missing, or named in the one apt-get line that would (tools/install-deps.sh).
 
 BUILD   ?= build
 SAN     ?=
@@ -48,8 +51,16 @@ TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
 
 all: deps $(BUILD)/sewerrt $(BUILD)/run_tests $(BUILD)/libsewerrt.so
 
+# The Debian packages of the goals asked for: the build's always
+# (deps/build.txt), the tests' for the test goals, and those the mk/*.mk
+# files add for theirs (bench, fuzz, stress).
+DEPS_LISTS := deps/build.txt
+ifneq ($(filter test test-fast test-san test-tsan test-install fuzz-replay%,$(MAKECMDGOALS)),)
+DEPS_LISTS += deps/test.txt
+endif
+
 deps:
-	@sh tools/install-deps.sh
+	@sh tools/install-deps.sh --for 'make$(if $(MAKECMDGOALS), $(MAKECMDGOALS))' $(DEPS_LISTS)
 
 # deps is order-only: under make -j, nothing compiles before the packages
 # are there.
@@ -121,7 +132,8 @@ clean:
 	rm -rf build
 
 # Targets kept beside their tools: make bench (mk/bench.mk), make figures
-# (mk/figures.mk), make fuzz and fuzz-replay (mk/fuzz.mk).
+# (mk/figures.mk), make fuzz and fuzz-replay (mk/fuzz.mk), make install,
+# uninstall and test-install (mk/install.mk).
 include $(wildcard mk/*.mk)
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_OBJ:.o=.d)

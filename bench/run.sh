@@ -173,7 +173,7 @@ oursn=$(timed "$REPEAT" "$LOGS/oursn.log" "$SRT" $SCENE_ARGS --threads "$NT" -o 
 
 POV=$(command -v povray 2>/dev/null || true)
 if [ -z "$POV" ]; then
-	sh tools/install-deps.sh >"$LOGS/install.log" 2>&1 || true
+	sh tools/install-deps.sh --for "make bench" deps/bench.txt >"$LOGS/install.log" 2>&1 || true
 	POV=$(command -v povray 2>/dev/null || true)
 fi
 pov1="" povn="" psnr=""

@@ -11,6 +11,11 @@
 
 BENCH_OUT := $(BUILD)/bench
 
+# the peers and the mesh tools, installed for make bench (deps/bench.txt)
+ifneq ($(filter bench bench-tools,$(MAKECMDGOALS)),)
+DEPS_LISTS += deps/bench.txt
+endif
+
 .PHONY: bench bench-tools
 
 bench-tools: $(BENCH_OUT)/rays $(BENCH_OUT)/imgcmp

@@ -22,6 +22,11 @@ FUZZ_SAN  := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fr
 FUZZ_OPT  := -O1 -g $(FUZZ_SAN)
 FUZZ_DIR  := tests/fuzz
 
+# clang, its fuzzer runtime and gdb, installed for make fuzz (deps/fuzz.txt)
+ifneq ($(filter fuzz fuzz-build,$(MAKECMDGOALS)),)
+DEPS_LISTS += deps/fuzz.txt
+endif
+
 # The library compiled for the fuzzer: coverage instrumentation
 # (fuzzer-no-link) plus the sanitizers, in its own tree.
 FUZZ_LIB_OBJ := $(LIB_SRC:%.c=$(FUZZ_OUT)/obj/%.o)

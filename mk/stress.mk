@@ -13,6 +13,11 @@ STRESS_TRIANGLES ?= 10000000
 STRESS_SIDE      ?= 1280x960
 STRESS_SAMPLES   ?= 16
 
+# /usr/bin/time and NumPy, installed for make stress (deps/stress.txt)
+ifneq ($(filter stress,$(MAKECMDGOALS)),)
+DEPS_LISTS += deps/stress.txt
+endif
+
 .PHONY: stress
 
 stress: all

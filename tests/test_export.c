@@ -18,7 +18,7 @@
  *   message naming the camera, its model and the format;
  * - the numbers written read back exactly, the TUM stamps, bad input.
  * The Python checkers run with /usr/bin/python3 (Debian's python3-opencv,
- * python3-numpy, python3-yaml) and colmap (deps/debian-packages.txt): a
+ * python3-numpy, python3-yaml) and colmap (deps/test.txt): a
  * missing one is a failure, not a skip. */
 #include <stdio.h>
 #include <stdlib.h>

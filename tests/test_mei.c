@@ -236,7 +236,7 @@ static void opencv_projects_the_same(void)
 	}
 	fclose(f);
 
-	/* the project installs python3-opencv (deps/debian-packages.txt): its
+	/* the project installs python3-opencv (deps/test.txt): its
 	 * absence is a failure, not a reason to skip */
 	const char *py = "/usr/bin/python3";
 	if (!CHECK(access(py, X_OK) == 0)) {
