@@ -12,8 +12,11 @@
 #    scene from where it is installed as the source tree's copy renders;
 #    groff reads both man pages with every warning on and none given;
 #    every option of sewerrt --help is in sewerrt(1) and every option
-#    there is the program's; the scene page's example renders; make
-#    uninstall leaves only a file someone else put there;
+#    there is the program's; the scene page's example renders; Debian's
+#    Python looks where the Python package goes (its modules, when
+#    python/sewerrt/ holds them, are in the file list, and their byte
+#    code goes with them on uninstall); make uninstall leaves only a file
+#    someone else put there;
 #  - into a temporary PREFIX with LIBDIR=PREFIX/lib64 and no DESTDIR:
 #    sewerrt.pc as written, read by pkg-config with no help, builds and
 #    runs hello; uninstall leaves no file.
@@ -32,6 +35,8 @@ T=$(mktemp -d "${TMPDIR:-/tmp}/sewerrt-install.XXXXXX") || exit 1
 trap 'rm -rf "$T"' EXIT INT TERM
 passed=0 failed=0
 
+# Debian's Python's folder under /usr/local/lib (python3.11 on Debian 12)
+PYDIR=$(/usr/bin/python3 -c 'import sys; print("python%d.%d" % sys.version_info[:2])')
 VERSION=$(sed -n 's/^#define SRT_VERSION_STRING "\(.*\)"/\1/p' include/sewerrt/sewerrt.h)
 SOMAJOR=${VERSION%%.*}
 
@@ -90,9 +95,8 @@ check "make install DESTDIR=... PREFIX=/usr/local succeeds"
 		echo "644 usr/local/share/sewerrt/scenes/$f"
 	done
 	# the Python package's modules, where the source tree has them
-	site=$(/usr/bin/python3 -c 'import sys; print("python%d.%d" % sys.version_info[:2])')
 	for f in python/sewerrt/*.py; do
-		[ -f "$f" ] && echo "644 usr/local/lib/$site/dist-packages/sewerrt/${f##*/}"
+		[ -f "$f" ] && echo "644 usr/local/lib/$PYDIR/dist-packages/sewerrt/${f##*/}"
 	done
 } | LC_ALL=C sort >"$T/expected.txt"
 listing "$D" >"$T/got.txt"
@@ -159,7 +163,7 @@ check "hello runs on the installed libsewerrt.so.$SOMAJOR (ldd resolves it into 
 # hello against the static library: pkg-config --static gives what the
 # archive needs; -l:libsewerrt.a takes the archive where -lsewerrt would
 # take the shared library beside it
-# shellcheck disable=SC2086
+# shellcheck disable=SC2086,SC2046
 $CC $HELLO_CFLAGS -o "$T/hello-static" tests/install/hello.c \
 	$(pkg-config --static --cflags sewerrt) $(echo "$slibs" | sed 's/-lsewerrt /-l:libsewerrt.a /') \
 	>"$T/cc.log" 2>&1 || bad "cc hello.c with --static: $(head -n 5 "$T/cc.log")"
@@ -199,7 +203,8 @@ for scene in "$D$P/share/sewerrt/scenes/"*.json; do
 		>"$T/run.log" 2>&1 || { bad "source $name: $(cat "$T/run.log")"; continue; }
 	cmp -s "$T/installed.png" "$T/source.png" || bad "$name renders otherwise installed"
 done
-[ "$n" -eq "$(ls scenes/*.json | wc -l)" ] || bad "$n scenes installed, $(ls scenes/*.json | wc -l) in scenes/"
+k=$(find scenes -maxdepth 1 -name '*.json' | wc -l)
+[ "$n" -eq "$k" ] || bad "$n scenes installed, $k in scenes/"
 check "the installed program renders each of the $n installed scenes as the source tree's"
 
 # the man pages: groff with every warning (-ww), none given
@@ -221,7 +226,10 @@ for s in NAME SYNOPSIS DESCRIPTION "TOP-LEVEL KEYS" RENDER CAMERA RIG MATERIALS 
 	 OBJECTS EXAMPLE "ERROR MESSAGES" "SEE ALSO"; do
 	grep -q "^$s\$" "$T/man5.txt" || bad "sewerrt-scene.5 has no section $s"
 done
-check "sewerrt.1 and sewerrt-scene.5 have their sections"
+for page in docs/man/sewerrt.1 docs/man/sewerrt-scene.5; do
+	grep -q "^\.TH .* \"sewerrt $VERSION\" " "$page" || bad "${page##*/}: .TH does not say sewerrt $VERSION"
+done
+check "sewerrt.1 and sewerrt-scene.5 have their sections, and the header's version"
 
 # options FILE: the options FILE names, long ones anywhere, short ones
 # where an option's line starts
@@ -269,6 +277,12 @@ for prefix in /usr/local /usr; do
 		bad "PREFIX=$prefix: PYTHON_SITE $site is not on /usr/bin/python3's sys.path"
 done
 check "PYTHON_SITE for PREFIX=/usr/local and /usr is on Debian's Python path"
+
+# the Python package's byte code, as importing it writes it, goes with it
+if [ -d "$D$P/lib/$PYDIR/dist-packages/sewerrt" ]; then
+	/usr/bin/python3 -m compileall -q "$D$P/lib/$PYDIR/dist-packages/sewerrt" >/dev/null ||
+		bad "compileall failed"
+fi
 
 # uninstall removes what install put there, and no file of anyone else's
 echo '{}' >"$D$P/share/sewerrt/scenes/mine.json"

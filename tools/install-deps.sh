@@ -12,7 +12,7 @@
 # install them (sudo apt-get install -y PKG...), status 1.
 set -eu
 here=$(dirname "$0")
-what=make
+what="make"
 if [ "${1:-}" = --for ]; then
 	what=$2
 	shift 2
