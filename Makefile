@@ -56,7 +56,7 @@ all: deps $(BUILD)/sewerrt $(BUILD)/run_tests $(BUILD)/libsewerrt.so
 # (deps/build.txt), the tests' for the test goals, and those the mk/*.mk
 # files add for theirs (bench, fuzz, stress).
 DEPS_LISTS := deps/build.txt
-ifneq ($(filter test test-fast test-san test-tsan test-install fuzz-replay%,$(MAKECMDGOALS)),)
+ifneq ($(filter test test-fast test-san test-tsan test-install test-python test-mpi% fuzz-replay%,$(MAKECMDGOALS)),)
 DEPS_LISTS += deps/test.txt
 endif
 

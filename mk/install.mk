@@ -131,7 +131,9 @@ uninstall: uninstall-python
 # build's flags, so under SAN=1 it runs under the sanitizers too.
 test-install: $(BUILD)/sewerrt $(BUILD)/libsewerrt.so $(BUILD)/libsewerrt.a
 	MAKE='$(MAKE)' BUILD='$(BUILD)' SAN='$(SAN)' CC='$(CC)' \
-		HELLO_CFLAGS='$(WARN) $(OPT) -Werror' sh tests/install_test.sh
+		HELLO_CFLAGS='$(WARN) $(OPT) -Werror' \
+		PY_PRELOAD='$(if $(filter 1,$(SAN)),$(shell $(CC) -print-file-name=libasan.so))' \
+		sh tests/install_test.sh
 	sh tests/deps_test.sh
 
 test-fast: test-install

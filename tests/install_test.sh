@@ -22,7 +22,8 @@
 #    runs hello; uninstall leaves no file.
 # Environment: MAKE, BUILD, SAN (passed to make install), CC and
 # HELLO_CFLAGS (how hello is built: this build's flags, so under SAN=1
-# hello runs under the sanitizers too).
+# hello runs under the sanitizers too), PY_PRELOAD (the ASan runtime
+# Python must load before a sanitizer build's library).
 set -u
 MAKE=${MAKE:-make}
 BUILD=${BUILD:-build}
@@ -278,10 +279,29 @@ for prefix in /usr/local /usr; do
 done
 check "PYTHON_SITE for PREFIX=/usr/local and /usr is on Debian's Python path"
 
-# the Python package's byte code, as importing it writes it, goes with it
-if [ -d "$D$P/lib/$PYDIR/dist-packages/sewerrt" ]; then
-	/usr/bin/python3 -m compileall -q "$D$P/lib/$PYDIR/dist-packages/sewerrt" >/dev/null ||
-		bad "compileall failed"
+# the installed Python package, where the source tree has one: imported
+# from where it is installed (from elsewhere, SEWERRT_LIBRARY unset), it
+# loads the installed library beside it and renders the sky's colour;
+# the byte code the import writes goes with it on uninstall
+if [ -d python/sewerrt ]; then
+	(cd "$T" && env -u SEWERRT_LIBRARY -u PYTHONDONTWRITEBYTECODE PYTHONPATH="$D$P/lib/$PYDIR/dist-packages" \
+		${PY_PRELOAD:+LD_PRELOAD="$PY_PRELOAD" ASAN_OPTIONS=detect_leaks=0} /usr/bin/python3 -c '
+import sewerrt
+print(sewerrt.library_path)
+print(sewerrt.__file__)
+scene = sewerrt.Scene.default()
+scene.settings.update(width=32, height=24)
+print("top-left %g %g %g" % tuple(scene.render().rgb[0, 0]))
+') >"$T/py.out" 2>&1 || bad "python: $(tail -n 5 "$T/py.out")"
+	printf '%s\n' "$L/libsewerrt.so.$SOMAJOR" "$D$P/lib/$PYDIR/dist-packages/sewerrt/__init__.py" \
+		"top-left 0.08 0.08 0.12" >"$T/py.want"
+	cmp -s "$T/py.out" "$T/py.want" || bad "python printed:
+$(cat "$T/py.out")
+    not:
+$(cat "$T/py.want")"
+	ls "$D$P/lib/$PYDIR/dist-packages/sewerrt/__pycache__/"*.pyc >/dev/null 2>&1 ||
+		bad "the import wrote no byte code"
+	check "the installed Python package loads the installed libsewerrt.so.$SOMAJOR and renders"
 fi
 
 # uninstall removes what install put there, and no file of anyone else's
