@@ -121,17 +121,27 @@ static struct srt_scene *mpi_load_scene(struct cli_spread *sp, const char *path,
 	}
 	MPI_Bcast(&len, 1, MPI_LONG, 0, MPI_COMM_WORLD);
 	if (len < 0) {
-		*err = (struct srt_error){.code = SRT_ERR_IO};
-		snprintf(err->message, sizeof err->message, "%s: cannot be read by rank 0", path);
+		/* rank 0 says why in the loader's words (it fails as the read
+		 * did); the others, that it could not */
+		struct srt_scene *s = sp->rank == 0 ? srt_scene_load_file(path, err) : NULL;
+		if (s || sp->rank != 0) {
+			srt_scene_destroy(s);
+			*err = (struct srt_error){.code = SRT_ERR_IO};
+			snprintf(err->message, sizeof err->message, "%s: rank 0 could not read it "
+				 "to send", path);
+		}
 		return NULL;
 	}
-	if (sp->rank != 0 && !(text = malloc((size_t)len + 1))) {
-		/* the others' broadcast still needs this rank */
-		char sink;
-		for (long k = 0; k < len; k++)
-			MPI_Bcast(&sink, 1, MPI_CHAR, 0, MPI_COMM_WORLD);
+	if (sp->rank != 0)
+		text = malloc((size_t)len + 1);
+	/* the bytes go out only when every rank has room for them */
+	int room = text != NULL, all;
+	MPI_Allreduce(&room, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+	if (!all) {
+		free(text);
 		*err = (struct srt_error){.code = SRT_ERR_NOMEM};
-		snprintf(err->message, sizeof err->message, "%s: out of memory", path);
+		snprintf(err->message, sizeof err->message, "%s: out of memory for its %ld bytes%s",
+			 path, len, room ? " on another rank" : "");
 		return NULL;
 	}
 	MPI_Bcast(text, (int)len, MPI_CHAR, 0, MPI_COMM_WORLD);
