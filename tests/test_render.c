@@ -321,6 +321,83 @@ static void progress_is_reported_per_tile(void)
 	srt_scene_destroy(s);
 }
 
+/* What a progress callback reads of the tiles reported so far: each
+ * tile's picture as it is reported, and the first tile read again at each
+ * later call (it must not change once reported). */
+struct tile_log {
+	int w, h, calls, overlap, changed;
+	uint8_t *seen;    /* w x h: how many reports covered each pixel */
+	uint8_t *picture; /* w x h x 3: each tile's picture at its report */
+	int first_x, first_y, first_w, first_h;
+	uint8_t first[64 * 64 * 3];
+};
+
+static bool log_tiles(void *ctx, const struct srt_progress *p)
+{
+	struct tile_log *l = ctx;
+	uint8_t tile[64 * 64 * 3], again[64 * 64 * 3];
+	if (!CHECK(p->image && p->tile_width >= 1 && p->tile_width <= 64 && p->tile_height >= 1 &&
+		   p->tile_height <= 64 && p->tile_x % 64 == 0 && p->tile_y % 64 == 0 &&
+		   p->tile_x + p->tile_width <= l->w && p->tile_y + p->tile_height <= l->h))
+		return false;
+	CHECK(srt_image_picture_rect(p->image, SRT_OUTPUT_COLOR, p->tile_x, p->tile_y,
+				     p->tile_width, p->tile_height, tile, sizeof tile, NULL));
+	for (int y = 0; y < p->tile_height; y++)
+		for (int x = 0; x < p->tile_width; x++) {
+			size_t k = (size_t)(p->tile_y + y) * l->w + p->tile_x + x;
+			l->overlap += l->seen[k]++ != 0;
+			memcpy(l->picture + 3 * k, tile + 3 * ((size_t)y * p->tile_width + x), 3);
+		}
+	if (l->calls++ == 0) {
+		l->first_x = p->tile_x;
+		l->first_y = p->tile_y;
+		l->first_w = p->tile_width;
+		l->first_h = p->tile_height;
+		memcpy(l->first, tile, sizeof tile);
+	} else {
+		CHECK(srt_image_picture_rect(p->image, SRT_OUTPUT_COLOR, l->first_x, l->first_y,
+					     l->first_w, l->first_h, again, sizeof again, NULL));
+		l->changed += memcmp(again, l->first, (size_t)l->first_w * l->first_h * 3) != 0;
+	}
+	return true;
+}
+
+static void finished_tiles_are_reported_with_their_pixels(void)
+{
+	/* 200 x 130: 4 x 3 tiles, the last column 8 wide and the last row 2
+	 * high; three workers, with and without adaptive subsampling. Each
+	 * pixel is in one report, its picture then is its final picture, and
+	 * a tile once reported never changes (under TSan: and is read without
+	 * a race). */
+	struct srt_scene *s = srt_scene_create_default(NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	struct srt_camera_desc c = srt_scene_camera(s);
+	for (int adaptive = 0; adaptive < 2; adaptive++) {
+		struct srt_render_settings st = srt_scene_settings(s);
+		st.width = 200;
+		st.height = 130;
+		st.threads = 3;
+		st.adaptive = adaptive ? 0.03 : 0;
+		struct tile_log log = {.w = 200, .h = 130, .seen = calloc(200 * 130, 1),
+				       .picture = calloc(200 * 130, 3)};
+		st.progress = log_tiles;
+		st.progress_ctx = &log;
+		struct srt_image *img = test_render(s, &c, &st, NULL, NULL);
+		uint8_t *final = malloc(200 * 130 * 3);
+		CHECK(img && srt_image_picture(img, SRT_OUTPUT_COLOR, final, 200 * 130 * 3, NULL));
+		int uncovered = 0;
+		for (int k = 0; k < 200 * 130; k++)
+			uncovered += log.seen[k] == 0;
+		CHECK(log.calls == 12 && log.overlap == 0 && uncovered == 0 && log.changed == 0);
+		CHECK(img && !memcmp(log.picture, final, 200 * 130 * 3));
+		srt_image_destroy(img);
+		free(final);
+		free(log.seen);
+		free(log.picture);
+	}
+	srt_scene_destroy(s);
+}
+
 static void far_object_changes_nothing_it_does_not_touch(void)
 {
 	/* A speck far below the board is never seen; the offsets of the
@@ -618,6 +695,8 @@ const struct test_case tests_render[] = {
 	{"work_bound_by_hand", work_bound_by_hand},
 	{"work_bound_holds", work_bound_holds},
 	{"progress_is_reported_per_tile", progress_is_reported_per_tile},
+	{"finished_tiles_are_reported_with_their_pixels",
+	 finished_tiles_are_reported_with_their_pixels},
 	{"far_object_changes_nothing_it_does_not_touch",
 	 far_object_changes_nothing_it_does_not_touch},
 	{"default_scene_matches_reference", default_scene_matches_reference},

@@ -332,6 +332,47 @@ static void planes_copy_as_the_pixel_calls_give(void)
 		black += isinf(dep[k]) && pic[3 * k] == 0;
 	}
 	CHECK(grey == (int)n && top >= 1 && low >= 1 && black == (int)n - hits);
+	/* a rectangle's picture: the colour's bytes are the whole picture's
+	 * there; depth is scaled over the rectangle's own range, nearest 255
+	 * and farthest 0.15 of it */
+	uint8_t *whole = malloc(n * 3), rect[10 * 7 * 3];
+	CHECK(srt_image_picture(img, SRT_OUTPUT_COLOR, whole, n * 3, NULL));
+	CHECK(srt_image_picture_rect(img, SRT_OUTPUT_COLOR, 12, 8, 10, 7, rect, sizeof rect, NULL));
+	bad = 0;
+	for (int y = 0; y < 7; y++)
+		bad += memcmp(rect + 3 * 10 * y, whole + 3 * ((size_t)(8 + y) * 33 + 12), 30) != 0;
+	CHECK(bad == 0);
+	CHECK(srt_image_picture_rect(img, SRT_OUTPUT_DEPTH, 12, 8, 10, 7, rect, sizeof rect, NULL));
+	double near_r = INFINITY, far_r = 0;
+	for (int y = 8; y < 15; y++)
+		for (int x = 12; x < 22; x++)
+			if (isfinite(dep[y * 33 + x])) {
+				near_r = fmin(near_r, dep[y * 33 + x]);
+				far_r = fmax(far_r, dep[y * 33 + x]);
+			}
+	top = low = 0;
+	for (int y = 0; y < 7; y++)
+		for (int x = 0; x < 10; x++) {
+			double d = dep[(8 + y) * 33 + 12 + x];
+			top += d == near_r && rect[3 * (y * 10 + x)] == 255;
+			low += d == far_r && rect[3 * (y * 10 + x)] == (uint8_t)(0.15 * 255 + 0.5);
+		}
+	CHECK(near_r < far_r && top >= 1 && low >= 1);
+	/* the mask's picture is its PNG's: 255 a ray, 0 none (every pixel
+	 * here has one), not scaled over a range */
+	CHECK(srt_image_picture(img, SRT_OUTPUT_MASK, whole, n * 3, NULL));
+	bad = 0;
+	for (size_t k = 0; k < n * 3; k++)
+		bad += whole[k] != 255;
+	CHECK(bad == 0);
+	/* a rectangle not inside the image, or empty */
+	CHECK(!srt_image_picture_rect(img, SRT_OUTPUT_COLOR, 30, 0, 4, 1, rect, sizeof rect, &e) &&
+	      strstr(e.message, "not inside the 33 x 21 image"));
+	CHECK(!srt_image_picture_rect(img, SRT_OUTPUT_COLOR, 0, 0, 0, 1, rect, sizeof rect, &e));
+	CHECK(!srt_image_picture_rect(img, SRT_OUTPUT_COLOR, -1, 0, 2, 2, rect, sizeof rect, &e));
+	CHECK(!srt_image_picture_rect(img, SRT_OUTPUT_COLOR, 0, 0, 10, 7, rect, 10 * 7 * 3 - 1, &e) &&
+	      strstr(e.message, "needs 210 bytes"));
+	free(whole);
 	/* refusals: a kind that is no plane, a short buffer, a plane not kept */
 	CHECK(!srt_image_copy(img, SRT_OUTPUT_CAMERA, rgb, n * 3, &e) && e.code == SRT_ERR_INVALID);
 	CHECK(!srt_image_copy(img, SRT_OUTPUT_COLOR, rgb, n * 3 - 1, &e) &&

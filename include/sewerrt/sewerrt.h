@@ -431,6 +431,15 @@ struct srt_progress {
 	int tiles_done, tiles;    /* 64 x 64 tiles finished, of all */
 	uint64_t rays;            /* rays traced so far: primary, secondary, shadow */
 	double seconds;           /* since the render started */
+	/* The tile just finished, pixels [tile_x, tile_x + tile_width) x
+	 * [tile_y, tile_y + tile_height), of image, the image being rendered
+	 * (a preview window shows each tile as it is done). During the call
+	 * that tile's pixels, and those of every tile reported before it, are
+	 * final and may be read (srt_image_pixel, srt_image_ground_truth,
+	 * srt_image_picture_rect); the other pixels are being written by the
+	 * workers, so the image is read whole only once srt_render returns it. */
+	int tile_x, tile_y, tile_width, tile_height;
+	const struct srt_image *image;
 };
 
 struct srt_render_settings {
@@ -681,6 +690,16 @@ SRT_API bool srt_image_copy(const struct srt_image *img, enum srt_output_kind ki
  * n is dst's length in bytes, at least width x height x 3. */
 SRT_API bool srt_image_picture(const struct srt_image *img, enum srt_output_kind kind,
 			       uint8_t *dst, size_t n, struct srt_error *err);
+/* The same picture of the rectangle [x, x + w) x [y, y + h) alone (dst
+ * w x h x 3 bytes, n at least that), reading no pixel outside it, so a
+ * progress callback may draw the tile just finished. COLOR, MASK, NORMAL
+ * and OBJECT_ID give the bytes srt_image_picture gives there; DISTANCE,
+ * DEPTH and POSITION, which it scales over the image's range, are scaled
+ * over the rectangle's. Refused as srt_image_picture, and for a
+ * rectangle that is empty or not inside the image. */
+SRT_API bool srt_image_picture_rect(const struct srt_image *img, enum srt_output_kind kind,
+				    int x, int y, int w, int h, uint8_t *dst, size_t n,
+				    struct srt_error *err);
 
 /* srt_output.flags */
 #define SRT_OUTPUT_HALF 1u /* OpenEXR: 16-bit half floats, not 32-bit floats */

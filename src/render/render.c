@@ -163,17 +163,29 @@ static void render_tile(struct worker *w, int tile)
 
 /* A tile done: one report, serialised, with this worker's rays since its
  * last. A lock a tile (4096 pixels) costs nothing measurable. */
-static void report_tile(struct worker *w)
+static void report_tile(struct worker *w, int tile)
 {
 	struct job *job = w->job;
 	const struct srt_render_settings *st = job->settings;
 	uint64_t mine = w->primary + w->tracer.secondary_rays + w->tracer.shadow_rays;
+	int x0 = tile % job->tiles_x * TILE, y0 = tile / job->tiles_x * TILE;
 	pthread_mutex_lock(&job->lock);
 	job->tiles_done++;
 	job->rays += mine - w->reported;
 	w->reported = mine;
-	struct srt_progress p = {job->tiles_done, job->tiles, job->rays,
-				 clock_seconds() - job->t0};
+	/* The lock orders this call after the writes of every tile reported
+	 * before, so the callback may read those pixels too. */
+	struct srt_progress p = {
+		.tiles_done = job->tiles_done,
+		.tiles = job->tiles,
+		.rays = job->rays,
+		.seconds = clock_seconds() - job->t0,
+		.tile_x = x0,
+		.tile_y = y0,
+		.tile_width = x0 + TILE < job->img->width ? TILE : job->img->width - x0,
+		.tile_height = y0 + TILE < job->img->height ? TILE : job->img->height - y0,
+		.image = job->img,
+	};
 	if (!atomic_load(&job->cancelled) && !st->progress(st->progress_ctx, &p))
 		atomic_store(&job->cancelled, true);
 	pthread_mutex_unlock(&job->lock);
@@ -188,7 +200,7 @@ static void *render_tiles(void *arg)
 	       (tile = atomic_fetch_add(&job->next_tile, 1)) < job->tiles) {
 		render_tile(w, tile);
 		if (job->settings->progress)
-			report_tile(w);
+			report_tile(w, tile);
 	}
 	return NULL;
 }
