@@ -27,6 +27,10 @@ PKG_LIBS   = $(shell pkg-config --libs $(PKGS))
 # version suffix of the library's name (-3_1), so both come from it.
 EXR_CFLAGS = -I$(shell pkg-config --variable=OpenEXR_includedir OpenEXR)
 EXR_LIBS   = -lOpenEXRCore$(shell pkg-config --variable=libsuffix OpenEXR)
+# The preview window (cli/preview.c) is the program's alone: SDL2 is
+# compiled into that unit and linked into the program, never the library.
+SDL_CFLAGS = $(shell pkg-config --cflags sdl2)
+SDL_LIBS   = $(shell pkg-config --libs sdl2)
 CPPFLAGS   = -Iinclude -Isrc -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS) $(EXR_CFLAGS)
 CFLAGS_ALL = $(WARN) $(OPT) -fvisibility=hidden -MMD -MP $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) $(EXR_LIBS) -lpthread -lm $(LDLIBS)
@@ -85,8 +89,10 @@ $(BUILD)/libsewerrt.so: $(BUILD)/libsewerrt.so.$(VERSION)
 	ln -sf libsewerrt.so.$(VERSION) $(BUILD)/libsewerrt.so.$(SOMAJOR)
 	ln -sf libsewerrt.so.$(VERSION) $@
 
+$(BUILD)/obj/cli/preview.o: CPPFLAGS += $(SDL_CFLAGS)
+
 $(BUILD)/sewerrt: $(CLI_OBJ) $(BUILD)/libsewerrt.a
-	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
+	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL) $(SDL_LIBS)
 
 $(BUILD)/run_tests: $(TEST_OBJ) $(LIB_OBJ)
 	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
@@ -104,6 +110,7 @@ test-fast: all $(BUILD)/header-check.o
 	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) $(BUILD)/run_tests
 	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) sh tests/cli_test.sh
 	SEWERRT_BIN=$(BUILD)/sewerrt SEWERRT_BUILD=$(BUILD) sh tests/cli_dataset.sh
+	SEWERRT_BIN=$(BUILD)/sewerrt /usr/bin/python3 tests/cli_preview.py
 	/usr/bin/python3 tests/layering.py $(BUILD)
 
 test-san:
@@ -113,6 +120,7 @@ test-san:
 test-tsan:
 	$(MAKE) BUILD=$(BUILD)/tsan SAN=thread all
 	SEWERRT_BUILD=$(BUILD)/tsan $(BUILD)/tsan/run_tests render tracer scene sampling truth bvh dataset
+	SEWERRT_BIN=$(BUILD)/tsan/sewerrt /usr/bin/python3 tests/cli_preview.py passes_then_keys
 
 # fuzz-replay: every fuzz seed once through its harnesses (mk/fuzz.mk)
 test: test-fast test-san test-tsan fuzz-replay

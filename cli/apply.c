@@ -143,8 +143,7 @@ static bool apply_param(const struct cli_param *cp, struct srt_camera_desc *cam,
 	return false;
 }
 
-/* Resets parameter or group key of cam's model to its default. */
-static void reset_key(struct srt_camera_desc *cam, const char *key)
+void cli_reset_param(struct srt_camera_desc *cam, const char *key)
 {
 	struct srt_camera_desc fresh = *cam;
 	srt_camera_desc_reset(&fresh, cam->kind);
@@ -158,12 +157,10 @@ static void reset_key(struct srt_camera_desc *cam, const char *key)
 	}
 }
 
-/* A pinhole scene viewed plain: frame what the pinhole frames at the
- * look-at distance, rather than its small sensor. The pinhole's half field
- * is the angle between its rays through the centre and the middle of the
- * left edge, asked of the model itself. */
-static void plain_from_pinhole(struct srt_camera_desc *cam,
-			       const struct srt_camera_desc *pinhole, int w, int h)
+/* The pinhole's half field is the angle between its rays through the
+ * centre and the middle of the left edge, asked of the model itself. */
+void cli_plain_from_pinhole(struct srt_camera_desc *cam, const struct srt_camera_desc *pinhole,
+			    int w, int h)
 {
 	struct srt_camera *c = srt_camera_create(pinhole, w, h, NULL);
 	struct srt_vec3 o, mid, edge;
@@ -179,6 +176,23 @@ static void plain_from_pinhole(struct srt_camera_desc *cam,
 	double dz = cam->look_at.z - cam->position.z;
 	cam->real_width = 2 * sqrt(dx * dx + dy * dy + dz * dz) * tan_half;
 	cam->real_height = 0;
+}
+
+void cli_camera_switch(struct srt_camera_desc *cam, enum srt_camera_kind kind)
+{
+	if (kind == cam->kind)
+		return;
+	struct srt_camera_desc fresh = *cam;
+	srt_camera_desc_reset(&fresh, kind);
+	bool flat = fresh.kind == SRT_CAMERA_PINHOLE || fresh.kind == SRT_CAMERA_PLAIN;
+	bool was_flat = cam->kind == SRT_CAMERA_PINHOLE || cam->kind == SRT_CAMERA_PLAIN;
+	if (flat && was_flat) {
+		fresh.real_width = cam->real_width;
+		fresh.real_height = cam->real_height;
+		fresh.pinhole_distance = cam->pinhole_distance;
+		fresh.fov_deg = cam->fov_deg;
+	}
+	*cam = fresh;
 }
 
 bool options_apply(const struct options *o, struct srt_camera_desc *cam,
@@ -212,21 +226,8 @@ bool options_apply(const struct options *o, struct srt_camera_desc *cam,
 	const struct cli_camera *k = &o->cam;
 	enum srt_camera_kind from = cam->kind;
 	const struct srt_camera_desc from_desc = *cam;
-	if (k->kind >= 0 && (enum srt_camera_kind)k->kind != cam->kind) {
-		/* a new model starts from its own defaults, keeping the pose; the
-		 * plain and pinhole cameras also keep the projection rectangle */
-		struct srt_camera_desc fresh = *cam;
-		srt_camera_desc_reset(&fresh, (enum srt_camera_kind)k->kind);
-		bool flat = fresh.kind == SRT_CAMERA_PINHOLE || fresh.kind == SRT_CAMERA_PLAIN;
-		bool was_flat = cam->kind == SRT_CAMERA_PINHOLE || cam->kind == SRT_CAMERA_PLAIN;
-		if (flat && was_flat) {
-			fresh.real_width = cam->real_width;
-			fresh.real_height = cam->real_height;
-			fresh.pinhole_distance = cam->pinhole_distance;
-			fresh.fov_deg = cam->fov_deg;
-		}
-		*cam = fresh;
-	}
+	if (k->kind >= 0)
+		cli_camera_switch(cam, (enum srt_camera_kind)k->kind);
 	/* --position is the thesis's P_k (a pinhole's projection rectangle),
 	 * --center the centre of projection, whatever the scene's said */
 	if (k->has_position) {
@@ -261,9 +262,9 @@ bool options_apply(const struct options *o, struct srt_camera_desc *cam,
 		const char *a, *b;
 		for (int x = 0; srt_camera_model_exclusive(cam->kind, x, &a, &b); x++) {
 			if (!strcmp(a, g.key[i]))
-				reset_key(cam, b);
+				cli_reset_param(cam, b);
 			else if (!strcmp(b, g.key[i]))
-				reset_key(cam, a);
+				cli_reset_param(cam, a);
 		}
 	}
 	/* a new width keeps square pixels unless a height is given too; the
@@ -276,7 +277,7 @@ bool options_apply(const struct options *o, struct srt_camera_desc *cam,
 	if (width && !height)
 		cam->real_height = 0;
 	else if (!width && !height && from == SRT_CAMERA_PINHOLE && cam->kind == SRT_CAMERA_PLAIN)
-		plain_from_pinhole(cam, &from_desc, st->width, st->height);
+		cli_plain_from_pinhole(cam, &from_desc, st->width, st->height);
 	return true;
 }
 

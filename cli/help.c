@@ -70,6 +70,17 @@ static const char usage_dataset[] =
 	"      --overwrite          replace the dataset FOLDER holds\n"
 	"      --resume             go on with it: render the images it lacks\n";
 
+static const char usage_view[] =
+	"\n"
+	"usage: sewerrt view [SCENE.json] [options]   (or: sewerrt [SCENE.json] --preview ...)\n"
+	"Shows SCENE in a window as it renders: passes at 1/8, 1/4 and 1/2 of the size,\n"
+	"then the full image with the scene's settings, tile by tile; the mouse and\n"
+	"keys move the camera, switch its model, law, field of view and the pass\n"
+	"shown, and save the view (docs/preview.md; H in the window lists the keys).\n"
+	"The options above, but -o names the folder the saved views go into (default\n"
+	"the current one) and the output-file options are not taken. Each finished\n"
+	"view prints the options that render it: `sewerrt SCENE OPTIONS`.\n";
+
 static const char usage_tracing[] =
 	"Tracing:\n"
 	"      --depth N            recursion depth limit (0 = primary rays only)\n"
@@ -160,5 +171,6 @@ void cli_print_help(char (*param_options)[48], size_t nparam_options)
 		}
 	}
 	fputs(usage_tracing, stdout);
+	fputs(usage_view, stdout);
 	fputs(usage_dataset, stdout);
 }

@@ -9,6 +9,7 @@
 
 #include "dataset.h"
 #include "options.h"
+#include "preview.h"
 #include "sewerrt/sewerrt.h"
 
 /* The progress line (docs/rendering.md, "Progress"): nothing for the
@@ -112,6 +113,10 @@ int main(int argc, char **argv)
 		if (err.code != SRT_OK)
 			goto fail;
 		goto done; /* said */
+	}
+	if (o.preview) {
+		rc = preview_main(&o, scene, &cam, &st);
+		goto done;
 	}
 	/* refuse an unwritable output now, not after a long render */
 	unsigned flags = o.force ? SRT_WRITE_FORCE : 0;

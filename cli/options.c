@@ -17,7 +17,7 @@ enum {
 	OPT_FILTER, OPT_SEED, OPT_ADAPTIVE, OPT_CAMERA, OPT_POSITION, OPT_CENTER, OPT_LOOK_AT,
 	OPT_DIRECTION, OPT_UP, OPT_DEPTH, OPT_THREADS, OPT_MIN_WEIGHT, OPT_ACCEL,
 	OPT_NO_BOUNDS, OPT_VERSION, OPT_FORCE, OPT_ALLOW_LONG, OPT_QUIET, OPT_DEPTH16,
-	OPT_DEPTH_SCALE, OPT_HALF,
+	OPT_DEPTH_SCALE, OPT_HALF, OPT_PREVIEW,
 	/* sewerrt dataset alone */
 	OPT_TRAJECTORY, OPT_ORBIT, OPT_LINE, OPT_FRAMES, OPT_FPS, OPT_NORMALISE, OPT_FILES,
 	OPT_EXPORT, OPT_OVERWRITE, OPT_RESUME,
@@ -32,6 +32,7 @@ static const struct option fixed_options[] = {
 	{"depth16", required_argument, NULL, OPT_DEPTH16},
 	{"depth-scale", required_argument, NULL, OPT_DEPTH_SCALE},
 	{"half", no_argument, NULL, OPT_HALF},
+	{"preview", no_argument, NULL, OPT_PREVIEW},
 	{"width", required_argument, NULL, OPT_WIDTH},
 	{"height", required_argument, NULL, OPT_HEIGHT},
 	{"samples", required_argument, NULL, OPT_SAMPLES},
@@ -83,6 +84,12 @@ static bool dataset_only(int c)
 static bool image_only(int c)
 {
 	return c == OPT_MASK || c == OPT_AOV || c == OPT_CAMERA_FILE || c == OPT_DEPTH16;
+}
+/* The options about the files a render writes, which the preview window
+ * does not: it saves the views it is asked to, each with its camera. */
+static bool file_option(int c)
+{
+	return image_only(c) || c == OPT_HALF || c == OPT_DEPTH_SCALE || c == OPT_FORCE;
 }
 #define NFIXED (sizeof fixed_options / sizeof fixed_options[0])
 
@@ -335,13 +342,14 @@ static bool parse_one(struct options *o, int c, char *arg)
 {
 	struct cli_camera *k = &o->cam;
 	switch (c) {
-	case 'o': o->outputs[0].path = arg; return true;
+	case 'o': o->outputs[0].path = arg; o->has_output = true; return true;
 	case OPT_MASK: return add_output(o, SRT_OUTPUT_MASK, arg);
 	case OPT_AOV: return parse_aov(o, arg);
 	case OPT_CAMERA_FILE: return add_output(o, SRT_OUTPUT_CAMERA, arg);
 	case OPT_DEPTH16: return add_output(o, SRT_OUTPUT_DEPTH16, arg);
 	case OPT_DEPTH_SCALE: return parse_positive("--depth-scale", arg, false, &o->depth_scale);
 	case OPT_HALF: o->half = true; return true;
+	case OPT_PREVIEW: o->preview = true; return true;
 	case OPT_WIDTH: return parse_int("--width", arg, 1, SRT_MAX_IMAGE_SIDE, &o->width);
 	case OPT_HEIGHT: return parse_int("--height", arg, 1, SRT_MAX_IMAGE_SIDE, &o->height);
 	case OPT_SAMPLES: return parse_int("--samples", arg, 1, SRT_MAX_SAMPLES, &o->samples);
@@ -486,8 +494,14 @@ int options_parse(int argc, char **argv, struct options *o)
 		o->outputs[0].path = NULL;
 		argv++;
 		argc--;
+	} else if (argc > 1 && !strcmp(argv[1], "view")) {
+		/* `sewerrt view ...`, the same as --preview */
+		o->preview = true;
+		argv++;
+		argc--;
 	}
 	int c;
+	int file_opt = 0; /* the first option about output files */
 	opterr = 0;
 	optind = 1;
 	while ((c = getopt_long(argc, argv, ":o:h", long_options, NULL)) != -1) {
@@ -516,17 +530,30 @@ int options_parse(int argc, char **argv, struct options *o)
 					fixed_name(c));
 				return 2;
 			}
+			if (file_option(c) && !file_opt)
+				file_opt = c;
 			if (!parse_one(o, c, optarg))
 				return 2;
 		}
 	}
 	if (o->dataset && !dataset_options_fit(o))
 		return 2;
+	if (o->preview && o->dataset) {
+		fprintf(stderr, "sewerrt: dataset: --preview shows one view (`sewerrt view`), not a "
+				"dataset\n");
+		return 2;
+	}
+	if (o->preview && file_opt) {
+		fprintf(stderr, "sewerrt: view: --%s: not for the preview window, which saves the "
+				"view it shows, with its camera file, when asked (Ctrl+S; "
+				"docs/preview.md)\n", fixed_name(file_opt));
+		return 2;
+	}
 	if (o->cam.has_position && o->cam.has_center) {
 		fprintf(stderr, "sewerrt: give either --position or --center, not both\n");
 		return 2;
 	}
-	if (!o->dataset && !output_options(o))
+	if (!o->dataset && !o->preview && !output_options(o))
 		return 2;
 	if (o->cam.has_look_at && o->cam.has_direction) {
 		fprintf(stderr, "sewerrt: give either --look-at or --direction, not both\n");

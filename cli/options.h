@@ -42,6 +42,8 @@ struct cli_dataset {
 
 struct options {
 	bool dataset;                     /* `sewerrt dataset SCENE -o DIR` */
+	bool preview;                     /* `sewerrt view` or --preview: the window */
+	bool has_output;                  /* -o given (the preview: its folder) */
 	struct cli_dataset ds;
 	const char *scene_path;
 	struct srt_output outputs[CLI_MAX_OUTPUTS];
@@ -81,6 +83,20 @@ const char *options_option_for(const struct options *o, enum srt_camera_kind kin
 /* The command-line option of a camera parameter: its group's or its own
  * key, '_' written '-' ("focus_distance": focus-distance). */
 void cli_option_name(const struct srt_camera_param *p, char *buf, size_t size);
+
+/* Makes cam's model kind as --camera does: the new model starts from its
+ * own defaults, keeping the pose; the plain and pinhole cameras also keep
+ * the projection rectangle. Nothing when cam is of model kind already. */
+void cli_camera_switch(struct srt_camera_desc *cam, enum srt_camera_kind kind);
+
+/* A pinhole scene viewed plain (cam, of the plain model): frame what the
+ * pinhole frames at the look-at distance, rather than its small sensor. */
+void cli_plain_from_pinhole(struct srt_camera_desc *cam, const struct srt_camera_desc *pinhole,
+			    int w, int h);
+
+/* Resets parameter or group key of cam's model to its default (the other
+ * of an exclusive pair, when one is given). */
+void cli_reset_param(struct srt_camera_desc *cam, const char *key);
 
 /* The adaptive threshold --adaptive takes without a value. */
 #define CLI_ADAPTIVE_DEFAULT 0.03
