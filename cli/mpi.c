@@ -419,6 +419,11 @@ int main(int argc, char **argv)
 	}
 	struct options o;
 	int rc = options_parse(argc, argv, &o);
+	if (!rc && o.preview) {
+		fprintf(stderr, "sewerrt-mpi: the preview window is for one process: "
+				"`sewerrt view`\n");
+		rc = 2;
+	}
 	if (rc) {
 		MPI_Finalize();
 		return rc == 1 ? 0 : 2;

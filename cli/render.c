@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "preview.h"
 #include "render.h"
 #include "sewerrt/sewerrt.h"
 
@@ -96,6 +97,7 @@ static void summary(const struct options *o, const struct srt_scene *scene,
  * reason said (*said) or in err. */
 struct ready {
 	struct srt_scene *scene;
+	struct srt_camera_desc desc;
 	struct srt_camera *camera;
 	struct srt_render_settings st;
 	unsigned flags;
@@ -113,16 +115,16 @@ static int prepare(const struct options *o, struct cli_spread *sp, struct ready 
 		r->scene = srt_scene_load_file(o->scene_path, err);
 	if (!r->scene)
 		return 1;
-	struct srt_camera_desc cam = srt_scene_camera(r->scene);
+	r->desc = srt_scene_camera(r->scene);
 	r->st = srt_scene_settings(r->scene);
-	if (!options_apply(o, &cam, &r->st)) {
+	if (!options_apply(o, &r->desc, &r->st)) {
 		*said = true;
 		return 2;
 	}
-	r->camera = srt_camera_create(&cam, r->st.width, r->st.height, err);
+	r->camera = srt_camera_create(&r->desc, r->st.width, r->st.height, err);
 	if (!r->camera) {
 		/* a value the command line gave: name its option, bad usage */
-		const char *opt = options_option_for(o, cam.kind, err->field);
+		const char *opt = options_option_for(o, r->desc.kind, err->field);
 		if (!opt)
 			return 1;
 		fprintf(stderr, "sewerrt: --%s: %s\n", opt, srt_error_detail(err));
@@ -134,6 +136,8 @@ static int prepare(const struct options *o, struct cli_spread *sp, struct ready 
 		*said = err->code == SRT_OK;
 		return 1;
 	}
+	if (o->preview)
+		return 0; /* the window commits and renders itself */
 	/* refuse an unwritable output now, not after a long render; only
 	 * rank 0 writes */
 	r->flags = o->force ? SRT_WRITE_FORCE : 0;
@@ -167,6 +171,10 @@ int render_main(const struct options *o, struct cli_spread *sp)
 	}
 	if (rc)
 		goto fail;
+	if (o->preview) {
+		rc = preview_main(o, r.scene, &r.desc, &r.st);
+		goto done;
+	}
 	struct progress_line progress = {.tty = isatty(STDERR_FILENO),
 					 .next = o->progress ? 0.0 : 1.0};
 	if (!o->quiet && (!sp || sp->rank == 0)) {

@@ -15,7 +15,7 @@ $(BUILD)/mpi/cli/mpi.o: cli/mpi.c | deps
 	$(MPICC) $(CPPFLAGS) $(CFLAGS_ALL) -c $< -o $@
 
 $(BUILD)/sewerrt-mpi: $(BUILD)/mpi/cli/mpi.o $(MPI_CLI_OBJ) $(BUILD)/libsewerrt.a
-	$(MPICC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
+	$(MPICC) $(OPT) $^ -o $@ $(LDLIBS_ALL) $(SDL_LIBS)
 
 .PHONY: mpi test-mpi test-mpi-san
 mpi: $(BUILD)/sewerrt-mpi
@@ -50,7 +50,7 @@ $(BUILD)/mpich/cli/mpi.o: cli/mpi.c | deps
 	$(MPICC_MPICH) $(CPPFLAGS) $(CFLAGS_ALL) -c $< -o $@
 
 $(BUILD)/mpich/sewerrt-mpi: $(BUILD)/mpich/cli/mpi.o $(MPI_CLI_OBJ) $(BUILD)/libsewerrt.a
-	$(MPICC_MPICH) $(OPT) $^ -o $@ $(LDLIBS_ALL)
+	$(MPICC_MPICH) $(OPT) $^ -o $@ $(LDLIBS_ALL) $(SDL_LIBS)
 
 ifeq ($(HAVE_MPI)$(HAVE_MPICH),11)
 test-mpi: $(BUILD)/mpich/sewerrt-mpi

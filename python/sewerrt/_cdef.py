@@ -136,6 +136,8 @@ struct srt_progress {
 	int tiles_done, tiles;
 	uint64_t rays;
 	double seconds;
+	int tile_x, tile_y, tile_width, tile_height;
+	const struct srt_image *image;
 };
 
 struct srt_render_settings {
