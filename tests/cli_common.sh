@@ -1,6 +1,19 @@
 # What the program's end-to-end scripts share (tests/cli_test.sh,
-# tests/cli_dataset.sh), sourced after they set BIN, TMP and the counters
+# tests/cli_dataset.sh, tests/cli_mpi.sh), sourced after they set BIN, TMP and the counters
 # passed and failed, and while a case runs name, ok, why, stdout, stderr.
+
+# begin NAME: a case starts: a fresh, empty output folder $out; stdout
+# and stderr go beside it, so that $out holds only what the program wrote
+# there. (tests/cli_dataset.sh has its own, whose folder the program makes.)
+begin() {
+	name=$1
+	ok=1
+	why=
+	out=$TMP/$name
+	mkdir "$out"
+	stdout=$TMP/$name.stdout
+	stderr=$TMP/$name.stderr
+}
 
 bad() {
 	ok=0

@@ -28,16 +28,6 @@ FLAGS=$(launcher_flags "$MPIRUN")
 RANKS="1 2 3 4"
 [ "${SEWERRT_MPI_QUICK:-0}" = 1 ] && RANKS="2 3"
 
-begin() {
-	name=$1
-	ok=1
-	why=
-	out=$TMP/$name
-	mkdir "$out"
-	stdout=$TMP/$name.stdout
-	stderr=$TMP/$name.stderr
-}
-
 # mpi N ARGS...: the driver on N ranks, bounded in time (a hang fails).
 mpi() {
 	n=$1

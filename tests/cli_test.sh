@@ -24,20 +24,8 @@ mkdir "$TMP/scenes"
 
 passed=0
 failed=0
-# bad, run, says, one_error_line, end
+# begin, bad, run, says, one_error_line, end
 . "$ROOT/tests/cli_common.sh"
-
-# begin NAME: a fresh, empty output folder $out; stdout and stderr go
-# beside it, so that $out holds only what the program wrote there.
-begin() {
-	name=$1
-	ok=1
-	why=
-	out=$TMP/$name
-	mkdir "$out"
-	stdout=$TMP/$name.stdout
-	stderr=$TMP/$name.stderr
-}
 
 # nothing_written: the output folder is still empty.
 nothing_written() {

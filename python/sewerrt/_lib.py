@@ -93,6 +93,37 @@ class Cancelled(Error):
     False, or the user interrupted it."""
 
 
+class Owned:
+    """A C object held in ``_ptr`` (made with ``ffi.gc``): released by
+    ``close()``, at the end of a ``with`` block, or when collected. A
+    subclass names itself in ``_closed`` and may check, in ``_release``,
+    that it can go."""
+
+    _closed = "the object is closed"
+    _ptr = None
+
+    def _handle(self):
+        if self._ptr is None:
+            raise ValueError(self._closed)
+        return self._ptr
+
+    def _release(self):
+        pass
+
+    def close(self):
+        """Releases the C object now (it is released when collected too)."""
+        if self._ptr is not None:
+            self._release()
+            ffi.release(self._ptr)
+            self._ptr = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
 def new_error():
     return ffi.new("struct srt_error *")
 

@@ -4,7 +4,7 @@ import numbers
 
 import numpy as np
 
-from ._lib import Error, ffi, lib, new_error, text
+from ._lib import Error, Owned, ffi, lib, new_error, text
 
 _TYPES = {0: "number", 1: "choice", 2: "list"}
 
@@ -321,7 +321,7 @@ def _place(desc, position, center, look_at, direction, up, pose):
     return any(v is not None for v in (position, center, look_at, direction, up))
 
 
-class Camera:
+class Camera(Owned):
     """A camera of any model of the registry, made for a width x height image.
 
     ``Camera(model, width, height, position=..., look_at=..., up=..., **params)``
@@ -355,6 +355,8 @@ class Camera:
     also released when collected.
     """
 
+    _closed = "the camera is closed"
+
     def __init__(self, model, width, height, *, position=None, center=None, look_at=None,
                  direction=None, up=None, pose=None, **params):
         m = _lookup(model)
@@ -385,23 +387,6 @@ class Camera:
         self._desc = desc
         self._ptr = ffi.gc(ptr, lib.srt_camera_destroy)
         self._model = _MODELS[desc.kind]
-
-    def _handle(self):
-        if self._ptr is None:
-            raise ValueError("the camera is closed")
-        return self._ptr
-
-    def close(self):
-        """Releases the C camera now (it is released when collected too)."""
-        if self._ptr is not None:
-            ffi.release(self._ptr)
-            self._ptr = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
     @property
     def model(self):

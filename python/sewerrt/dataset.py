@@ -3,7 +3,7 @@ srt_dataset_write (docs/datasets.md gives the folder it writes)."""
 import collections
 import os
 
-from ._lib import Error, ffi, lib, new_error, text
+from ._lib import Error, Owned, ffi, lib, new_error, text
 from .camera import _pose_matrix, _vec3
 
 Pose = collections.namedtuple("Pose", "seconds stamp world_from_body")
@@ -22,10 +22,12 @@ _FILES = {"png": "SRT_DATASET_PNG", "exr": "SRT_DATASET_EXR",
           "depth16": "SRT_DATASET_DEPTH16", "mask": "SRT_DATASET_MASK"}
 
 
-class Trajectory:
+class Trajectory(Owned):
     """A sequence of timed body poses (world_from_body): read from a TUM or
     EuRoC file with ``Trajectory.load``, or made by ``Trajectory.orbit`` or
     ``Trajectory.line``. ``len(t)`` poses; ``t[i]`` is a Pose."""
+
+    _closed = "the trajectory is closed"
 
     def __init__(self, ptr):
         self._ptr = ffi.gc(ptr, lib.srt_trajectory_destroy)
@@ -60,22 +62,6 @@ class Trajectory:
         err = new_error()
         return cls._made(lib.srt_trajectory_line(_vec3(a, "a"), _vec3(b, "b"), _vec3(up, "up"),
                                                  n, fps, err), err)
-
-    def _handle(self):
-        if self._ptr is None:
-            raise ValueError("the trajectory is closed")
-        return self._ptr
-
-    def close(self):
-        if self._ptr is not None:
-            ffi.release(self._ptr)
-            self._ptr = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
     def __len__(self):
         return lib.srt_trajectory_count(self._handle())

@@ -6,7 +6,7 @@ import threading
 import numpy as np
 
 from . import _cdef
-from ._lib import Cancelled, Error, ffi, lib, new_error
+from ._lib import Cancelled, Error, Owned, ffi, lib, new_error
 from .camera import Camera
 
 # name: (struct srt_render_settings field, how to read and write it)
@@ -138,7 +138,7 @@ whose colour was traced (not interpolated by adaptive subsampling) and those
 the camera gives a ray, and the wall time of srt_render in seconds."""
 
 
-class Render:
+class Render(Owned):
     """A finished render: its planes as NumPy arrays, by attribute or key.
 
     - ``rgb``: (H, W, 3) float64, linear RGB
@@ -156,8 +156,10 @@ class Render:
     ``preview``: ``close()`` it, or use ``with`` (the arrays stay usable).
     """
 
+    _closed = "the render is closed (its arrays stay; write needs it open)"
+
     def __init__(self, img, camera, passes, stats):
-        self._img = img
+        self._ptr = img
         self.camera = camera
         self.stats = stats
         w, h = lib.srt_image_width(img), lib.srt_image_height(img)
@@ -178,23 +180,6 @@ class Render:
                 buf = buf.astype(np.int32)
             self._planes[name] = buf
         self.picture = self.preview("rgb")
-
-    def _handle(self):
-        if self._img is None:
-            raise ValueError("the render is closed (its arrays stay; write needs it open)")
-        return self._img
-
-    def close(self):
-        """Releases the C image (the arrays stay)."""
-        if self._img is not None:
-            ffi.release(self._img)
-            self._img = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
     @property
     def passes(self):
@@ -351,7 +336,7 @@ def _raise_stopped(state, err):
         raise Cancelled._from_c(err)
 
 
-class Scene:
+class Scene(Owned):
     """A scene: its objects, lights, camera and render settings.
 
     Make one with ``Scene.load(path)``, ``Scene.from_json(text)`` or
@@ -361,6 +346,8 @@ class Scene:
     needs to. The scene holds a C object: ``close()`` it, or use ``with``;
     it is also released when collected.
     """
+
+    _closed = "the scene is closed"
 
     def __init__(self, ptr):
         self._ptr = ffi.gc(ptr, lib.srt_scene_destroy)
@@ -401,28 +388,13 @@ class Scene:
             raise Error._from_c(err)
         return cls(ptr)
 
-    def _handle(self):
-        if self._ptr is None:
-            raise ValueError("the scene is closed")
-        return self._ptr
-
     def _check_idle(self):
         # the library forbids changing a scene while a render of it runs
         if self._renders:
             raise Error("scene: cannot change a scene while it renders", code="invalid state")
 
-    def close(self):
-        """Releases the C scene now (it is released when collected too)."""
-        if self._ptr is not None:
-            self._check_idle()
-            ffi.release(self._ptr)
-            self._ptr = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
+    def _release(self):
+        self._check_idle()
 
     @property
     def settings(self):
