@@ -297,6 +297,19 @@ ready:
 			goto fail;
 		}
 		ds.flags = SRT_DATASET_IMAGES_ONLY | (o->half ? SRT_DATASET_HALF : 0);
+		/* every rank finds that dataset in the folder before any
+		 * renders: a rank that sees another folder (no shared file
+		 * system, another -o) fails the run now, not after the others
+		 * have rendered it all */
+		struct srt_dataset_settings check = ds;
+		check.next_image = no_image;
+		check.progress = NULL;
+		ok = srt_dataset_write(scene, traj, &st, &check, &stats, &err);
+		if (!sp->agree(sp, ok, false, &err)) {
+			if (sp->rank != 0)
+				goto done;
+			goto fail;
+		}
 		ds.next_image = sp->next_image;
 		ds.image_ctx = sp;
 		ok = srt_dataset_write(scene, traj, &st, &ds, &stats, &err);

@@ -211,7 +211,9 @@ static void sum_stats(struct srt_render_stats *s)
 	double secs;
 	MPI_Allreduce(v, sum, 5, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
 	MPI_Allreduce(&s->seconds, &secs, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-	*s = (struct srt_render_stats){sum[0], sum[1], sum[2], sum[3], sum[4], secs};
+	*s = (struct srt_render_stats){.primary_rays = sum[0], .secondary_rays = sum[1],
+				       .shadow_rays = sum[2], .pixels_traced = sum[3],
+				       .pixels_with_ray = sum[4], .seconds = secs};
 }
 
 /* How the work went round: each rank's count, on stdout. */
@@ -228,6 +230,75 @@ static void say_shares(struct cli_spread *sp, long mine, const char *what)
 	free(all);
 }
 
+/* Rank 0 learns how many tiles each rank sends, and receives every one
+ * of them even after a failure, so that no rank is left blocked in a send
+ * while rank 0 waits in the agreement after it. */
+static bool exchange_tiles(struct cli_spread *sp, struct srt_image *img, struct srt_error *err)
+{
+	struct mpi_run *m = run_of(sp);
+	int w = srt_image_width(img), h = srt_image_height(img);
+	/* the ranks' images must match for their tiles to fit (mpirun's
+	 * "A : B" form can give ranks other options) */
+	long shape[3] = {w, h, (long)srt_image_aovs(img)}, lo[3], hi[3];
+	MPI_Allreduce(shape, lo, 3, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
+	MPI_Allreduce(shape, hi, 3, MPI_LONG, MPI_MAX, MPI_COMM_WORLD);
+	if (memcmp(lo, hi, sizeof lo)) {
+		*err = (struct srt_error){.code = SRT_ERR_INVALID};
+		snprintf(err->message, sizeof err->message, "the ranks rendered different images "
+			 "(size or ground truth): give every rank the same options");
+		return false;
+	}
+	/* tile 0 is the largest: one buffer holds any tile */
+	size_t most = srt_image_pack_size(img, srt_render_tile(w, h, 0));
+	void *buf = malloc(most);
+	if (!mpi_agree(sp, buf != NULL, false, err)) {
+		free(buf);
+		return false;
+	}
+	long mine = m->ntaken, *counts = sp->rank == 0 ? calloc((size_t)sp->size, sizeof *counts)
+						       : NULL;
+	bool ok = sp->rank != 0 || counts;
+	MPI_Gather(&mine, 1, MPI_LONG, counts, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+	if (sp->rank != 0) {
+		/* a tile that cannot be packed goes as an empty message, which
+		 * fails the join but keeps rank 0's count */
+		for (int k = 0; k < m->ntaken; k++) {
+			struct srt_rect r = srt_render_tile(w, h, m->taken[k]);
+			size_t n = srt_image_pack_size(img, r);
+			bool packed = ok && srt_image_pack(img, r, buf, most, err);
+			ok = ok && packed;
+			MPI_Send(buf, packed ? (int)n : 0, MPI_BYTE, 0, TAG_TILE, MPI_COMM_WORLD);
+		}
+	} else if (counts) {
+		long total = 0;
+		for (int r = 0; r < sp->size; r++)
+			total += counts[r];
+		if (total != m->tiles) {
+			*err = (struct srt_error){.code = SRT_ERR_STATE};
+			snprintf(err->message, sizeof err->message, "rank 0: %ld tiles traced in "
+				 "all, of the image's %d", total, m->tiles);
+			ok = false;
+		}
+		for (long k = counts[0]; k < total; k++) {
+			MPI_Status status;
+			int n = 0;
+			MPI_Recv(buf, (int)most, MPI_BYTE, MPI_ANY_SOURCE, TAG_TILE, MPI_COMM_WORLD,
+				 &status);
+			MPI_Get_count(&status, MPI_BYTE, &n);
+			if (ok && n == 0) {
+				*err = (struct srt_error){.code = SRT_ERR_STATE};
+				snprintf(err->message, sizeof err->message, "rank %d could not pack "
+					 "a tile", status.MPI_SOURCE);
+				ok = false;
+			}
+			ok = ok && srt_image_unpack(img, buf, (size_t)n, err);
+		}
+	}
+	free(counts);
+	free(buf);
+	return ok;
+}
+
 static bool mpi_join(struct cli_spread *sp, struct srt_image *img, bool rendered,
 		     struct srt_render_stats *stats, struct srt_error *err)
 {
@@ -235,37 +306,7 @@ static bool mpi_join(struct cli_spread *sp, struct srt_image *img, bool rendered
 	bool ok = mpi_agree(sp, rendered && m->taken, false, err);
 	if (ok) {
 		sum_stats(stats);
-		int w = srt_image_width(img), h = srt_image_height(img);
-		if (sp->rank != 0) {
-			/* each tile a message: about 280 KB with every plane */
-			for (int k = 0; ok && k < m->ntaken; k++) {
-				struct srt_rect r = srt_render_tile(w, h, m->taken[k]);
-				size_t n = srt_image_pack_size(img, r);
-				void *buf = malloc(n);
-				ok = buf && srt_image_pack(img, r, buf, n, err);
-				if (ok)
-					MPI_Send(buf, (int)n, MPI_BYTE, 0, TAG_TILE, MPI_COMM_WORLD);
-				free(buf);
-			}
-		} else {
-			for (int k = m->ntaken; ok && k < m->tiles; k++) {
-				MPI_Status status;
-				int n = 0;
-				MPI_Probe(MPI_ANY_SOURCE, TAG_TILE, MPI_COMM_WORLD, &status);
-				MPI_Get_count(&status, MPI_BYTE, &n);
-				void *buf = malloc((size_t)n);
-				if (!buf) {
-					snprintf(err->message, sizeof err->message,
-						 "rank 0: out of memory for a tile");
-					ok = false;
-					break;
-				}
-				MPI_Recv(buf, n, MPI_BYTE, status.MPI_SOURCE, TAG_TILE, MPI_COMM_WORLD,
-					 MPI_STATUS_IGNORE);
-				ok = srt_image_unpack(img, buf, (size_t)n, err);
-				free(buf);
-			}
-		}
+		ok = exchange_tiles(sp, img, err);
 		/* a rank that could not send, or rank 0 that could not take a
 		 * tile, fails them all */
 		ok = mpi_agree(sp, ok, false, err);
@@ -377,16 +418,17 @@ static void on_stop(int sig)
 static bool take_broadcast(int *argc, char **argv)
 {
 	bool found = false;
-	int out = 1;
-	for (int k = 1; k < *argc; k++) {
-		if (!strcmp(argv[k], "--"))
-			break;
+	int k = 1, out = 1;
+	for (; k < *argc && strcmp(argv[k], "--"); k++) {
 		if (!strcmp(argv[k], "--broadcast-scene"))
 			found = true;
 		else
 			argv[out++] = argv[k];
 	}
-	for (int k = out; k < *argc; k++)
+	/* "--" and what follows it (a scene path that starts with '-') */
+	for (; k < *argc; k++)
+		argv[out++] = argv[k];
+	for (k = out; k < *argc; k++)
 		argv[k] = NULL;
 	*argc = out;
 	return found;
@@ -418,10 +460,16 @@ int main(int argc, char **argv)
 			return 1;
 	}
 	struct options o;
-	int rc = options_parse(argc, argv, &o);
-	if (rc) {
+	int rc = options_parse(argc, argv, &o), worst;
+	/* the ranks' arguments may differ (mpirun's "A : B" form): all go on,
+	 * or none, before the first collective that needs them all */
+	MPI_Allreduce(&rc, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+	if (worst) {
+		if (sp.rank == 0 && !rc)
+			fprintf(stderr, "sewerrt-mpi: another rank's arguments were refused "
+					"(give every rank the same options)\n");
 		MPI_Finalize();
-		return rc == 1 ? 0 : 2;
+		return worst == 1 ? 0 : 2;
 	}
 	/* all the cores this rank is given, not the machine's: a rank bound
 	 * to some cores (mpirun's --map-by, Slurm's --cpus-per-task) would
@@ -459,8 +507,15 @@ int main(int argc, char **argv)
 	sigaction(SIGHUP, &sa, NULL);
 	rc = o.dataset ? dataset_main(&o, &sp) : render_main(&o, &sp);
 	/* one status for the job: the worst */
-	int worst;
 	MPI_Allreduce(&rc, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+	/* the job's outcome is known: mpirun stopping this rank now (another
+	 * exited non-zero first) must not find on_stop reading a freed window
+	 * or saying that work was lost */
+	sa.sa_handler = SIG_DFL;
+	sigaction(SIGINT, &sa, NULL);
+	sigaction(SIGTERM, &sa, NULL);
+	sigaction(SIGHUP, &sa, NULL);
+	stop_counters = NULL;
 	MPI_Win_free(&m.win);
 	MPI_Finalize();
 	return worst;

@@ -14,6 +14,9 @@ $(BUILD)/mpi/cli/mpi.o: cli/mpi.c | deps
 	@mkdir -p $(dir $@)
 	$(MPICC) $(CPPFLAGS) $(CFLAGS_ALL) -c $< -o $@
 
+# the headers mpi.c includes (spread.h, options.h, ...): rebuilt when they change
+-include $(BUILD)/mpi/cli/mpi.d $(BUILD)/mpich/cli/mpi.d
+
 $(BUILD)/sewerrt-mpi: $(BUILD)/mpi/cli/mpi.o $(MPI_CLI_OBJ) $(BUILD)/libsewerrt.a
 	$(MPICC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
 

@@ -46,6 +46,13 @@ mpi() {
 	timeout -k 5 120 "$MPIRUN" $FLAGS -np "$n" "$MPI" "$@" >"$stdout" 2>"$stderr"
 }
 
+# mpmd "ARGS0" "ARGS1": rank 0 and rank 1 given other arguments (mpirun's
+# "A : B" form), bounded in time (a hang fails).
+mpmd() {
+	# shellcheck disable=SC2086
+	timeout -k 5 30 "$MPIRUN" $FLAGS -np 1 "$MPI" $1 : -np 1 "$MPI" $2 >"$stdout" 2>"$stderr"
+}
+
 same_files() {
 	for f in "$@"; do
 		cmp -s "$out/one/$f" "$out/n$n/$f" || bad "$n ranks: $f differs from one process's"
@@ -132,6 +139,49 @@ timeout -k 5 60 "$MPIRUN" $FLAGS -np 1 "$MPI" --broadcast-scene "$TMP/thesis.jso
 	--width 96 --height 72 -o "$out/two.png" >"$stdout" 2>"$stderr" ||
 	bad "--broadcast-scene: exit status $?"
 cmp -s "$out/one.png" "$out/two.png" || bad "--broadcast-scene: another image"
+end
+
+# Ranks given other options (mpirun's "A : B" form) fail the run with a
+# message, never hang: an option one rank refuses (before the first
+# collective), and images of another size or other ground truth (rank 0
+# used to wait for tiles no rank sends, or stop taking them while a rank
+# was still sending). Each ran past the 30 s bound before.
+begin ranks_with_other_options_fail_not_hang
+mpmd "--width 64 --height 64 -o $out/u.png" "--width 64 --height 64 --camera bogus -o $out/u.png"
+got=$?
+[ "$got" -eq 2 ] || bad "a refused option on rank 1: exit status $got, wanted 2"
+says "another rank's arguments were refused"
+mpmd "--width 1 --height 1 --threads 1 -o $out/w.png" "--width 640 --height 480 --threads 2 -o $out/w.png"
+got=$?
+[ "$got" -eq 1 ] || bad "another size on rank 1: exit status $got, wanted 1"
+says "the ranks rendered different images"
+mpmd "--width 640 --height 480 --threads 1 -o $out/w.png --aov depth:$out/w.pfm" \
+	"--width 640 --height 480 --threads 1 -o $out/w.png"
+got=$?
+[ "$got" -eq 1 ] || bad "other ground truth on rank 1: exit status $got, wanted 1"
+says "the ranks rendered different images"
+[ -z "$(ls -A "$out")" ] || bad "left behind: $(ls -A "$out")"
+end
+
+# A rank that does not see the folder rank 0 laid out (another file
+# system; here another -o) fails the run before any image is rendered,
+# not once the others have rendered them all.
+begin dataset_rank_without_the_folder_fails_at_the_start
+mpmd "dataset $TMP/rig.json --orbit 0,1,0,6 --frames 2 --files png -o $out/a" \
+	"dataset $TMP/rig.json --orbit 0,1,0,6 --frames 2 --files png -o $out/b"
+got=$?
+[ "$got" -eq 1 ] || bad "exit status $got, wanted 1"
+says "sewerrt: rank 1: $out/b: holds no dataset"
+[ -z "$(find "$out/a" -name '*.png')" ] || bad "images were rendered: $(find "$out/a" -name '*.png' | wc -l)"
+end
+
+# "--" ends the options, the scene after it (it used to be dropped with
+# everything after "--", and the built-in scene rendered instead).
+begin scene_after_double_dash
+"$BIN" --width 48 --height 32 -o "$out/one.png" -- "$ROOT/scenes/meshes.json" >/dev/null 2>&1 ||
+	bad "the single-process render failed"
+mpi 2 --width 48 --height 32 -o "$out/two.png" -- "$ROOT/scenes/meshes.json" || bad "exit status $?"
+cmp -s "$out/one.png" "$out/two.png" || bad "another image than one process's"
 end
 
 if [ "${SEWERRT_MPI_QUICK:-0}" = 1 ]; then

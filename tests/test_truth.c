@@ -353,7 +353,35 @@ static void planes_copy_as_the_pixel_calls_give(void)
 	free(pic);
 }
 
+/* The mask's picture is its PNG's: 255 where the camera gives a ray, 0
+ * where it gives none, even when every pixel is one or the other (a
+ * preview stretched over the plane's range made both a dark grey, 26). */
+static void mask_picture_is_the_mask_png(void)
+{
+	int id;
+	struct srt_image *img = render_spheres(9, 7, 0, &id);
+	struct srt_image *none = srt_image_create(5, 3, NULL);
+	uint8_t pic[9 * 7 * 3];
+	if (!img || !none) {
+		CHECK(false);
+	} else {
+		int full = 0, empty = 0;
+		CHECK(srt_image_mask(img, 4, 3) == 1 && srt_image_mask(none, 2, 1) == 0);
+		CHECK(srt_image_picture(img, SRT_OUTPUT_MASK, pic, sizeof pic, NULL));
+		for (size_t k = 0; k < sizeof pic; k++)
+			full += pic[k] == 255;
+		CHECK(full == 9 * 7 * 3);
+		CHECK(srt_image_picture(none, SRT_OUTPUT_MASK, pic, 5 * 3 * 3, NULL));
+		for (size_t k = 0; k < 5 * 3 * 3; k++)
+			empty += pic[k] == 0;
+		CHECK(empty == 5 * 3 * 3);
+	}
+	srt_image_destroy(img);
+	srt_image_destroy(none);
+}
+
 const struct test_case tests_truth[] = {
+	{"mask_picture_is_the_mask_png", mask_picture_is_the_mask_png},
 	{"planes_copy_as_the_pixel_calls_give", planes_copy_as_the_pixel_calls_give},
 	{"hits_reproject_onto_their_pixel_centres", hits_reproject_onto_their_pixel_centres},
 	{"centre_pixel_hits_the_sphere_front", centre_pixel_hits_the_sphere_front},

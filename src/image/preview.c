@@ -103,9 +103,15 @@ bool srt_image_picture(const struct srt_image *img, enum srt_output_kind kind, u
 		return error_fail(err, SRT_ERR_INVALID,
 				  "image: a %d x %d picture needs %zu bytes, given %zu",
 				  img->width, img->height, 3 * pixels, n);
-	if (kind == SRT_OUTPUT_COLOR)
+	if (kind == SRT_OUTPUT_COLOR) {
 		image_srgb8_encode(img->rgb, dst, 3 * pixels);
-	else
+	} else if (kind == SRT_OUTPUT_MASK) {
+		/* as the mask's PNG (image_write_mask_png), not a preview
+		 * stretched over its range */
+		for (size_t k = 0; k < pixels; k++)
+			dst[3 * k] = dst[3 * k + 1] = dst[3 * k + 2] = img->mask[k] ? 255 : 0;
+	} else {
 		preview_fill(img, kind, dst, 3);
+	}
 	return true;
 }
