@@ -245,6 +245,8 @@ ready:
 
 	char source[1024];
 	describe_source(o, source, sizeof source);
+	if (sp && sp->share_source)
+		sp->share_source(sp, source, sizeof source);
 	struct progress_line progress = {.tty = isatty(STDERR_FILENO), .quiet = o->quiet,
 					 .next = o->progress ? 0.0 : 1.0, .sp = sp};
 	unsigned exports = o->ds.no_exports ? 0

@@ -158,6 +158,26 @@ static struct srt_scene *mpi_load_scene(struct cli_spread *sp, const char *path,
 	return scene;
 }
 
+/* Rank 0's description of what the dataset is made of, for every rank
+ * that was sent the scene: the others may not read its file, which
+ * dataset.json names with its checksum. */
+static void mpi_share_source(struct cli_spread *sp, char *text, size_t size)
+{
+	char *sent = malloc(size);
+	int room = sent != NULL, all;
+	MPI_Allreduce(&room, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+	if (all) {
+		if (sp->rank == 0)
+			memcpy(sent, text, size);
+		MPI_Bcast(sent, (int)size, MPI_CHAR, 0, MPI_COMM_WORLD);
+		if (run_of(sp)->broadcast) {
+			memcpy(text, sent, size);
+			text[size - 1] = '\0';
+		}
+	}
+	free(sent);
+}
+
 /* ---- one image: tiles ---- */
 
 static int next_tile(void *ctx)
@@ -454,6 +474,10 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	struct mpi_run m = {.broadcast = take_broadcast(&argc, argv)};
+	/* rank 0's choice for all: the scene's collectives must match */
+	int broadcast = m.broadcast;
+	MPI_Bcast(&broadcast, 1, MPI_INT, 0, MPI_COMM_WORLD);
+	m.broadcast = broadcast;
 	/* every rank parses the same arguments: rank 0 alone speaks */
 	if (sp.rank != 0) {
 		if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
@@ -495,6 +519,7 @@ int main(int argc, char **argv)
 		.join = mpi_join,
 		.next_image = next_image,
 		.join_dataset = mpi_join_dataset,
+		.share_source = mpi_share_source,
 		.ctx = &m,
 	};
 	m.quiet = o.quiet;

@@ -32,6 +32,11 @@ struct cli_spread {
 	long (*next_image)(void *sp);
 	bool (*join_dataset)(struct cli_spread *sp, bool ok, struct srt_dataset_stats *stats,
 			     struct srt_error *err);
+	/* Datasets: rank 0's text of what the dataset is made of (the
+	 * scene's checksum) replaces this rank's when the scene was sent
+	 * to it (a rank that cannot read the file would describe another
+	 * dataset). */
+	void (*share_source)(struct cli_spread *sp, char *text, size_t size);
 	size_t images; /* a dataset's images in all, once rank 0 laid it out */
 	long handed;   /* images handed out, as this rank's last hand-out saw */
 	void *ctx;     /* the driver's own */

@@ -175,6 +175,24 @@ says "sewerrt: rank 1: $out/b: holds no dataset"
 [ -z "$(find "$out/a" -name '*.png')" ] || bad "images were rendered: $(find "$out/a" -name '*.png' | wc -l)"
 end
 
+# --broadcast-scene for a dataset: a rank that cannot read the scene file
+# describes the dataset by rank 0's checksum of it (it used to describe
+# "the built-in scene" and refuse rank 0's dataset.json); and rank 0's
+# choice to send the scene holds for every rank (given on rank 0 alone,
+# the ranks' collectives did not match and the job hung).
+begin broadcast_scene_for_a_dataset_and_from_rank_0
+"$BIN" dataset "$TMP/rig.json" --orbit 0,1,0,6 --frames 2 --files png -o "$out/one" >/dev/null 2>&1 ||
+	bad "the single-process dataset failed"
+mpmd "--broadcast-scene dataset $TMP/rig.json --orbit 0,1,0,6 --frames 2 --files png -o $out/two" \
+	"--broadcast-scene dataset $TMP/missing.json --orbit 0,1,0,6 --frames 2 --files png -o $out/two" ||
+	bad "a dataset with --broadcast-scene: exit status $?"
+diff -r "$out/one" "$out/two" >/dev/null || bad "the folder differs from one process's"
+"$BIN" "$TMP/rig.json" --width 48 --height 32 -o "$out/one.png" >/dev/null 2>&1
+mpmd "--broadcast-scene $TMP/rig.json --width 48 --height 32 -o $out/two.png" \
+	"$TMP/rig.json --width 48 --height 32 -o $out/two.png" || bad "on rank 0 alone: exit status $?"
+cmp -s "$out/one.png" "$out/two.png" || bad "on rank 0 alone: another image"
+end
+
 # "--" ends the options, the scene after it (it used to be dropped with
 # everything after "--", and the built-in scene rendered instead).
 begin scene_after_double_dash
