@@ -12,7 +12,10 @@
 #define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
 #include <limits.h>
 #include <mpi.h>
+#include <pthread.h>
 #include <sched.h>
+#include <stdatomic.h>
+#include <time.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -50,6 +53,13 @@ struct mpi_run {
 	int ntaken;
 	bool broadcast;   /* --broadcast-scene */
 	bool quiet;
+	/* Rank 0 answers hand-outs while it renders (answer_loop). Every MPI
+	 * call made while that thread runs is under this lock, so that no two
+	 * threads call MPI at once (MPI_THREAD_SERIALIZED). */
+	pthread_mutex_t lock;
+	pthread_t answerer;
+	bool answering;
+	atomic_bool stop_answering;
 };
 
 static struct mpi_run *run_of(struct cli_spread *sp)
@@ -57,14 +67,60 @@ static struct mpi_run *run_of(struct cli_spread *sp)
 	return sp->ctx;
 }
 
-/* The next index of counter k, from whichever rank asks. */
+/* The next index of counter k, from whichever rank asks, inside the
+ * passive epoch every rank opened on the window at the start
+ * (MPI_Win_lock_all): one atomic and one flush a hand-out. */
 static long take(struct mpi_run *m, int k)
 {
 	long one = 1, got = -1;
-	MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, m->win);
+	pthread_mutex_lock(&m->lock);
 	MPI_Fetch_and_op(&one, &got, MPI_LONG, 0, k, MPI_SUM, m->win);
-	MPI_Win_unlock(0, m->win);
+	MPI_Win_flush(0, m->win);
+	pthread_mutex_unlock(&m->lock);
 	return got;
+}
+
+/* Only where the MPI library does a remote atomic itself (Open MPI's
+ * shared-memory window, RDMA adapters) is a hand-out truly passive; MPICH,
+ * and Open MPI over TCP or UCX, answer it only when rank 0 calls into MPI,
+ * which its rendering threads do once a tile, and a dataset's main thread
+ * once an image: the others would wait on rank 0's renders (measured:
+ * with Open MPI's ucx window, 3 ranks took 80, 0 and 0 of 80 tiles).
+ * So while rank 0 renders, a thread of its own enters MPI every 100 us
+ * (MPI_Iprobe drives the progress engine) under the lock its takes use. */
+static void *answer_loop(void *arg)
+{
+	struct mpi_run *m = arg;
+	const struct timespec pause = {.tv_nsec = 100000};
+	while (!atomic_load(&m->stop_answering)) {
+		int flag;
+		pthread_mutex_lock(&m->lock);
+		MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
+		pthread_mutex_unlock(&m->lock);
+		nanosleep(&pause, NULL);
+	}
+	return NULL;
+}
+
+/* Rank 0 of a job of more than one rank starts answering before its
+ * render and stops after it, before the calls of the join. */
+static void answer_start(struct cli_spread *sp)
+{
+	struct mpi_run *m = run_of(sp);
+	if (sp->rank != 0 || sp->size < 2 || m->answering)
+		return;
+	atomic_store(&m->stop_answering, false);
+	m->answering = pthread_create(&m->answerer, NULL, answer_loop, m) == 0;
+}
+
+static void answer_stop(struct cli_spread *sp)
+{
+	struct mpi_run *m = run_of(sp);
+	if (!m->answering)
+		return;
+	atomic_store(&m->stop_answering, true);
+	pthread_join(m->answerer, NULL);
+	m->answering = false;
 }
 
 /* ---- agreeing, and saying the first failure once ---- */
@@ -220,6 +276,7 @@ static void mpi_tiles(struct cli_spread *sp, struct srt_render_settings *st)
 		st->progress = whole_progress;
 		st->progress_ctx = sp;
 	}
+	answer_start(sp); /* the join stops it */
 }
 
 /* Sums, and the slowest rank's seconds. */
@@ -323,6 +380,7 @@ static bool mpi_join(struct cli_spread *sp, struct srt_image *img, bool rendered
 		     struct srt_render_stats *stats, struct srt_error *err)
 {
 	struct mpi_run *m = run_of(sp);
+	answer_stop(sp);
 	bool ok = mpi_agree(sp, rendered && m->taken, false, err);
 	if (ok) {
 		sum_stats(stats);
@@ -350,6 +408,7 @@ static long next_image(void *ctx)
 {
 	struct cli_spread *sp = ctx;
 	stop_total = (long)sp->images;
+	answer_start(sp); /* the first take starts it; the join stops it */
 	long k = take(run_of(ctx), NEXT_IMAGE);
 	sp->handed = k + 1;
 	return k;
@@ -358,6 +417,7 @@ static long next_image(void *ctx)
 static bool mpi_join_dataset(struct cli_spread *sp, bool ok, struct srt_dataset_stats *s,
 			     struct srt_error *err)
 {
+	answer_stop(sp);
 	if (!mpi_agree(sp, ok, false, err))
 		return false;
 	long mine = (long)(s->images_rendered + s->images_kept);
@@ -515,6 +575,10 @@ int main(int argc, char **argv)
 		MPI_Win_unlock(0, m.win);
 	}
 	MPI_Barrier(MPI_COMM_WORLD);
+	/* one shared epoch for the whole run: a hand-out is then an atomic
+	 * and a flush, not a lock and an unlock (MPI-3, section 11.5.3) */
+	MPI_Win_lock_all(MPI_MODE_NOCHECK, m.win);
+	pthread_mutex_init(&m.lock, NULL);
 	sp = (struct cli_spread){
 		.rank = sp.rank,
 		.size = sp.size,
@@ -546,7 +610,10 @@ int main(int argc, char **argv)
 	sigaction(SIGTERM, &sa, NULL);
 	sigaction(SIGHUP, &sa, NULL);
 	stop_counters = NULL;
+	answer_stop(&sp); /* a run that failed before its join */
+	MPI_Win_unlock_all(m.win);
 	MPI_Win_free(&m.win);
+	pthread_mutex_destroy(&m.lock);
 	MPI_Finalize();
 	return worst;
 }

@@ -168,6 +168,8 @@ class Window:
             raise Failed('Escape did not close the window')
         self.out.close()
         self.err.close()
+        # a non-zero status says why: the program's last words
+        check(rc == 0, 'exit status %d: %s' % (rc, self.stderr()[-1500:]))
         return rc
 
 
@@ -357,7 +359,7 @@ def passes_then_keys(tmp):
         turned = orbit(vec(option(opts, '--position')), [0, 0, 1], [0, 1, 0], -6)
         check(close_to(vec(option(options_of(line), '--position')), turned),
               'drag: %s, wanted %s' % (line, turned))
-        check(win.close() == 0, 'exit status')
+        win.close()
         check(win.stderr() == '', 'stderr: ' + win.stderr())
     finally:
         if win.proc.poll() is None:
@@ -416,7 +418,7 @@ def models_and_laws(tmp):
         check(laws == ['equidistant 180', 'equidistant 185', 'equisolid 185',
                        'stereographic 185', 'equidistant 185'], 'laws: %s' % laws)
         win.shows(read_png(render(tmp, 'law', opts)), 'the last law')
-        check(win.close() == 0, 'exit status')
+        win.close()
         check(re.search(r'^sewerrt: preview: law orthographic: .*180', win.stderr(), re.M),
               'stderr: ' + win.stderr())
     finally:
@@ -452,7 +454,7 @@ def samples_and_cancel(tmp):
               '%.2f s' % (latency, whole))
         win.wait_for(r'^preview: view 3: pass 4 of 5 shown')
         start = time.monotonic()
-        check(win.close() == 0, 'exit status')
+        win.close()
         check(time.monotonic() - start < whole / 2, 'Escape waited for the render')
         check('view 2 complete' not in win.text() and 'view 3 complete' not in win.text(),
               win.text())

@@ -475,7 +475,8 @@ struct srt_render_settings {
 	 * each worker thread calls it for its next tile (the calls are
 	 * serialised, with the progress calls) and traces the tile it
 	 * returns, 0 .. srt_render_tile_count - 1, until it returns -1 (or
-	 * any value outside that range). The tiles it never returns keep "no
+	 * any value outside that range). Each tile should be returned once:
+	 * one returned twice is traced twice, and counted twice in progress. The tiles it never returns keep "no
 	 * ray": black, mask 0, ground truth NaN. A tile's pixels do not
 	 * depend on which other tiles are traced, here or elsewhere, so
 	 * tiles traced in several renders and carried over with
@@ -944,7 +945,8 @@ enum srt_dataset_file {
 #define SRT_DATASET_HALF 4u      /* OpenEXR colour and normals as half floats */
 /* Images alone: the folder must hold this dataset already (its
  * dataset.json, as a resume needs); neither dataset.json nor the exports
- * are written. For the workers of a run spread over processes, while one
+ * are written, and an image the folder holds complete is kept, as on a
+ * resume. For the workers of a run spread over processes, while one
  * process writes the rest. */
 #define SRT_DATASET_IMAGES_ONLY 8u
 
@@ -976,8 +978,9 @@ struct srt_dataset_settings {
 	 * it is called for the next image (from the calling thread) and the
 	 * image it returns is rendered, frame = image / cameras, camera =
 	 * image % cameras, until it returns -1 (or any value outside 0 ..
-	 * frames x cameras - 1). An image the folder already holds complete
-	 * is kept under SRT_DATASET_RESUME, as always. */
+	 * frames x cameras - 1), each once, as next_tile's. An image the
+	 * folder already holds complete is kept under SRT_DATASET_RESUME (and
+	 * SRT_DATASET_IMAGES_ONLY), as always. */
 	long (*next_image)(void *ctx);
 	void *image_ctx;
 };
