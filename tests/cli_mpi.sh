@@ -85,6 +85,23 @@ set -- $(echo "$line" | sed 's/.*tiles each://')
 [ "$#" -eq 2 ] && [ "$1" -gt 0 ] && [ "$2" -gt 0 ] && [ $(($1 + $2)) -eq 80 ] ||
 	bad "tiles not shared: $line"
 end
+
+# Where the window is not shared memory (Open MPI's UCX one-sided layer),
+# a hand-out needs rank 0 inside MPI: its answering thread must serve the
+# others while it renders (before it, 3 ranks took 80, 0 and 0 tiles, and
+# 2 ranks 80 and 0).
+if [ -n "$FLAGS" ] && "$MPIRUN" $FLAGS -np 1 --mca osc ucx true >/dev/null 2>&1; then
+	begin tiles_go_to_every_rank_over_ucx
+	FLAGS_SAVED=$FLAGS
+	FLAGS="$FLAGS --mca osc ucx"
+	mpi 2 --width 640 --height 480 --threads 1 -o "$out/x.png" || bad "exit status $?"
+	FLAGS=$FLAGS_SAVED
+	line=$(grep "tiles each:" "$stdout")
+	set -- $(echo "$line" | sed 's/.*tiles each://')
+	[ "$#" -eq 2 ] && [ "$1" -gt 0 ] && [ "$2" -gt 0 ] ||
+		bad "tiles not shared over ucx: $line"
+	end
+fi
 fi
 
 # scenes/rig.json's three cameras, each at a tenth of its size
@@ -255,6 +272,15 @@ if [ -n "$SEWERRT_MPICH" ]; then
 	MPI=$SEWERRT_MPICH MPIRUN=${MPIRUN_MPICH:-mpirun.mpich} FLAGS=$(launcher_flags "${MPIRUN_MPICH:-mpirun.mpich}")
 	mpi 2 --width 160 --height 120 -o "$out/two.png" || bad "exit status $?"
 	cmp -s "$out/one.png" "$out/two.png" || bad "MPICH's run gave another image"
+	end
+	# MPICH progresses a passive target only inside its calls: rank 0's
+	# answering thread lets the others take tiles while it renders
+	begin mpich_tiles_go_to_every_rank
+	mpi 2 --width 640 --height 480 --threads 1 -o "$out/x.png" || bad "exit status $?"
+	line=$(grep "tiles each:" "$stdout")
+	set -- $(echo "$line" | sed 's/.*tiles each://')
+	[ "$#" -eq 2 ] && [ "$1" -gt 0 ] && [ "$2" -gt 0 ] ||
+		bad "tiles not shared under MPICH: $line"
 	end
 fi
 
