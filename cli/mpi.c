@@ -147,6 +147,22 @@ static bool mpi_agree(struct cli_spread *sp, bool ok, bool said, struct srt_erro
 	return false;
 }
 
+static bool mpi_same(struct cli_spread *sp, uint64_t print, struct srt_error *err)
+{
+	uint64_t lo, hi;
+	MPI_Allreduce(&print, &lo, 1, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
+	MPI_Allreduce(&print, &hi, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+	if (lo == hi)
+		return true;
+	if (sp->rank != 0)
+		return false; /* rank 0 says it */
+	*err = (struct srt_error){.code = SRT_ERR_INVALID};
+	snprintf(err->message, sizeof err->message,
+		 "the ranks would render different images (their settings, cameras or scenes "
+		 "differ): give every rank the same scene and options");
+	return false;
+}
+
 /* ---- the scene ---- */
 
 /* Rank 0 reads the scene file and sends its bytes; every rank parses
@@ -584,6 +600,7 @@ int main(int argc, char **argv)
 		.size = sp.size,
 		.load_scene = mpi_load_scene,
 		.agree = mpi_agree,
+		.same = mpi_same,
 		.tiles = mpi_tiles,
 		.join = mpi_join,
 		.next_image = next_image,

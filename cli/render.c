@@ -150,6 +150,41 @@ static int prepare(const struct options *o, struct cli_spread *sp, struct ready 
 	return 0;
 }
 
+/* FNV-1a, 64 bits (Fowler, Noll and Vo), over n bytes from h. */
+static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
+{
+	const unsigned char *b = p;
+	for (size_t k = 0; k < n; k++)
+		h = (h ^ b[k]) * 1099511628211ull;
+	return h;
+}
+
+/* What the image depends on, as one number, so that ranks given other
+ * options (mpirun's "A : B" form) are refused instead of joined into a
+ * patchwork: the settings that change pixels (not the thread count), the
+ * camera by the rays of its corners and centre, the scene by its counts. */
+static uint64_t image_print(const struct ready *r)
+{
+	const struct srt_render_settings *s = &r->st;
+	const double v[] = {
+		s->width, s->height, s->max_depth, s->samples, s->filter, (double)s->seed,
+		s->adaptive, s->min_weight, s->accel, s->aovs, s->bounding_spheres,
+		s->background.r, s->background.g, s->background.b,
+		s->ambient.r, s->ambient.g, s->ambient.b,
+		(double)srt_scene_object_count(r->scene), (double)srt_scene_light_count(r->scene),
+	};
+	uint64_t h = fnv1a(14695981039346656037ull, v, sizeof v);
+	double w = s->width, ht = s->height;
+	const double px[10] = {0.5, 0.5, w - 0.5, 0.5, 0.5, ht - 0.5, w - 0.5, ht - 0.5,
+			       w / 2, ht / 2};
+	double origins[15], dirs[15];
+	uint8_t valid[5];
+	srt_camera_rays(r->camera, 5, px, origins, dirs, valid);
+	h = fnv1a(h, origins, sizeof origins);
+	h = fnv1a(h, dirs, sizeof dirs);
+	return fnv1a(h, valid, sizeof valid);
+}
+
 int render_main(const struct options *o, struct cli_spread *sp)
 {
 	/* past a file-size limit, fail the write (EFBIG, temporaries removed)
@@ -171,6 +206,11 @@ int render_main(const struct options *o, struct cli_spread *sp)
 	}
 	if (rc)
 		goto fail;
+	if (sp && !o->preview && !sp->same(sp, image_print(&r), &err)) {
+		rc = 1;
+		said = sp->rank != 0;
+		goto fail;
+	}
 	if (o->preview) {
 		rc = preview_main(o, r.scene, &r.desc, &r.st);
 		goto done;

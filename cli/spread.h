@@ -6,6 +6,7 @@
 #define SEWERRT_CLI_SPREAD_H
 
 #include <stdbool.h>
+#include <stdint.h>
 
 #include "sewerrt/sewerrt.h"
 
@@ -20,6 +21,10 @@ struct cli_spread {
 	 * naming the first rank that failed and its message (said = true
 	 * when a rank's failure was printed, not in err). */
 	bool (*agree)(struct cli_spread *sp, bool ok, bool said, struct srt_error *err);
+	/* Every rank renders the same image: false on every rank when the
+	 * ranks' prints (of their settings, camera and scene) differ, rank
+	 * 0's *err saying so. */
+	bool (*same)(struct cli_spread *sp, uint64_t print, struct srt_error *err);
 	/* Sets the render's tile hand-out (srt_render_settings.next_tile). */
 	void (*tiles)(struct cli_spread *sp, struct srt_render_settings *st);
 	/* After the render: rank 0's img receives every other rank's tiles,

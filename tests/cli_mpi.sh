@@ -161,12 +161,24 @@ says "another rank's arguments were refused"
 mpmd "--width 1 --height 1 --threads 1 -o $out/w.png" "--width 640 --height 480 --threads 2 -o $out/w.png"
 got=$?
 [ "$got" -eq 1 ] || bad "another size on rank 1: exit status $got, wanted 1"
-says "the ranks rendered different images"
+says "the ranks would render different images"
 mpmd "--width 640 --height 480 --threads 1 -o $out/w.png --aov depth:$out/w.pfm" \
 	"--width 640 --height 480 --threads 1 -o $out/w.png"
 got=$?
 [ "$got" -eq 1 ] || bad "other ground truth on rank 1: exit status $got, wanted 1"
-says "the ranks rendered different images"
+says "the ranks would render different images"
+# another camera or sample count: refused before anything is rendered,
+# not joined into a patchwork of two images
+mpmd "--width 64 --height 48 -o $out/m.png" "--width 64 --height 48 --camera fisheye -o $out/m.png"
+got=$?
+[ "$got" -eq 1 ] || bad "another camera on rank 1: exit status $got, wanted 1"
+says "the ranks would render different images"
+mpmd "--width 64 --height 48 -o $out/m.png" "--width 64 --height 48 --samples 4 -o $out/m.png"
+got=$?
+[ "$got" -eq 1 ] || bad "other samples on rank 1: exit status $got, wanted 1"
+mpmd "--width 64 --height 48 --threads 1 -o $out/m.png" "--width 64 --height 48 --threads 2 -o $out/m.png" ||
+	bad "another thread count on rank 1 was refused: it changes no pixel"
+rm -f "$out/m.png"
 [ -z "$(ls -A "$out")" ] || bad "left behind: $(ls -A "$out")"
 end
 
