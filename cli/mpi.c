@@ -505,6 +505,11 @@ static void on_stop(int sig)
 	if (write(STDERR_FILENO, msg, n) < 0) {
 		/* nothing more to be done */
 	}
+	/* mpirun forwards a rank's output from a pipe while it ends the job:
+	 * staying a moment (it sends SIGKILL a second after SIGTERM) lets
+	 * it read the line before the pipe closes */
+	const struct timespec moment = {.tv_nsec = 300000000};
+	nanosleep(&moment, NULL);
 	_exit(128 + sig);
 }
 
