@@ -24,7 +24,7 @@ def _candidates():
     repo_build = os.path.join(here, os.pardir, os.pardir, "build", SONAME)
     if os.path.exists(repo_build):
         found.append((os.path.normpath(repo_build), "the repository's build tree"))
-    # installed by make install: PREFIX/lib/python3/dist-packages/sewerrt/
+    # installed by make install: PREFIX/lib/python3.X/dist-packages/sewerrt/ (or /usr/lib/python3/dist-packages)
     # beside PREFIX/lib/libsewerrt.so.0, whatever PREFIX was
     prefix_lib = os.path.join(here, os.pardir, os.pardir, os.pardir, SONAME)
     if os.path.exists(prefix_lib):
