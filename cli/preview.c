@@ -1114,9 +1114,17 @@ int preview_main(const struct options *o, struct srt_scene *scene,
 	present(&w, true);
 	for (bool running = true; running;) {
 		SDL_Event ev;
-		/* wake at least 50 times a second for the frame the render
-		 * thread draws */
-		bool got = SDL_WaitEventTimeout(&ev, 20);
+		/* polled, 100 times a second, for events and the frame the
+		 * render thread draws. Not SDL_WaitEventTimeout: SDL 2.26 then
+		 * wakes the waiting thread with an X event sent to the window,
+		 * and one sent as the window closes fails (BadWindow on
+		 * X_SendEvent), and Xlib's default handler ends the process
+		 * with status 1 (seen under ASan, 1 run in 4 under load) */
+		bool got = SDL_PollEvent(&ev);
+		if (!got) {
+			SDL_Delay(10);
+			got = SDL_PollEvent(&ev);
+		}
 		bool expose = false;
 		while (got && running) {
 			running = handle(&w, &ev);
