@@ -1,8 +1,8 @@
 # The MPI rows of make bench, sourced by bench/run.sh (its helpers and
-# variables: OUT, LOGS, DEPTH, row, fail, skip, floor, timed, ratio, key,
-# and DS_OUT/orbit.tum from bench/dataset.sh). sewerrt-mpi on 2 ranks x 1
-# thread against 1 rank x 1 thread, whole processes under mpirun, medians
-# of BENCH_MPI_REPEAT (3): a 64-frame dataset at 640 x 480 and one
+# variables: BUILD, OUT, LOGS, DEPTH, row, fail, skip, floor, timed, ratio,
+# key). sewerrt-mpi on 2 ranks x 1 thread against 1 rank x 1 thread, whole
+# processes under mpirun, medians of BENCH_MPI_REPEAT (3): a 64-frame
+# dataset at 640 x 480 (the default scene along --orbit) and one
 # 3840 x 2160 image at BENCH_MPI_SAMPLES (16) samples a pixel; then the
 # per-message costs docs/distributed.md models a cluster from
 # (bench/mpi_costs.c).
@@ -16,15 +16,21 @@ if [ ! -x "$MPI_BIN" ] || ! command -v "$MPIRUN_BIN" >/dev/null 2>&1; then
 	floor "mpi: dataset, 2 ranks x 1 thread / 1 rank x 1 thread" "" ">=" 1.8
 	floor "mpi: 3840x2160 image, 2 ranks x 1 thread / 1 rank x 1 thread" "" ">=" 1.8
 else
+	# each rank on a core of its own (Open MPI's --bind-to core): one rank
+	# x 1 thread is then one core, its PNG writer thread included, not one
+	# core and a share of the other; 2 ranks, two cores
 	MPI_FLAGS=""
-	"$MPIRUN_BIN" --version 2>&1 | grep -q "Open MPI" && MPI_FLAGS="--allow-run-as-root --oversubscribe"
+	if "$MPIRUN_BIN" --version 2>&1 | grep -q "Open MPI"; then
+		MPI_FLAGS="--allow-run-as-root --bind-to core"
+		[ "$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)" -ge 2 ] ||
+			MPI_FLAGS="--allow-run-as-root --oversubscribe"
+	fi
 	mpi_ds() {
 		# shellcheck disable=SC2086
 		"$MPIRUN_BIN" $MPI_FLAGS -np "$1" "$MPI_BIN" dataset -o "$OUT/mpi-set" \
-			--trajectory "$DS_OUT/mpi.tum" --width 640 --height 480 --depth "$DEPTH" \
+			--orbit 0,7,1,15 --frames 64 --width 640 --height 480 --depth "$DEPTH" \
 			--files png --export none --threads 1 --overwrite
 	}
-	head -n 65 "$DS_OUT/orbit.tum" >"$DS_OUT/mpi.tum"
 	ds1=$(timed "$MPI_REPEAT" "$LOGS/mpi_ds1.log" mpi_ds 1) || {
 		fail "mpi: dataset, 1 rank" "$(last_err "$LOGS/mpi_ds1.log")"; ds1=""; }
 	ds2=$(timed "$MPI_REPEAT" "$LOGS/mpi_ds2.log" mpi_ds 2) || {
@@ -58,7 +64,7 @@ else
 		floor "mpi: 3840x2160 image, 2 ranks x 1 thread / 1 rank x 1 thread" "" ">=" 1.8
 	fi
 	# shellcheck disable=SC2086
-	if "$MPIRUN_BIN" $MPI_FLAGS -np 2 "$OUT/mpi_costs" >"$LOGS/mpi_costs.log" 2>&1; then
+	if "$MPIRUN_BIN" $MPI_FLAGS -np 2 "$BUILD/bench/mpi_costs" >"$LOGS/mpi_costs.log" 2>&1; then
 		row "mpi: one hand-out (MPI_Fetch_and_op)" "$(key "$LOGS/mpi_costs.log" fetch_and_op_us) µs" "" "" \
 			"rank 1 on rank 0's counter, median of 21 batches of 1000"
 		row "mpi: one tile back, every plane" "$(key "$LOGS/mpi_costs.log" tile_all_us) µs" "" "" \
