@@ -1,6 +1,7 @@
 # make install / make uninstall, as a C library installs (the GNU Coding
 # Standards' "Variables for Installation Directories" and DESTDIR):
 #   $(BINDIR)/sewerrt                        the program
+#   $(BINDIR)/sewerrt-mpi                    the MPI driver, where mpicc is there
 #   $(LIBDIR)/libsewerrt.so.$(VERSION)       the shared library, soname
 #            libsewerrt.so.$(SOMAJOR)        libsewerrt.so.$(SOMAJOR), with
 #            libsewerrt.so                   the links the loader and -l find
@@ -68,12 +69,17 @@ $(BUILD)/sewerrt.pc: mk/sewerrt.pc.in FORCE
 	    -e 's|@LIBS_PRIVATE@|$(EXR_LIBS) -lpthread -lm|' $< >$@.tmp
 	mv $@.tmp $@
 
+# sewerrt-mpi too where MPI is there (mk/mpi.mk, read after this file:
+# hence the deferred = and the prerequisite added there).
+INSTALL_MPI = $(filter 1,$(HAVE_MPI))
+
 install: $(BUILD)/sewerrt $(BUILD)/libsewerrt.so $(BUILD)/libsewerrt.a $(BUILD)/sewerrt.pc \
 		install-python
 	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PKGCONFIGDIR) \
 		$(DESTDIR)$(INCLUDEDIR)/sewerrt $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 \
 		$(DESTDIR)$(DATADIR)/scenes/meshes
 	$(INSTALL) -m 755 $(BUILD)/sewerrt $(DESTDIR)$(BINDIR)/sewerrt
+	$(if $(INSTALL_MPI),$(INSTALL) -m 755 $(BUILD)/sewerrt-mpi $(DESTDIR)$(BINDIR)/sewerrt-mpi)
 	$(INSTALL) -m 644 $(BUILD)/libsewerrt.so.$(VERSION) $(BUILD)/libsewerrt.a $(DESTDIR)$(LIBDIR)
 	ln -sf libsewerrt.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libsewerrt.so.$(SOMAJOR)
 	ln -sf libsewerrt.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libsewerrt.so
@@ -111,7 +117,7 @@ endif
 # rmdir removes sewerrt's own folders only when empty: a file someone
 # else put there stays, with its folder.
 uninstall: uninstall-python
-	rm -f $(DESTDIR)$(BINDIR)/sewerrt \
+	rm -f $(DESTDIR)$(BINDIR)/sewerrt $(DESTDIR)$(BINDIR)/sewerrt-mpi \
 		$(DESTDIR)$(LIBDIR)/libsewerrt.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libsewerrt.so.$(SOMAJOR) \
 		$(DESTDIR)$(LIBDIR)/libsewerrt.so $(DESTDIR)$(LIBDIR)/libsewerrt.a \
 		$(DESTDIR)$(INCLUDEDIR)/sewerrt/sewerrt.h $(DESTDIR)$(PKGCONFIGDIR)/sewerrt.pc \

@@ -73,4 +73,5 @@ endif
 
 ifeq ($(HAVE_MPI),1)
 all: $(BUILD)/sewerrt-mpi
+install: $(BUILD)/sewerrt-mpi
 endif

@@ -83,6 +83,8 @@ check "make install DESTDIR=... PREFIX=/usr/local succeeds"
 # the files, as docs and mk/install.mk promise them ('link NAME' for a link)
 {
 	echo "755 usr/local/bin/sewerrt"
+	# the MPI driver, where the build made it (mk/mpi.mk)
+	[ -x "$BUILD/sewerrt-mpi" ] && echo "755 usr/local/bin/sewerrt-mpi"
 	echo "644 usr/local/include/sewerrt/sewerrt.h"
 	echo "644 usr/local/lib/libsewerrt.a"
 	echo "link usr/local/lib/libsewerrt.so -> libsewerrt.so.$VERSION"
