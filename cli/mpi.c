@@ -437,11 +437,11 @@ static bool mpi_join_dataset(struct cli_spread *sp, bool ok, struct srt_dataset_
 	if (!mpi_agree(sp, ok, false, err))
 		return false;
 	long mine = (long)(s->images_rendered + s->images_kept);
-	unsigned long long v[4] = {s->images_rendered, s->images_kept,
-				   (unsigned long long)s->rays, 0};
-	unsigned long long sum[4];
+	unsigned long long v[3] = {s->images_rendered, s->images_kept,
+				   (unsigned long long)s->rays};
+	unsigned long long sum[3];
 	double t[3] = {s->seconds, s->render_seconds, s->write_seconds}, tmax[3];
-	MPI_Allreduce(v, sum, 4, MPI_UNSIGNED_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+	MPI_Allreduce(v, sum, 3, MPI_UNSIGNED_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
 	MPI_Allreduce(t, tmax, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
 	s->images_rendered = sum[0];
 	s->images_kept = sum[1];

@@ -28,18 +28,20 @@ struct plane {
 static int planes_of(const struct srt_image *img, struct plane p[7])
 {
 	int n = 0;
-	p[n++] = (struct plane){(uint8_t *)img->rgb, 3 * sizeof(float)};
-	p[n++] = (struct plane){img->mask, 1};
+	p[n++] = (struct plane){.data = (uint8_t *)img->rgb, .bytes = 3 * sizeof(float)};
+	p[n++] = (struct plane){.data = img->mask, .bytes = 1};
 	if (img->aovs & SRT_AOV_DISTANCE)
-		p[n++] = (struct plane){(uint8_t *)img->distance, sizeof(double)};
+		p[n++] = (struct plane){.data = (uint8_t *)img->distance, .bytes = sizeof(double)};
 	if (img->aovs & SRT_AOV_DEPTH)
-		p[n++] = (struct plane){(uint8_t *)img->depth, sizeof(double)};
+		p[n++] = (struct plane){.data = (uint8_t *)img->depth, .bytes = sizeof(double)};
 	if (img->aovs & SRT_AOV_NORMAL)
-		p[n++] = (struct plane){(uint8_t *)img->normal, 3 * sizeof(float)};
+		p[n++] = (struct plane){.data = (uint8_t *)img->normal, .bytes = 3 * sizeof(float)};
 	if (img->aovs & SRT_AOV_OBJECT_ID)
-		p[n++] = (struct plane){(uint8_t *)img->object_id, sizeof(int32_t)};
+		p[n++] = (struct plane){.data = (uint8_t *)img->object_id,
+					.bytes = sizeof(int32_t)};
 	if (img->aovs & SRT_AOV_POSITION)
-		p[n++] = (struct plane){(uint8_t *)img->position, 3 * sizeof(double)};
+		p[n++] = (struct plane){.data = (uint8_t *)img->position,
+					.bytes = 3 * sizeof(double)};
 	return n;
 }
 
@@ -72,8 +74,9 @@ bool srt_image_pack(const struct srt_image *img, struct srt_rect r, void *buf, s
 	if (!buf || n < need)
 		return error_fail(err, SRT_ERR_INVALID,
 				  "image: pack: the rectangle needs %zu bytes, given %zu", need, n);
-	struct pack_header h = {PACK_MAGIC, img->aovs, img->width, img->height,
-				r.x0, r.y0, r.x1, r.y1};
+	struct pack_header h = {.magic = PACK_MAGIC, .aovs = img->aovs, .width = img->width,
+				.height = img->height, .x0 = r.x0, .y0 = r.y0, .x1 = r.x1,
+				.y1 = r.y1};
 	uint8_t *out = buf;
 	memcpy(out, &h, sizeof h);
 	out += sizeof h;

@@ -229,11 +229,12 @@ int srt_render_tile_count(int width, int height)
 struct srt_rect srt_render_tile(int width, int height, int tile)
 {
 	if (tile < 0 || tile >= srt_render_tile_count(width, height))
-		return (struct srt_rect){0, 0, 0, 0};
+		return (struct srt_rect){0};
 	int tiles_x = (width + TILE - 1) / TILE;
 	int x0 = tile % tiles_x * TILE, y0 = tile / tiles_x * TILE;
-	return (struct srt_rect){x0, y0, x0 + TILE < width ? x0 + TILE : width,
-				 y0 + TILE < height ? y0 + TILE : height};
+	return (struct srt_rect){.x0 = x0, .y0 = y0,
+				 .x1 = x0 + TILE < width ? x0 + TILE : width,
+				 .y1 = y0 + TILE < height ? y0 + TILE : height};
 }
 
 static bool settings_valid(const struct srt_render_settings *st, struct srt_error *err)
