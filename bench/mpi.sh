@@ -25,44 +25,68 @@ else
 		[ "$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)" -ge 2 ] ||
 			MPI_FLAGS="--allow-run-as-root --oversubscribe"
 	fi
+	# mpi_timed N LOG CMD...: N runs; prints the medians of the whole
+	# mpirun process and of the run's own time (the summary's "..., T s":
+	# the slowest rank's render for an image, its whole dataset run for a
+	# dataset), which leaves out the launcher's start-up (MPI_Init, the
+	# scene) and rank 0's writing of one image.
+	mpi_timed() {
+		n=$1 log=$2
+		shift 2
+		whole="" own=""
+		k=0
+		while [ "$k" -lt "$n" ]; do
+			t0=$(now)
+			"$@" >"$log" 2>&1 || return 1
+			t1=$(now)
+			whole="$whole $(elapsed "$t0" "$t1")"
+			t=$(sed -n 's/.*rays (.*), \([0-9.][0-9.]*\) s$/\1/p; s/.* rays, \([0-9.][0-9.]*\) s (render.*/\1/p' "$log" | tail -n 1)
+			[ -n "$t" ] || return 1
+			own="$own $t"
+			k=$((k + 1))
+		done
+		# shellcheck disable=SC2086
+		echo "$(median $whole) $(median $own)"
+	}
+	# mpi_rows WHAT FLOOR-NAME LOG1 LOG2 CMD...: the 1-rank and 2-rank runs
+	mpi_rows() {
+		what=$1 fname=$2 log=$3
+		shift 3
+		one=$(mpi_timed "$MPI_REPEAT" "$LOGS/$log-1.log" "$@" 1) || {
+			fail "$what, 1 rank" "$(last_err "$LOGS/$log-1.log")"; one=""; }
+		two=$(mpi_timed "$MPI_REPEAT" "$LOGS/$log-2.log" "$@" 2) || {
+			fail "$what, 2 ranks" "$(last_err "$LOGS/$log-2.log")"; two=""; }
+		if [ -z "$one" ] || [ -z "$two" ]; then
+			floor "$fname" "" ">=" 1.8
+			return
+		fi
+		set -- $one $two
+		rw=$(ratio "$1" "$3") ro=$(ratio "$2" "$4")
+		shares=$(grep -h 'each:' "$LOGS/$log-2.log" | sed 's/sewerrt-mpi: //')
+		row "$what, 2 ranks x 1 thread: whole mpirun (s)" "$3" "1 rank: $1" "$rw" \
+			"median of $MPI_REPEAT; with the launcher's start-up and rank 0's writing; $shares"
+		row "$what, 2 ranks x 1 thread: the run (s)" "$4" "1 rank: $2" "$ro" \
+			"the summary's time, median of $MPI_REPEAT"
+		floor "$fname (the run)" "$ro" ">=" 1.8
+		floor "$fname (whole mpirun)" "$rw" ">=" 1.8
+	}
 	mpi_ds() {
 		# shellcheck disable=SC2086
 		"$MPIRUN_BIN" $MPI_FLAGS -np "$1" "$MPI_BIN" dataset -o "$OUT/mpi-set" \
 			--orbit 0,7,1,15 --frames 64 --width 640 --height 480 --depth "$DEPTH" \
 			--files png --export none --threads 1 --overwrite
 	}
-	ds1=$(timed "$MPI_REPEAT" "$LOGS/mpi_ds1.log" mpi_ds 1) || {
-		fail "mpi: dataset, 1 rank" "$(last_err "$LOGS/mpi_ds1.log")"; ds1=""; }
-	ds2=$(timed "$MPI_REPEAT" "$LOGS/mpi_ds2.log" mpi_ds 2) || {
-		fail "mpi: dataset, 2 ranks" "$(last_err "$LOGS/mpi_ds2.log")"; ds2=""; }
-	if [ -n "$ds1" ] && [ -n "$ds2" ]; then
-		r=$(ratio "$ds1" "$ds2")
-		row "mpi: 64 frames 640x480, 2 ranks x 1 thread (s)" "$ds2" "1 rank: $ds1" "$r" \
-			"whole mpirun, median of $MPI_REPEAT; $(grep 'images each' "$LOGS/mpi_ds2.log" | sed 's/sewerrt-mpi: //')"
-		floor "mpi: dataset, 2 ranks x 1 thread / 1 rank x 1 thread" "$r" ">=" 1.8
-	else
-		floor "mpi: dataset, 2 ranks x 1 thread / 1 rank x 1 thread" "" ">=" 1.8
-	fi
 	mpi_img() {
 		# shellcheck disable=SC2086
 		"$MPIRUN_BIN" $MPI_FLAGS -np "$1" "$MPI_BIN" --width 3840 --height 2160 \
 			--samples "$MPI_SAMPLES" --depth "$DEPTH" --threads 1 -o "$OUT/mpi-$1.png"
 	}
-	im1=$(timed "$MPI_REPEAT" "$LOGS/mpi_im1.log" mpi_img 1) || {
-		fail "mpi: image, 1 rank" "$(last_err "$LOGS/mpi_im1.log")"; im1=""; }
-	im2=$(timed "$MPI_REPEAT" "$LOGS/mpi_im2.log" mpi_img 2) || {
-		fail "mpi: image, 2 ranks" "$(last_err "$LOGS/mpi_im2.log")"; im2=""; }
-	if [ -n "$im1" ] && [ -n "$im2" ]; then
-		r=$(ratio "$im1" "$im2")
-		same="the images differ"
-		cmp -s "$OUT/mpi-1.png" "$OUT/mpi-2.png" && same="the same bytes"
-		row "mpi: 3840x2160 at $MPI_SAMPLES samples, 2 ranks x 1 thread (s)" "$im2" "1 rank: $im1" "$r" \
-			"whole mpirun, median of $MPI_REPEAT; $same; $(grep 'tiles each' "$LOGS/mpi_im2.log" | sed 's/sewerrt-mpi: //')"
-		floor "mpi: 3840x2160 image, 2 ranks x 1 thread / 1 rank x 1 thread" "$r" ">=" 1.8
-		[ "$same" = "the same bytes" ] || fail "mpi: 2 ranks' image" "differs from 1 rank's"
-	else
-		floor "mpi: 3840x2160 image, 2 ranks x 1 thread / 1 rank x 1 thread" "" ">=" 1.8
-	fi
+	mpi_rows "mpi: 64 frames 640x480" "mpi: dataset, 2 ranks x 1 thread / 1 rank x 1 thread" \
+		mpi_ds mpi_ds
+	mpi_rows "mpi: 3840x2160 at $MPI_SAMPLES samples" \
+		"mpi: 3840x2160 image, 2 ranks x 1 thread / 1 rank x 1 thread" mpi_img mpi_img
+	[ -f "$OUT/mpi-1.png" ] && [ -f "$OUT/mpi-2.png" ] && ! cmp -s "$OUT/mpi-1.png" "$OUT/mpi-2.png" &&
+		fail "mpi: 2 ranks' image" "differs from 1 rank's"
 	# shellcheck disable=SC2086
 	if "$MPIRUN_BIN" $MPI_FLAGS -np 2 "$BUILD/bench/mpi_costs" >"$LOGS/mpi_costs.log" 2>&1; then
 		row "mpi: one hand-out (MPI_Fetch_and_op)" "$(key "$LOGS/mpi_costs.log" fetch_and_op_us) µs" "" "" \

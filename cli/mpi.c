@@ -86,12 +86,16 @@ static long take(struct mpi_run *m, int k)
  * which its rendering threads do once a tile, and a dataset's main thread
  * once an image: the others would wait on rank 0's renders (measured:
  * with Open MPI's ucx window, 3 ranks took 80, 0 and 0 of 80 tiles).
- * So while rank 0 renders, a thread of its own enters MPI every 100 us
- * (MPI_Iprobe drives the progress engine) under the lock its takes use. */
+ * So while rank 0 renders, a thread of its own enters MPI every
+ * millisecond (MPI_Iprobe drives the progress engine) under the lock its
+ * takes use: a hand-out waits a millisecond at most, beside tiles of tens
+ * of milliseconds, and the wake-ups cost rank 0 nothing measurable (2
+ * ranks, 1920 x 1080 at 8 samples, 5 interleaved runs: median 2.49 s
+ * with it, 2.48 s without). */
 static void *answer_loop(void *arg)
 {
 	struct mpi_run *m = arg;
-	const struct timespec pause = {.tv_nsec = 100000};
+	const struct timespec pause = {.tv_nsec = 1000000};
 	while (!atomic_load(&m->stop_answering)) {
 		int flag;
 		pthread_mutex_lock(&m->lock);
