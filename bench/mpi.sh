@@ -1,7 +1,8 @@
 # The MPI rows of make bench, sourced by bench/run.sh (its helpers and
 # variables: BUILD, OUT, LOGS, DEPTH, row, fail, skip, floor, timed, ratio,
 # key). sewerrt-mpi on 2 ranks x 1 thread against 1 rank x 1 thread, whole
-# processes under mpirun, medians of BENCH_MPI_REPEAT (3): a 64-frame
+# processes under mpirun, medians of BENCH_MPI_DS_REPEAT (7) and
+# BENCH_MPI_REPEAT (3): a 64-frame
 # dataset at 640 x 480 (the default scene along --orbit) and one
 # 3840 x 2160 image at BENCH_MPI_SAMPLES (16) samples a pixel; then the
 # per-message costs docs/distributed.md models a cluster from
@@ -9,6 +10,8 @@
 
 MPI_BIN=$BUILD/sewerrt-mpi
 MPI_REPEAT=${BENCH_MPI_REPEAT:-3}
+# the dataset's runs take seconds and move by a fifth between runs here
+MPI_DS_REPEAT=${BENCH_MPI_DS_REPEAT:-7}
 MPI_SAMPLES=${BENCH_MPI_SAMPLES:-16}
 MPIRUN_BIN=${MPIRUN:-mpirun}
 if [ ! -x "$MPI_BIN" ] || ! command -v "$MPIRUN_BIN" >/dev/null 2>&1; then
@@ -50,11 +53,11 @@ else
 	}
 	# mpi_rows WHAT FLOOR-NAME LOG1 LOG2 CMD...: the 1-rank and 2-rank runs
 	mpi_rows() {
-		what=$1 fname=$2 log=$3
-		shift 3
-		one=$(mpi_timed "$MPI_REPEAT" "$LOGS/$log-1.log" "$@" 1) || {
+		reps=$1 what=$2 fname=$3 log=$4
+		shift 4
+		one=$(mpi_timed "$reps" "$LOGS/$log-1.log" "$@" 1) || {
 			fail "$what, 1 rank" "$(last_err "$LOGS/$log-1.log")"; one=""; }
-		two=$(mpi_timed "$MPI_REPEAT" "$LOGS/$log-2.log" "$@" 2) || {
+		two=$(mpi_timed "$reps" "$LOGS/$log-2.log" "$@" 2) || {
 			fail "$what, 2 ranks" "$(last_err "$LOGS/$log-2.log")"; two=""; }
 		if [ -z "$one" ] || [ -z "$two" ]; then
 			floor "$fname" "" ">=" 1.8
@@ -64,9 +67,9 @@ else
 		rw=$(ratio "$1" "$3") ro=$(ratio "$2" "$4")
 		shares=$(grep -h 'each:' "$LOGS/$log-2.log" | sed 's/sewerrt-mpi: //')
 		row "$what, 2 ranks x 1 thread: whole mpirun (s)" "$3" "1 rank: $1" "$rw" \
-			"median of $MPI_REPEAT; with the launcher's start-up and rank 0's writing; $shares"
+			"median of $reps; with the launcher's start-up and rank 0's writing; $shares"
 		row "$what, 2 ranks x 1 thread: the run (s)" "$4" "1 rank: $2" "$ro" \
-			"the summary's time, median of $MPI_REPEAT"
+			"the summary's time, median of $reps"
 		floor "$fname (the run)" "$ro" ">=" 1.8
 		floor "$fname (whole mpirun)" "$rw" ">=" 1.8
 	}
@@ -81,9 +84,9 @@ else
 		"$MPIRUN_BIN" $MPI_FLAGS -np "$1" "$MPI_BIN" --width 3840 --height 2160 \
 			--samples "$MPI_SAMPLES" --depth "$DEPTH" --threads 1 -o "$OUT/mpi-$1.png"
 	}
-	mpi_rows "mpi: 64 frames 640x480" "mpi: dataset, 2 ranks x 1 thread / 1 rank x 1 thread" \
+	mpi_rows "$MPI_DS_REPEAT" "mpi: 64 frames 640x480" "mpi: dataset, 2 ranks x 1 thread / 1 rank x 1 thread" \
 		mpi_ds mpi_ds
-	mpi_rows "mpi: 3840x2160 at $MPI_SAMPLES samples" \
+	mpi_rows "$MPI_REPEAT" "mpi: 3840x2160 at $MPI_SAMPLES samples" \
 		"mpi: 3840x2160 image, 2 ranks x 1 thread / 1 rank x 1 thread" mpi_img mpi_img
 	[ -f "$OUT/mpi-1.png" ] && [ -f "$OUT/mpi-2.png" ] && ! cmp -s "$OUT/mpi-1.png" "$OUT/mpi-2.png" &&
 		fail "mpi: 2 ranks' image" "differs from 1 rank's"
