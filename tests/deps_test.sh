@@ -43,9 +43,13 @@ if [ "$(id -u)" -eq 0 ]; then
 else
 	as_user() { "$@"; }
 fi
+# The user runs a copy of the script and the lists in $T: the clone may
+# sit in a folder only its owner can read (mktemp -d makes them 0700).
+mkdir -p "$T/tree/tools" && cp tools/install-deps.sh "$T/tree/tools/" && cp -r deps "$T/tree/" &&
+	chmod -R a+rX "$T/tree" || { echo "FAIL cannot copy the script into $T"; exit 1; }
 # deps LIST... : runs the script as the user, its output in $T/out, status in rc
 deps() {
-	as_user /bin/sh tools/install-deps.sh "$@" >"$T/out" 2>&1
+	(cd "$T/tree" && as_user /bin/sh tools/install-deps.sh "$@") >"$T/out" 2>&1
 	rc=$?
 }
 # apt_lines: the apt-get lines of the output
