@@ -94,20 +94,110 @@ struct srt_material {
 	double reflection;   /* weight of the reflected ray, 0..1 */
 	double transparency; /* weight of the refracted ray, 0..1 */
 	double ior;          /* index of refraction, >= 1 typical, > 0 */
+	/* A texture id (srt_scene_add_texture, >= 1) whose colour multiplies
+	 * color at each hit; 0: none. Ids start at 1 so that a zeroed
+	 * material has none. */
+	int texture;
 };
 
 SRT_API struct srt_material srt_material_default(void);
+
+/* ---- textures ------------------------------------------------------------ */
+
+/* How texture coordinates outside [0, 1) come back into it. */
+enum srt_wrap {
+	SRT_WRAP_REPEAT = 0, /* the image tiles the plane */
+	SRT_WRAP_CLAMP,      /* the edge texels continue outwards */
+	SRT_WRAP_MIRROR      /* every other tile flipped */
+};
+
+/* What a texture is: an image file or a pattern computed exactly. */
+enum srt_pattern {
+	SRT_PATTERN_IMAGE = 0, /* path: PNG, JPEG, Radiance HDR, ... */
+	/* cell (i, j) = [i, i+1) x [j, j+1) of the transformed uv is color
+	 * where i + j is even, else color2 */
+	SRT_PATTERN_CHECKER,
+	/* lines of color2, line_width wide (in transformed uv), centred on the
+	 * integer u and v, over color */
+	SRT_PATTERN_GRID
+};
+
+/* How a look-up is filtered. */
+enum srt_filter {
+	/* by the footprint of each ray, from its camera model's own pixel ->
+	 * ray map and widened by reflection and refraction: mip-mapped,
+	 * anisotropic look-ups (images), the exact average (patterns) */
+	SRT_FILTER_FOOTPRINT = 0,
+	SRT_FILTER_BILINEAR, /* the point's value, bilinear between texels */
+	SRT_FILTER_NEAREST   /* the point's value, the nearest texel */
+};
+
+/* uv' = R(rotate_deg) * (scale * uv) + offset: scale per axis first,
+ * then a rotation about the uv origin, then the offset. */
+struct srt_uv_transform {
+	double scale[2];
+	double rotate_deg;
+	double offset[2];
+};
+
+struct srt_texture {
+	enum srt_pattern pattern;
+	/* SRT_PATTERN_IMAGE: the file (relative paths: to the current
+	 * directory; the scene loader resolves a scene file's own). The scene
+	 * copies the string, and loads a file used by several textures once. */
+	const char *path;
+	/* IMAGE: -1 by the file (8- and 16-bit images are sRGB-encoded, HDR
+	 * and floating point ones linear), 0 linear, 1 sRGB */
+	int srgb;
+	enum srt_wrap wrap;
+	enum srt_filter filter;
+	struct srt_color color, color2; /* the patterns' colours; IMAGE: a tint (color) */
+	double line_width;              /* GRID, in (0, 1) */
+	struct srt_uv_transform uv;
+	/* IMAGE: a file that cannot be read becomes a visible magenta and
+	 * black checker and a warning (srt_scene_warning) instead of an error */
+	bool fallback;
+};
+
+/* An image texture with no path yet, white tint, repeat, footprint
+ * filtering, identity transform; the patterns' colours white and black,
+ * line_width 0.05. */
+SRT_API struct srt_texture srt_texture_default(void);
+
+/* The largest image a texture may hold: SRT_MAX_TEXTURE_SIDE on a side and
+ * SRT_MAX_TEXTURE_PIXELS in all (a 16384 x 16384 image's mip-maps in
+ * linear float RGB are 4.3 GB). Larger files are refused before decoding. */
+#define SRT_MAX_TEXTURE_SIDE 32768
+#define SRT_MAX_TEXTURE_PIXELS (16384LL * 16384LL)
 
 enum srt_falloff {
 	SRT_FALLOFF_NONE = 0,
 	SRT_FALLOFF_INVERSE_SQUARE /* I = intensity / r^2 (thesis eq. 2, 4*pi folded in) */
 };
 
+/* A point light, or an area light that casts soft shadows. */
+enum srt_light_shape {
+	SRT_LIGHT_POINT = 0,
+	SRT_LIGHT_SPHERE, /* a sphere of radius about position, emitting evenly */
+	SRT_LIGHT_RECT    /* a rectangle centred on position, edges edge_u and
+			     edge_v, emitting on the side of edge_u x edge_v */
+};
+
+/* An area light of intensity I gives, far away, what a point light of
+ * intensity I at its centre gives (a rectangle: along its normal): its
+ * radiance is I / (pi r^2) for a sphere and I / area for a rectangle,
+ * which emits as cos of the angle to its normal. Shading integrates it
+ * with samples shadow rays a point, stratified over the light and the
+ * same for every run (docs/scene-format.md). */
 struct srt_light {
 	struct srt_vec3 position;
 	struct srt_color color;
 	double intensity;
 	enum srt_falloff falloff;
+	enum srt_light_shape shape;
+	double radius;                  /* SRT_LIGHT_SPHERE, > 0 */
+	struct srt_vec3 edge_u, edge_v; /* SRT_LIGHT_RECT, not parallel */
+	int samples;                    /* area lights: 0 gives 16 */
 };
 
 /* The camera models, listed once: X(ID, name) for each, ID naming
@@ -538,6 +628,53 @@ SRT_API int srt_scene_add_light(struct srt_scene *scene, const struct srt_light 
 
 SRT_API size_t srt_scene_object_count(const struct srt_scene *scene);
 SRT_API size_t srt_scene_light_count(const struct srt_scene *scene);
+
+/* A texture for materials (srt_material.texture) and the environment: its
+ * id, counting from 1, or -1. An image is decoded here, in a child process
+ * that cannot take the program down with it; errors name the file. */
+SRT_API int srt_scene_add_texture(struct srt_scene *scene, const struct srt_texture *tex,
+				  struct srt_error *err);
+SRT_API size_t srt_scene_texture_count(const struct srt_scene *scene);
+
+/* What the scene's loading let pass with a visible stand-in (a fallback
+ * texture whose file could not be read): count, and message i. */
+SRT_API size_t srt_scene_warning_count(const struct srt_scene *scene);
+SRT_API const char *srt_scene_warning(const struct srt_scene *scene, size_t i);
+
+/* The world around the scene, seen by every ray that leaves it (primary,
+ * reflected, refracted): an equirectangular (latitude-longitude) texture.
+ * Unrotated, the image's centre is seen looking along world -z with +y
+ * up, its columns running east (+x) across it and its top row at the
+ * zenith: an equirectangular camera looking along -z, up +y, at 360 x 180
+ * degrees sees the image itself. */
+struct srt_environment {
+	int texture;                /* a texture id; 0: none, the background colour */
+	struct srt_vec3 rotate_deg; /* its rotation in the world (as a pivot's) */
+	double intensity;           /* multiplies its colour, >= 0 */
+};
+SRT_API bool srt_scene_set_environment(struct srt_scene *scene,
+				       const struct srt_environment *env,
+				       struct srt_error *err);
+SRT_API struct srt_environment srt_scene_environment(const struct srt_scene *scene);
+
+/* A calibration target: a board printed with a checkerboard of rows x
+ * cols squares of side square (scene units), dark at the corner of
+ * local (-x, -z), in a light margin margin wide. Its inner corners, where
+ * four squares meet, are known exactly: (rows - 1) x (cols - 1) of them. */
+struct srt_target {
+	int rows, cols;
+	double square, margin;
+	struct srt_color dark, light;
+	int material; /* Phong weights to print on (colour and texture replaced); -1: matte */
+};
+/* The board's object id, or -1. */
+SRT_API int srt_scene_add_target(struct srt_scene *scene, const struct srt_target *target,
+				 const struct srt_pivot *pivot, struct srt_error *err);
+/* The world positions of a target's inner corners, row by row from the
+ * corner at local (-x, -z), cols - 1 a row, into corners (room for max);
+ * returns how many there are (0: object is no target). */
+SRT_API size_t srt_scene_target_corners(const struct srt_scene *scene, int object,
+					struct srt_vec3 *corners, size_t max);
 
 /* The scene's own camera and settings (from its file, or defaults): the
  * single image's camera. A scene file with a "rig" and no "camera" has
