@@ -122,14 +122,14 @@ enum srt_pattern {
 	SRT_PATTERN_GRID
 };
 
-/* How a look-up is filtered. */
-enum srt_filter {
+/* How a texture look-up is filtered. */
+enum srt_texture_filter {
 	/* by the footprint of each ray, from its camera model's own pixel ->
 	 * ray map and widened by reflection and refraction: mip-mapped,
 	 * anisotropic look-ups (images), the exact average (patterns) */
-	SRT_FILTER_FOOTPRINT = 0,
-	SRT_FILTER_BILINEAR, /* the point's value, bilinear between texels */
-	SRT_FILTER_NEAREST   /* the point's value, the nearest texel */
+	SRT_TEXTURE_FOOTPRINT = 0,
+	SRT_TEXTURE_BILINEAR, /* the point's value, bilinear between texels */
+	SRT_TEXTURE_NEAREST   /* the point's value, the nearest texel */
 };
 
 /* uv' = R(rotate_deg) * (scale * uv) + offset: scale per axis first,
@@ -150,7 +150,7 @@ struct srt_texture {
 	 * and floating point ones linear), 0 linear, 1 sRGB */
 	int srgb;
 	enum srt_wrap wrap;
-	enum srt_filter filter;
+	enum srt_texture_filter filter;
 	struct srt_color color, color2; /* the patterns' colours; IMAGE: a tint (color) */
 	double line_width;              /* GRID, in (0, 1) */
 	struct srt_uv_transform uv;

@@ -9,7 +9,8 @@ struct sphere_spec {
 };
 
 #define MAT(r, g, b, amb, dif, spec, shin, refl, transp, eta) \
-	{{r, g, b}, amb, dif, spec, shin, refl, transp, eta}
+	{.color = {r, g, b}, .ambient = amb, .diffuse = dif, .specular = spec, .shininess = shin, \
+	 .reflection = refl, .transparency = transp, .ior = eta}
 
 struct srt_scene *srt_scene_create_default(struct srt_error *err)
 {
@@ -31,10 +32,14 @@ struct srt_scene *srt_scene_create_default(struct srt_error *err)
 		MAT(0.85, 0.85, 0.8, 0.1, 0.9, 0.1, 8, 0.0, 0.0, 1.0);
 	/* red, green, blue, white on a square grid above the spheres */
 	static const struct srt_light lights[4] = {
-		{{-4, 7, -4}, {1, 0, 0}, 35, SRT_FALLOFF_INVERSE_SQUARE},
-		{{4, 7, -4}, {0, 1, 0}, 35, SRT_FALLOFF_INVERSE_SQUARE},
-		{{-4, 7, 4}, {0, 0, 1}, 35, SRT_FALLOFF_INVERSE_SQUARE},
-		{{4, 7, 4}, {1, 1, 1}, 35, SRT_FALLOFF_INVERSE_SQUARE},
+		{.position = {-4, 7, -4}, .color = {1, 0, 0}, .intensity = 35,
+		 .falloff = SRT_FALLOFF_INVERSE_SQUARE},
+		{.position = {4, 7, -4}, .color = {0, 1, 0}, .intensity = 35,
+		 .falloff = SRT_FALLOFF_INVERSE_SQUARE},
+		{.position = {-4, 7, 4}, .color = {0, 0, 1}, .intensity = 35,
+		 .falloff = SRT_FALLOFF_INVERSE_SQUARE},
+		{.position = {4, 7, 4}, .color = {1, 1, 1}, .intensity = 35,
+		 .falloff = SRT_FALLOFF_INVERSE_SQUARE},
 	};
 
 	struct srt_scene *s = srt_scene_create(err);

@@ -34,7 +34,7 @@ struct uv_footprint {
 	double a[2], b[2];
 };
 
-/* The texture's linear RGB over the footprint (SRT_FILTER_FOOTPRINT), or
+/* The texture's linear RGB over the footprint (SRT_TEXTURE_FOOTPRINT), or
  * at its centre (BILINEAR, NEAREST), times its tint. */
 struct rgb texture_eval(const struct texture *tx, const struct uv_footprint *fp);
 
