@@ -79,6 +79,7 @@ void srt_scene_destroy(struct srt_scene *s)
 	free(s->materials);
 	free(s->lights);
 	bvh_destroy(s->bvh);
+	scene_textures_free(s);
 	free(s);
 }
 
@@ -129,6 +130,9 @@ bool material_valid(const struct srt_material *m, struct srt_error *err)
 	if (!isfinite(m->ior) || m->ior <= 0)
 		return error_fail_field(err, SRT_ERR_INVALID, "ior",
 				"must be a finite number > 0, got %g", m->ior);
+	if (m->texture < 0)
+		return error_fail_field(err, SRT_ERR_INVALID, "texture",
+				"must be a texture id >= 1, or 0 for none, got %d", m->texture);
 	return true;
 }
 
@@ -155,6 +159,11 @@ int srt_scene_add_material(struct srt_scene *s, const struct srt_material *m,
 {
 	if (!material_valid(m, err))
 		return -1;
+	if (m->texture > 0 && (size_t)m->texture > s->ntextures) {
+		error_fail_field(err, SRT_ERR_INVALID, "texture", "texture %d does not exist",
+				 m->texture);
+		return -1;
+	}
 	if (s->nmaterials >= INT32_MAX ||
 	    !grow((void **)&s->materials, &s->cap_materials, s->nmaterials,
 		  sizeof *s->materials)) {

@@ -39,7 +39,42 @@ struct srt_scene {
 	/* triangles mesh files had that were dropped at load
 	 * (load/mesh_clean.h), for srt_scene_dropped_triangles */
 	size_t dropped_zero_area, dropped_duplicates;
+	/* textures (scene/scene_texture.c): id i is textures[i - 1]; files
+	 * decoded once through the cache; the warnings of fallbacks; the
+	 * targets' boards, for their corners */
+	struct texture **textures;
+	size_t ntextures, cap_textures;
+	struct texture_cache *texture_cache;
+	char **warnings;
+	size_t nwarnings, cap_warnings;
+	struct scene_target *targets;
+	size_t ntargets, cap_targets;
 };
+
+struct texture;
+struct texture_cache;
+struct scene_target {
+	int object;
+	struct srt_target target;
+};
+
+/* The texture of id (>= 1) for the tracer; NULL for 0 (none) and any id
+ * the scene does not have. */
+static inline const struct texture *scene_texture(const struct srt_scene *s, int id)
+{
+	return id > 0 && (size_t)id <= s->ntextures ? s->textures[id - 1] : NULL;
+}
+
+/* An image texture decoded from bytes in memory (a glTF file's embedded
+ * image): as srt_scene_add_texture with tex->path replaced by the bytes;
+ * name labels messages and identifies the image in the texture cache
+ * (the same name, the same pixels: "model.glb#image0"). */
+int scene_add_texture_memory(struct srt_scene *scene, const struct srt_texture *tex,
+			     const void *bytes, size_t n, const char *name,
+			     struct srt_error *err);
+
+/* Frees the textures, the cache, the warnings and the targets. */
+void scene_textures_free(struct srt_scene *scene);
 
 /* Defaults used by srt_scene_create and the JSON loader. */
 struct srt_camera_desc scene_default_camera(void);

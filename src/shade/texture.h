@@ -35,7 +35,39 @@ struct uv_footprint {
 };
 
 /* The texture's linear RGB over the footprint (SRT_TEXTURE_FOOTPRINT), or
- * at its centre (BILINEAR, NEAREST), times its tint. */
+ * at its centre (BILINEAR, NEAREST), times its tint. A non-finite centre
+ * reads as uv (0, 0), non-finite axes as a point. */
 struct rgb texture_eval(const struct texture *tx, const struct uv_footprint *fp);
+
+/* ---- making textures (the scene does; src/scene/scene_texture.c) ---- */
+
+/* A decoded image and its mip-map pyramid (shade/texture_image.c): linear
+ * RGB floats, 3 a texel, row 0 the image's top (v near 1). Level 0 is the
+ * image; each next level halves each side rounding up, down to 1 x 1. */
+struct texture_pixels;
+
+/* Takes rgb (w x h texels, from malloc; freed on failure too) as level 0
+ * and builds the levels above it. NULL with err set when out of memory. */
+struct texture_pixels *texture_pixels_create(float *rgb, int w, int h, struct srt_error *err);
+void texture_pixels_destroy(struct texture_pixels *px);
+int texture_pixels_levels(const struct texture_pixels *px);
+/* Level l's size and texels (l in [0, levels)). */
+const float *texture_pixels_level(const struct texture_pixels *px, int l, int *w, int *h);
+
+/* A texture as desc describes it (checked by the caller: the scene's
+ * srt_scene_add_texture): an IMAGE over px (which must outlive it; the
+ * cache keeps it), a CHECKER or GRID with px NULL. NULL when out of
+ * memory. */
+struct texture *texture_create(const struct srt_texture *desc, const struct texture_pixels *px,
+			       struct srt_error *err);
+/* What stands in for an image that cannot be read: a magenta and black
+ * checker of 8 x 8 cells over the image's [0, 1) square, under desc's
+ * transform and filter. */
+struct texture *texture_create_fallback(const struct srt_texture *desc, struct srt_error *err);
+/* A calibration target's print (checked by the caller), on its board's
+ * uv: rows x cols squares, dark at the corner u near 0, v near 1 (local
+ * -x, -z), in a light margin; filtered exactly like the checker. */
+struct texture *texture_create_target(const struct srt_target *target, struct srt_error *err);
+void texture_destroy(struct texture *tx);
 
 #endif
