@@ -6,8 +6,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <png.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "load/image_file.h"
+#include "load/texture_cache.h"
 #include "scene/scene_impl.h"
-#include "shade/texture.h"
+#include "shade/texture_impl.h"
 #include "test.h"
 
 static struct uv_footprint point(double u, double v)
@@ -187,11 +193,390 @@ static void texture_fields_checked(void)
 	srt_scene_destroy(s);
 }
 
+
+/* ---- images ------------------------------------------------------------ */
+
+/* path in the build folder, into buf */
+static const char *tmp_path(char *buf, size_t n, const char *name)
+{
+	snprintf(buf, n, "%s/texture-%s", test_build_dir(), name);
+	return buf;
+}
+
+/* A PNG of w x h texels, bit depth 8 or 16, colour type PNG_COLOR_TYPE_*
+ * (grey, grey + alpha, RGB, RGBA), from rows of samples as the file holds
+ * them (16-bit ones big-endian). */
+static bool write_png(const char *path, int w, int h, int depth, int color_type,
+		      const unsigned char *data)
+{
+	FILE *f = fopen(path, "wb");
+	if (!f)
+		return false;
+	png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+	png_infop info = png ? png_create_info_struct(png) : NULL;
+	if (!png || !info || setjmp(png_jmpbuf(png))) {
+		png_destroy_write_struct(&png, &info);
+		fclose(f);
+		return false;
+	}
+	png_init_io(png, f);
+	png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, depth, color_type,
+		     PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+	png_write_info(png, info);
+	int channels = color_type == PNG_COLOR_TYPE_GRAY ? 1
+		       : color_type == PNG_COLOR_TYPE_GRAY_ALPHA ? 2
+		       : color_type == PNG_COLOR_TYPE_RGB ? 3 : 4;
+	size_t row = (size_t)w * (size_t)channels * (size_t)(depth / 8);
+	for (int y = 0; y < h; y++)
+		png_write_row(png, data + (size_t)y * row);
+	png_write_end(png, info);
+	png_destroy_write_struct(&png, &info);
+	return fclose(f) == 0;
+}
+
+static bool write_bytes(const char *path, const void *bytes, size_t n)
+{
+	FILE *f = fopen(path, "wb");
+	if (!f)
+		return false;
+	bool ok = fwrite(bytes, 1, n, f) == n;
+	return fclose(f) == 0 && ok;
+}
+
+/* The 4 x 2 sRGB image of the tests, row 0 (the top) first. */
+static const unsigned char srgb_4x2[2][4][3] = {
+	{{0, 0, 0}, {255, 255, 255}, {10, 128, 200}, {1, 2, 3}},
+	{{60, 90, 128}, {200, 10, 1}, {3, 2, 1}, {128, 128, 128}},
+};
+
+/* srgb_to_linear(k / 255) by the IEC 61966-2-1 curve, worked out apart
+ * (c / 12.92 up to 0.04045, ((c + 0.055) / 1.055)^2.4 above) */
+#define L0 0.0
+#define L1 0.0003035269835488375
+#define L2 0.000607053967097675
+#define L3 0.0009105809506465125
+#define L10 0.003035269835488375
+#define L60 0.04518620438567554
+#define L90 0.10224173308810132
+#define L128 0.21586050011389926
+#define L200 0.5775804404296506
+
+static const double linear_4x2[2][4][3] = {
+	{{L0, L0, L0}, {1, 1, 1}, {L10, L128, L200}, {L1, L2, L3}},
+	{{L60, L90, L128}, {L200, L10, L1}, {L3, L2, L1}, {L128, L128, L128}},
+};
+
+static struct srt_texture image_desc(const char *path, enum srt_texture_filter filter,
+				     enum srt_wrap wrap)
+{
+	struct srt_texture t = srt_texture_default();
+	t.path = path;
+	t.filter = filter;
+	t.wrap = wrap;
+	return t;
+}
+
+/* float precision: the texels are floats */
+#define FTOL 1e-7
+
+static void png_texels_are_linear(void)
+{
+	char path[512];
+	tmp_path(path, sizeof path, "srgb-4x2.png");
+	CHECK(write_png(path, 4, 2, 8, PNG_COLOR_TYPE_RGB, &srgb_4x2[0][0][0]));
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_error err = {0};
+	struct srt_texture t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	int id = srt_scene_add_texture(s, &t, &err);
+	CHECK(id == 1);
+	const struct texture *tx = scene_texture(s, id);
+	if (!tx) {
+		srt_scene_destroy(s);
+		return;
+	}
+	/* texel (i, j) (row j from the top) at u = (i + 0.5) / 4, v = 1 -
+	 * (j + 0.5) / 2: row 0 is v = 0.75 */
+	for (int j = 0; j < 2; j++)
+		for (int i = 0; i < 4; i++) {
+			struct uv_footprint p = point((i + 0.5) / 4, 1 - (j + 0.5) / 2);
+			struct rgb c = texture_eval(tx, &p);
+			CHECK_NEAR(c.r, linear_4x2[j][i][0], FTOL);
+			CHECK_NEAR(c.g, linear_4x2[j][i][1], FTOL);
+			CHECK_NEAR(c.b, linear_4x2[j][i][2], FTOL);
+		}
+	/* bilinear half-way between texels (1, 0) and (2, 0) */
+	struct srt_texture tb = image_desc(path, SRT_TEXTURE_BILINEAR, SRT_WRAP_REPEAT);
+	tb.color = (struct srt_color){2, 1, 1}; /* a tint */
+	const struct texture *bl = scene_texture(s, srt_scene_add_texture(s, &tb, &err));
+	struct uv_footprint p = point(0.5, 0.75);
+	CHECK_NEAR(texture_eval(bl, &p).r, 2 * (1 + L10) / 2, FTOL);
+	CHECK_NEAR(texture_eval(bl, &p).g, (1 + L128) / 2, FTOL);
+	/* srgb 0: the values as they are */
+	struct srt_texture tl = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	tl.srgb = 0;
+	const struct texture *lin = scene_texture(s, srt_scene_add_texture(s, &tl, &err));
+	p = point(0.625, 0.75);
+	CHECK_NEAR(texture_eval(lin, &p).g, 128 / 255.0, FTOL);
+	srt_scene_destroy(s);
+}
+
+static void grey_and_alpha_are_expanded(void)
+{
+	char path[512];
+	tmp_path(path, sizeof path, "grey-alpha.png");
+	/* 2 x 1 grey + alpha: (128, alpha 0), (10, alpha 255) */
+	const unsigned char ga[4] = {128, 0, 10, 255};
+	CHECK(write_png(path, 2, 1, 8, PNG_COLOR_TYPE_GRAY_ALPHA, ga));
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_texture t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	const struct texture *tx = scene_texture(s, srt_scene_add_texture(s, &t, NULL));
+	CHECK(tx != NULL);
+	if (tx) {
+		struct uv_footprint p = point(0.25, 0.5);
+		struct rgb c = texture_eval(tx, &p);
+		CHECK_NEAR(c.r, L128, FTOL);
+		CHECK_NEAR(c.b, L128, FTOL); /* alpha 0 ignored */
+		p = point(0.75, 0.5);
+		CHECK_NEAR(texture_eval(tx, &p).g, L10, FTOL);
+	}
+	srt_scene_destroy(s);
+}
+
+static void wrap_modes(void)
+{
+	char path[512];
+	tmp_path(path, sizeof path, "srgb-4x2.png");
+	CHECK(write_png(path, 4, 2, 8, PNG_COLOR_TYPE_RGB, &srgb_4x2[0][0][0]));
+	struct srt_scene *s = srt_scene_create(NULL);
+	const struct texture *tx[3];
+	for (int m = 0; m < 3; m++) {
+		struct srt_texture t = image_desc(path, SRT_TEXTURE_BILINEAR, (enum srt_wrap)m);
+		tx[m] = scene_texture(s, srt_scene_add_texture(s, &t, NULL));
+		CHECK(tx[m] != NULL);
+		if (!tx[m]) {
+			srt_scene_destroy(s);
+			return;
+		}
+	}
+	/* v = 0.75 is row 0's centre. u = -0.25 is x = 4 u - 0.5 = -1.5:
+	 * half-way between texels -2 and -1, which are 2 and 3 repeated, 0
+	 * clamped, 1 and 0 mirrored. u = 1.25 is x = 4.5: texels 4 and 5,
+	 * i.e. 0 and 1 repeated, 3 clamped, 3 and 2 mirrored. (g channel) */
+	struct uv_footprint lo = point(-0.25, 0.75), hi = point(1.25, 0.75);
+	CHECK_NEAR(texture_eval(tx[SRT_WRAP_REPEAT], &lo).g, (L128 + L2) / 2, FTOL);
+	CHECK_NEAR(texture_eval(tx[SRT_WRAP_CLAMP], &lo).g, L0, FTOL);
+	CHECK_NEAR(texture_eval(tx[SRT_WRAP_MIRROR], &lo).g, (1 + L0) / 2, FTOL);
+	CHECK_NEAR(texture_eval(tx[SRT_WRAP_REPEAT], &hi).g, (L0 + 1) / 2, FTOL);
+	CHECK_NEAR(texture_eval(tx[SRT_WRAP_CLAMP], &hi).g, L2, FTOL);
+	CHECK_NEAR(texture_eval(tx[SRT_WRAP_MIRROR], &hi).g, (L2 + L128) / 2, FTOL);
+	/* in v: v = -0.25 is y = (1 - v) 2 - 0.5 = 2: row 2, i.e. row 0
+	 * repeated, row 1 clamped, row 1 mirrored (texel column 0, r) */
+	struct uv_footprint dn = point(0.125, -0.25);
+	CHECK_NEAR(texture_eval(tx[SRT_WRAP_REPEAT], &dn).r, L0, FTOL);
+	CHECK_NEAR(texture_eval(tx[SRT_WRAP_CLAMP], &dn).r, L60, FTOL);
+	CHECK_NEAR(texture_eval(tx[SRT_WRAP_MIRROR], &dn).r, L60, FTOL);
+	srt_scene_destroy(s);
+}
+
+/* level 0 from a function of the texel */
+static struct texture_pixels *pixels_of(int w, int h, double (*f)(int x, int y, int c))
+{
+	float *rgb = malloc((size_t)w * (size_t)h * 3 * sizeof *rgb);
+	for (int y = 0; y < h; y++)
+		for (int x = 0; x < w; x++)
+			for (int c = 0; c < 3; c++)
+				rgb[((size_t)y * (size_t)w + (size_t)x) * 3 + (size_t)c] =
+					(float)f(x, y, c);
+	return texture_pixels_create(rgb, w, h, NULL);
+}
+
+static double index_4(int x, int y, int c)
+{
+	return (y * 4 + x) * (c + 1);
+}
+
+static void mip_levels_by_hand(void)
+{
+	struct texture_pixels *px = pixels_of(4, 4, index_4);
+	CHECK(texture_pixels_levels(px) == 3);
+	int w, h;
+	const float *l1 = texture_pixels_level(px, 1, &w, &h);
+	CHECK(w == 2 && h == 2);
+	/* texel (0, 0) of level 1 is the mean of 0, 1, 4, 5; (1, 0) of 2, 3,
+	 * 6, 7; (0, 1) of 8, 9, 12, 13; (1, 1) of 10, 11, 14, 15 */
+	CHECK_NEAR(l1[0], 2.5, 0);
+	CHECK_NEAR(l1[3], 4.5, 0);
+	CHECK_NEAR(l1[6], 10.5, 0);
+	CHECK_NEAR(l1[9], 12.5, 0);
+	CHECK_NEAR(l1[10], 25, 0); /* green: twice */
+	const float *l2 = texture_pixels_level(px, 2, &w, &h);
+	CHECK(w == 1 && h == 1);
+	CHECK_NEAR(l2[0], 7.5, 0);
+	texture_pixels_destroy(px);
+}
+
+static double ramp_3(int x, int y, int c)
+{
+	(void)y;
+	(void)c;
+	return 3.0 * x;
+}
+
+static void odd_level_weights_by_hand(void)
+{
+	/* 3 x 1 texels 0, 3, 6 -> 2 x 1: each new texel is 1.5 old ones
+	 * wide: (2/3) 0 + (1/3) 3 = 1 and (1/3) 3 + (2/3) 6 = 5; then 1 x 1:
+	 * 3, the mean. */
+	struct texture_pixels *px = pixels_of(3, 1, ramp_3);
+	int w, h;
+	const float *l1 = texture_pixels_level(px, 1, &w, &h);
+	CHECK(w == 2 && h == 1);
+	CHECK_NEAR(l1[0], 1, 1e-6);
+	CHECK_NEAR(l1[3], 5, 1e-6);
+	const float *l2 = texture_pixels_level(px, 2, &w, &h);
+	CHECK(w == 1 && h == 1);
+	CHECK_NEAR(l2[0], 3, 1e-6);
+	texture_pixels_destroy(px);
+}
+
+static struct test_rng noise_rng;
+static double noise(int x, int y, int c)
+{
+	(void)x;
+	(void)y;
+	(void)c;
+	return test_rand(&noise_rng);
+}
+
+static void odd_pyramids_keep_the_mean(void)
+{
+	const int sizes[][2] = {{37, 23}, {5, 1}, {1, 9}, {64, 33}};
+	for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+		noise_rng.s = 1234 + k;
+		struct texture_pixels *px = pixels_of(sizes[k][0], sizes[k][1], noise);
+		double mean0 = 0;
+		int n = texture_pixels_levels(px);
+		double worst = 0;
+		for (int l = 0; l < n; l++) {
+			int w, h;
+			const float *t = texture_pixels_level(px, l, &w, &h);
+			double m = 0;
+			for (size_t i = 0; i < (size_t)w * (size_t)h; i++)
+				m += t[i * 3 + 1];
+			m /= (double)w * h;
+			if (l == 0)
+				mean0 = m;
+			worst = fmax(worst, fabs(m - mean0));
+			if (l == n - 1)
+				CHECK(w == 1 && h == 1);
+		}
+		CHECK(worst <= 1e-6);
+		texture_pixels_destroy(px);
+	}
+}
+
+static double checker_8(int x, int y, int c)
+{
+	(void)c;
+	return (x + y) % 2;
+}
+
+/* An IMAGE texture straight over px */
+static struct texture *over(const struct texture_pixels *px, enum srt_texture_filter filter)
+{
+	struct srt_texture t = image_desc("(test)", filter, SRT_WRAP_REPEAT);
+	return texture_create(&t, px, NULL);
+}
+
+static void large_footprint_gives_the_mean(void)
+{
+	struct texture_pixels *px = pixels_of(8, 8, checker_8);
+	struct texture *tx = over(px, SRT_TEXTURE_FOOTPRINT);
+	struct uv_footprint f = {.uv = {0.3, 0.7}, .a = {2, 0}, .b = {0, 2}};
+	CHECK_NEAR(texture_eval(tx, &f).r, 0.5, 1e-7);
+	/* a zero footprint is a bilinear look-up at level 0: texel (2, 1) */
+	struct uv_footprint z = point(2.5 / 8, 1 - 1.5 / 8);
+	CHECK_NEAR(texture_eval(tx, &z).r, 1, 0);
+	/* a footprint of one texel across (half-axes of half a texel) at a
+	 * texel centre reads level 0 there */
+	struct uv_footprint one = {.uv = {2.5 / 8, 1 - 1.5 / 8}, .a = {0.5 / 8, 0},
+				   .b = {0, 0.5 / 8}};
+	CHECK_NEAR(texture_eval(tx, &one).r, 1, 1e-7);
+	texture_destroy(tx);
+	texture_pixels_destroy(px);
+}
+
+static double stripes_u(int x, int y, int c)
+{
+	(void)y;
+	(void)c;
+	return (x / 8) % 2 == 0;
+}
+
+static void anisotropic_probes(void)
+{
+	/* 64 x 64 texels of stripes 8 texels wide along u (1, 0, 1, ...) */
+	struct texture_pixels *px = pixels_of(64, 64, stripes_u);
+	struct texture *tx = over(px, SRT_TEXTURE_FOOTPRINT);
+	/* long along u (a whole period of the image), one texel along v: the
+	 * mean of the stripes, 0.5 */
+	struct uv_footprint along_u = {.uv = {0.3, 0.4}, .a = {0.5, 0}, .b = {0, 0.5 / 64}};
+	CHECK_NEAR(texture_eval(tx, &along_u).r, 0.5, 1e-6);
+	/* the same ellipse along v, at the middle of the first stripe
+	 * (u = 4 / 64): it stays inside the stripe, 1; an isotropic filter
+	 * of the same major axis would have read 0.5 */
+	struct uv_footprint along_v = {.uv = {4.0 / 64, 0.4}, .a = {0, 0.5}, .b = {0.5 / 64, 0}};
+	CHECK_NEAR(texture_eval(tx, &along_v).r, 1, 1e-6);
+	/* and the middle of the second stripe, 0 */
+	along_v.uv[0] = 12.0 / 64;
+	CHECK_NEAR(texture_eval(tx, &along_v).r, 0, 1e-6);
+	/* the axes as any two conjugate half-diameters: a and b sheared
+	 * along v keep it the same ellipse's major direction (v) */
+	struct uv_footprint sheared = {.uv = {4.0 / 64, 0.4}, .a = {0.5 / 64, 0.3},
+				       .b = {-0.5 / 64, 0.3}};
+	CHECK_NEAR(texture_eval(tx, &sheared).r, 1, 1e-6);
+	texture_destroy(tx);
+	texture_pixels_destroy(px);
+}
+
+static void transform_moves_a_texel(void)
+{
+	struct texture_pixels *px = pixels_of(4, 4, index_4);
+	/* uv' = R(90) (S uv) + offset with S = (0.5, 0.25): at the surface's
+	 * (0.5, 0.25), S uv = (0.25, 0.0625), a quarter turn makes it
+	 * (-0.0625, 0.25), and the offset (0.6875, 0.375) brings it to
+	 * (0.625, 0.625): texel (2, 1)'s centre, of index 6 */
+	struct srt_texture t = image_desc("(test)", SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	t.uv = (struct srt_uv_transform){.scale = {0.5, 0.25}, .rotate_deg = 90,
+					 .offset = {0.6875, 0.375}};
+	struct texture *tx = texture_create(&t, px, NULL);
+	struct uv_footprint p = point(0.5, 0.25);
+	CHECK_NEAR(texture_eval(tx, &p).r, 6, 0);
+	/* a step of 1/4 in surface v is -1/16 in u': texel (2, 1) still
+	 * (its cell spans [0.5, 0.75)); a step of 1/2 in surface u is +1/4
+	 * in v': one row up, texel (2, 0), index 2 */
+	p = point(0.5, 0.5);
+	CHECK_NEAR(texture_eval(tx, &p).r, 6, 0);
+	p = point(1.0, 0.25);
+	CHECK_NEAR(texture_eval(tx, &p).r, 2, 0);
+	texture_destroy(tx);
+	texture_pixels_destroy(px);
+}
+
 const struct test_case tests_texture[] = {
 	{"checker_point_values", checker_point_values},
 	{"grid_point_values", grid_point_values},
 	{"checker_box_is_exact", checker_box_is_exact},
 	{"grid_box_is_exact", grid_box_is_exact},
 	{"texture_fields_checked", texture_fields_checked},
+	{"png_texels_are_linear", png_texels_are_linear},
+	{"grey_and_alpha_are_expanded", grey_and_alpha_are_expanded},
+	{"wrap_modes", wrap_modes},
+	{"mip_levels_by_hand", mip_levels_by_hand},
+	{"odd_level_weights_by_hand", odd_level_weights_by_hand},
+	{"odd_pyramids_keep_the_mean", odd_pyramids_keep_the_mean},
+	{"large_footprint_gives_the_mean", large_footprint_gives_the_mean},
+	{"anisotropic_probes", anisotropic_probes},
+	{"transform_moves_a_texel", transform_moves_a_texel},
 	{NULL, NULL},
 };

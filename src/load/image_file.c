@@ -1,0 +1,317 @@
+/* Image decoding in a child process. stb_image reads headers and pixels
+ * of files we do not trust; a malformed file that corrupts its memory ends
+ * the child, not the program. The child sends a head (the size and the
+ * kind of samples), the samples, and a tail; the parent believes none of
+ * it unchecked (sizes within the limits, a known kind, every float finite
+ * and >= 0) and only then turns the samples into linear RGB.
+ *
+ * The size is read with stbi_info before anything is decoded, so that a
+ * header claiming 100000 x 100000 texels is refused before stb_image
+ * allocates for it. Samples: 16-bit PNGs (stbi_is_16_bit) as 16 bits,
+ * Radiance HDR (stbi_is_hdr) as floats, the rest as 8 bits; always 3
+ * channels, which stb_image makes by repeating grey and dropping alpha.
+ * stb_image ignores a PNG's gAMA, cHRM and iCCP chunks: an 8- or 16-bit
+ * file is taken as sRGB unless the texture says otherwise. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <stb_image.h>
+
+#include "core/error.h"
+#include "load/file_check.h"
+#include "load/image_file.h"
+
+#define IMAGE_MAGIC 0x474d4953u /* "SIMG" */
+#define IMAGE_TAIL 0x21474d49u
+
+enum sample_kind { SAMPLES_8 = 1, SAMPLES_16 = 2, SAMPLES_FLOAT = 3 };
+
+struct image_head {
+	uint32_t magic;
+	int32_t ok; /* 1: samples follow; 0: a struct srt_error */
+	int32_t w, h;
+	int32_t kind;
+	int32_t channels; /* in the file, for nothing but plausibility */
+};
+
+static size_t sample_bytes(int kind)
+{
+	return kind == SAMPLES_8 ? 1 : kind == SAMPLES_16 ? 2 : 4;
+}
+
+double srgb_to_linear(double c)
+{
+	/* IEC 61966-2-1:1999, section 5.2 (the inverse of the encoding) */
+	return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+}
+
+struct child_arg {
+	const char *name;
+	const char *path; /* read in the child; NULL: bytes */
+	const void *bytes;
+	size_t n;
+};
+
+/* The whole file, in the child (checked to be a regular file of at most
+ * MAX_IMAGE_FILE_BYTES by the parent). */
+static unsigned char *read_all(const char *path, size_t *n, struct srt_error *err)
+{
+	FILE *f = fopen(path, "rb");
+	if (!f) {
+		error_fail(err, SRT_ERR_IO, "%s: cannot open the image", path);
+		return NULL;
+	}
+	unsigned char *buf = NULL;
+	size_t len = 0, cap = 0;
+	for (;;) {
+		if (len == cap) {
+			cap = cap ? cap * 2 : 1 << 16;
+			unsigned char *p = cap <= MAX_IMAGE_FILE_BYTES + 1 ? realloc(buf, cap) : NULL;
+			if (!p) {
+				free(buf);
+				fclose(f);
+				error_fail(err, SRT_ERR_IO, "%s: cannot read the image", path);
+				return NULL;
+			}
+			buf = p;
+		}
+		size_t got = fread(buf + len, 1, cap - len, f);
+		len += got;
+		if (got == 0)
+			break;
+	}
+	bool bad = ferror(f) || len > MAX_IMAGE_FILE_BYTES;
+	fclose(f);
+	if (bad) {
+		free(buf);
+		error_fail(err, SRT_ERR_IO, "%s: cannot read the image", path);
+		return NULL;
+	}
+	*n = len;
+	return buf;
+}
+
+/* In the child: decode, then send. Nothing is freed: the child's end
+ * returns it all. */
+static void decode_child(int fd, void *argp)
+{
+	const struct child_arg *a = argp;
+	struct srt_error err = {0};
+	struct image_head h = {.magic = IMAGE_MAGIC};
+	const unsigned char *buf = a->bytes;
+	size_t n = a->n;
+	void *pixels = NULL;
+	if (a->path)
+		buf = read_all(a->path, &n, &err);
+	int w = 0, hh = 0, comp = 0;
+	if (!buf) {
+		/* err says why */
+	} else if (n == 0) {
+		error_fail(&err, SRT_ERR_PARSE, "%s: the image file is empty", a->name);
+	} else if (!stbi_info_from_memory(buf, (int)n, &w, &hh, &comp)) {
+		error_fail(&err, SRT_ERR_PARSE, "%s: not an image stb_image can read (%s)",
+			   a->name, stbi_failure_reason() ? stbi_failure_reason() : "unknown");
+	} else if (w < 1 || hh < 1 || w > SRT_MAX_TEXTURE_SIDE || hh > SRT_MAX_TEXTURE_SIDE ||
+		   (long long)w * hh > SRT_MAX_TEXTURE_PIXELS) {
+		error_fail(&err, SRT_ERR_INVALID,
+			   "%s: the image is %d x %d texels, over the limit of %d a side and "
+			   "%lld in all", a->name, w, hh, SRT_MAX_TEXTURE_SIDE,
+			   (long long)SRT_MAX_TEXTURE_PIXELS);
+	} else {
+		int dw, dh, dc;
+		if (stbi_is_hdr_from_memory(buf, (int)n)) {
+			h.kind = SAMPLES_FLOAT;
+			pixels = stbi_loadf_from_memory(buf, (int)n, &dw, &dh, &dc, 3);
+		} else if (stbi_is_16_bit_from_memory(buf, (int)n)) {
+			h.kind = SAMPLES_16;
+			pixels = stbi_load_16_from_memory(buf, (int)n, &dw, &dh, &dc, 3);
+		} else {
+			h.kind = SAMPLES_8;
+			pixels = stbi_load_from_memory(buf, (int)n, &dw, &dh, &dc, 3);
+		}
+		if (!pixels)
+			error_fail(&err, SRT_ERR_PARSE, "%s: cannot decode the image (%s)", a->name,
+				   stbi_failure_reason() ? stbi_failure_reason() : "unknown");
+		else if (dw != w || dh != hh) {
+			pixels = NULL;
+			error_fail(&err, SRT_ERR_PARSE, "%s: the image's size changed while "
+				   "decoding", a->name);
+		}
+		h.w = w;
+		h.h = hh;
+		h.channels = comp;
+	}
+	h.ok = pixels != NULL;
+	const uint32_t tail = IMAGE_TAIL;
+	size_t bytes = pixels ? (size_t)w * (size_t)hh * 3 * sample_bytes(h.kind) : 0;
+	if (isolate_write_all(fd, &h, sizeof h) &&
+	    (pixels ? isolate_send_frozen(fd, pixels, bytes)
+		    : isolate_write_all(fd, &err, sizeof err)))
+		isolate_write_all(fd, &tail, sizeof tail);
+}
+
+static bool bad(struct isolate *iso, struct srt_error *err, const char *what)
+{
+	isolate_abandon(iso);
+	return error_fail(err, SRT_ERR_PARSE, "%s: the image decoder's result is invalid: %s",
+			  iso->path, what);
+}
+
+/* The child's error, made safe to use: terminated strings, a known code,
+ * a detail offset inside the message. */
+static void take_error(const struct srt_error *in, const char *name, struct srt_error *err)
+{
+	if (!err)
+		return;
+	*err = *in;
+	err->message[sizeof err->message - 1] = '\0';
+	err->file[sizeof err->file - 1] = '\0';
+	err->path[sizeof err->path - 1] = '\0';
+	err->field[sizeof err->field - 1] = '\0';
+	if (err->code != SRT_ERR_IO && err->code != SRT_ERR_PARSE &&
+	    err->code != SRT_ERR_INVALID && err->code != SRT_ERR_NOMEM)
+		err->code = SRT_ERR_PARSE;
+	if (err->detail < 0 || (size_t)err->detail > strlen(err->message))
+		err->detail = 0;
+	if (err->line < 0 || err->column < 0)
+		err->line = err->column = 0;
+	if (!err->message[0])
+		error_fail(err, SRT_ERR_PARSE, "%s: the image decoder failed", name);
+}
+
+/* The samples as linear RGB floats (srgb as image_decode_file says);
+ * NULL when a float sample is not finite and >= 0. */
+static float *to_linear(const void *samples, size_t count, int kind, int srgb)
+{
+	float *out = malloc(count * sizeof *out);
+	if (!out)
+		return NULL;
+	bool encoded = srgb == 1 || (srgb == -1 && kind != SAMPLES_FLOAT);
+	if (kind == SAMPLES_8) {
+		/* 256 values: a table, made here (no shared state to guard) */
+		float table[256];
+		for (int i = 0; i < 256; i++)
+			table[i] = (float)(encoded ? srgb_to_linear(i / 255.0) : i / 255.0);
+		const unsigned char *s = samples;
+		for (size_t i = 0; i < count; i++)
+			out[i] = table[s[i]];
+	} else if (kind == SAMPLES_16) {
+		const uint16_t *s = samples;
+		for (size_t i = 0; i < count; i++) {
+			double c = s[i] / 65535.0;
+			out[i] = (float)(encoded ? srgb_to_linear(c) : c);
+		}
+	} else {
+		const float *s = samples;
+		for (size_t i = 0; i < count; i++) {
+			if (!(isfinite(s[i]) && s[i] >= 0)) {
+				free(out);
+				return NULL;
+			}
+			out[i] = encoded ? (float)srgb_to_linear(s[i]) : s[i];
+		}
+	}
+	return out;
+}
+
+static bool receive(struct isolate *iso, int srgb, struct image_rgb *out, struct srt_error *err)
+{
+	struct image_head h;
+	uint32_t tail;
+	if (!isolate_read(iso, &h, sizeof h, err))
+		return false;
+	if (h.magic != IMAGE_MAGIC || (h.ok != 0 && h.ok != 1))
+		return bad(iso, err, "no header");
+	if (!h.ok) {
+		struct srt_error e;
+		if (!isolate_read(iso, &e, sizeof e, err) ||
+		    !isolate_read(iso, &tail, sizeof tail, err))
+			return false;
+		if (tail != IMAGE_TAIL)
+			return bad(iso, err, "no end");
+		if (!isolate_finish(iso, err))
+			return false;
+		take_error(&e, iso->path, err);
+		return false;
+	}
+	if (h.w < 1 || h.h < 1 || h.w > SRT_MAX_TEXTURE_SIDE || h.h > SRT_MAX_TEXTURE_SIDE ||
+	    (long long)h.w * h.h > SRT_MAX_TEXTURE_PIXELS ||
+	    (h.kind != SAMPLES_8 && h.kind != SAMPLES_16 && h.kind != SAMPLES_FLOAT))
+		return bad(iso, err, "an impossible size or kind");
+	size_t count = (size_t)h.w * (size_t)h.h * 3;
+	void *samples = malloc(count * sample_bytes(h.kind));
+	if (!samples) {
+		isolate_abandon(iso);
+		return error_fail(err, SRT_ERR_NOMEM, "%s: out of memory for %d x %d texels",
+				  iso->path, h.w, h.h);
+	}
+	if (!isolate_read(iso, samples, count * sample_bytes(h.kind), err) ||
+	    !isolate_read(iso, &tail, sizeof tail, err)) {
+		free(samples);
+		return false;
+	}
+	if (tail != IMAGE_TAIL) {
+		free(samples);
+		return bad(iso, err, "no end");
+	}
+	if (!isolate_finish(iso, err)) {
+		free(samples);
+		return false;
+	}
+	float *rgb = to_linear(samples, count, h.kind, srgb);
+	free(samples);
+	if (!rgb)
+		return error_fail(err, h.kind == SAMPLES_FLOAT ? SRT_ERR_PARSE : SRT_ERR_NOMEM,
+				  h.kind == SAMPLES_FLOAT
+					  ? "%s: a texel is not a finite number >= 0"
+					  : "%s: out of memory converting the image",
+				  iso->path);
+	*out = (struct image_rgb){.rgb = rgb, .w = h.w, .h = h.h};
+	return true;
+}
+
+bool image_decode_limited(const char *path, const void *bytes, size_t n, int srgb,
+			  const struct isolate_limits *lim, struct image_rgb *out,
+			  struct srt_error *err)
+{
+	*out = (struct image_rgb){0};
+	const char *name = path;
+	if (!bytes) {
+		if (!path)
+			return error_fail(err, SRT_ERR_INVALID, "image: no file name");
+		if (!file_check_regular(path, "the image", MAX_IMAGE_FILE_BYTES, &n, err))
+			return false;
+	} else if (n > MAX_IMAGE_FILE_BYTES) {
+		return error_fail(err, SRT_ERR_INVALID, "%s: %zu bytes, over the limit of %llu",
+				  name, n, MAX_IMAGE_FILE_BYTES);
+	}
+	struct isolate_limits defaults;
+	if (!lim) {
+		if (!isolate_default_limits(n, &defaults, err))
+			return false;
+		lim = &defaults;
+	}
+	struct child_arg arg = {
+		.name = name, .path = bytes ? NULL : path, .bytes = bytes, .n = n,
+	};
+	struct isolate iso;
+	if (!isolate_start(&iso, name, lim, decode_child, &arg, err))
+		return false;
+	return receive(&iso, srgb, out, err);
+}
+
+bool image_decode_file(const char *path, int srgb, struct image_rgb *out,
+		       struct srt_error *err)
+{
+	return image_decode_limited(path, NULL, 0, srgb, NULL, out, err);
+}
+
+bool image_decode_memory(const void *bytes, size_t n, const char *name, int srgb,
+			 struct image_rgb *out, struct srt_error *err)
+{
+	return image_decode_limited(name ? name : "(image in memory)", bytes ? bytes : "", n,
+				    srgb, NULL, out, err);
+}
