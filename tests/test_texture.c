@@ -563,6 +563,345 @@ static void transform_moves_a_texel(void)
 	texture_pixels_destroy(px);
 }
 
+
+static size_t decodes(const struct srt_scene *s)
+{
+	return texture_cache_decodes(s->texture_cache);
+}
+
+static void cache_decodes_a_file_once(void)
+{
+	char path[512], other[600];
+	tmp_path(path, sizeof path, "srgb-4x2.png");
+	CHECK(write_png(path, 4, 2, 8, PNG_COLOR_TYPE_RGB, &srgb_4x2[0][0][0]));
+	/* the same file by another name */
+	snprintf(other, sizeof other, "%s/./texture-srgb-4x2.png", test_build_dir());
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_texture a = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	struct srt_texture b = image_desc(other, SRT_TEXTURE_BILINEAR, SRT_WRAP_CLAMP);
+	b.color = (struct srt_color){0.5, 0.5, 0.5};
+	int ia = srt_scene_add_texture(s, &a, NULL), ib = srt_scene_add_texture(s, &b, NULL);
+	CHECK(ia == 1 && ib == 2);
+	CHECK(decodes(s) == 1);
+	const struct texture *ta = scene_texture(s, ia), *tb = scene_texture(s, ib);
+	CHECK(ta && tb && ta->px == tb->px);
+	/* each keeps its own filter, wrap and tint over the shared pixels */
+	struct uv_footprint p = point(0.375, 0.75);
+	CHECK_NEAR(texture_eval(ta, &p).r, 1, FTOL);
+	CHECK_NEAR(texture_eval(tb, &p).r, 0.5, FTOL);
+	/* another sRGB choice is another decode */
+	a.srgb = 0;
+	CHECK(srt_scene_add_texture(s, &a, NULL) == 3);
+	CHECK(decodes(s) == 2);
+	CHECK(scene_texture(s, 3)->px != ta->px);
+	srt_scene_destroy(s);
+}
+
+static void memory_images_decode_and_share(void)
+{
+	char path[512];
+	tmp_path(path, sizeof path, "srgb-4x2.png");
+	CHECK(write_png(path, 4, 2, 8, PNG_COLOR_TYPE_RGB, &srgb_4x2[0][0][0]));
+	FILE *f = fopen(path, "rb");
+	unsigned char bytes[4096];
+	size_t n = f ? fread(bytes, 1, sizeof bytes, f) : 0;
+	if (f)
+		fclose(f);
+	CHECK(n > 0 && n < sizeof bytes);
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_texture t = image_desc(NULL, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	struct srt_error err = {0};
+	int id = scene_add_texture_memory(s, &t, bytes, n, "model.glb#image0", &err);
+	CHECK(id == 1);
+	CHECK(scene_add_texture_memory(s, &t, bytes, n, "model.glb#image0", &err) == 2);
+	CHECK(decodes(s) == 1);
+	const struct texture *tx = scene_texture(s, id);
+	if (tx) {
+		struct uv_footprint p = point(0.625, 0.25);
+		CHECK_NEAR(texture_eval(tx, &p).r, L3, FTOL);
+	}
+	/* bad bytes: the message names the image */
+	CHECK(scene_add_texture_memory(s, &t, "not an image", 12, "model.glb#image1", &err) == -1);
+	CHECK(strstr(err.message, "model.glb#image1") != NULL);
+	srt_scene_destroy(s);
+}
+
+static void sixteen_bit_png(void)
+{
+	char path[512];
+	tmp_path(path, sizeof path, "rgb16.png");
+	/* 2 x 1, big-endian: (0, 65535, 32768), (1000, 50000, 0) */
+	const unsigned char px[12] = {0x00, 0x00, 0xff, 0xff, 0x80, 0x00,
+				      0x03, 0xe8, 0xc3, 0x50, 0x00, 0x00};
+	CHECK(write_png(path, 2, 1, 16, PNG_COLOR_TYPE_RGB, px));
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_texture t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	const struct texture *tx = scene_texture(s, srt_scene_add_texture(s, &t, NULL));
+	CHECK(tx != NULL);
+	if (tx) {
+		/* the sRGB curve at k / 65535 (32768 is not 128 * 257: 16 bits
+		 * were kept) */
+		struct uv_footprint p = point(0.25, 0.5);
+		struct rgb c = texture_eval(tx, &p);
+		CHECK_NEAR(c.r, 0, FTOL);
+		CHECK_NEAR(c.g, 1, FTOL);
+		CHECK_NEAR(c.b, 0.2140482022981852, FTOL);
+		p = point(0.75, 0.5);
+		c = texture_eval(tx, &p);
+		CHECK_NEAR(c.r, 0.001181038846493531, FTOL);
+		CHECK_NEAR(c.g, 0.5429248352061989, FTOL);
+	}
+	srt_scene_destroy(s);
+}
+
+static void radiance_hdr_is_linear(void)
+{
+	char path[512];
+	tmp_path(path, sizeof path, "two.hdr");
+	/* a flat (not run-length coded) Radiance RGBE file of 2 x 1 texels:
+	 * a texel is m * 2^(e - 136) (stb_image's reading, with no half
+	 * step): (128, 64, 32; 129) = (1, 0.5, 0.25), (200, 100, 0; 130) =
+	 * (3.125, 1.5625, 0) */
+	const char head[] = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 2\n";
+	unsigned char file[64];
+	size_t hn = strlen(head);
+	memcpy(file, head, hn);
+	const unsigned char texels[8] = {128, 64, 32, 129, 200, 100, 0, 130};
+	memcpy(file + hn, texels, sizeof texels);
+	CHECK(write_bytes(path, file, hn + sizeof texels));
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_texture t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	struct srt_error err = {0};
+	const struct texture *tx = scene_texture(s, srt_scene_add_texture(s, &t, &err));
+	CHECK(tx != NULL);
+	if (tx) {
+		struct uv_footprint p = point(0.25, 0.5);
+		struct rgb c = texture_eval(tx, &p);
+		CHECK_NEAR(c.r, 1, 0);
+		CHECK_NEAR(c.g, 0.5, 0);
+		CHECK_NEAR(c.b, 0.25, 0);
+		p = point(0.75, 0.5);
+		c = texture_eval(tx, &p);
+		CHECK_NEAR(c.r, 3.125, 0);
+		CHECK_NEAR(c.g, 1.5625, 0);
+		CHECK_NEAR(c.b, 0, 0);
+	}
+	srt_scene_destroy(s);
+}
+
+/* A PNG of a signature and an IHDR chunk alone, claiming w x h. */
+static size_t png_header_only(unsigned char *b, unsigned w, unsigned h)
+{
+	static const unsigned char head[16] = {137, 80, 78, 71, 13, 10, 26, 10,
+					       0, 0, 0, 13, 'I', 'H', 'D', 'R'};
+	memcpy(b, head, 16);
+	const unsigned v[2] = {w, h};
+	for (int i = 0; i < 2; i++)
+		for (int k = 0; k < 4; k++)
+			b[16 + 4 * i + k] = (unsigned char)(v[i] >> (24 - 8 * k));
+	const unsigned char rest[5] = {8, 2, 0, 0, 0};
+	memcpy(b + 24, rest, 5);
+	/* the CRC-32 of the chunk's type and data (PNG spec, annex D) */
+	unsigned long crc = 0xffffffffUL;
+	for (size_t i = 12; i < 29; i++) {
+		crc ^= b[i];
+		for (int k = 0; k < 8; k++)
+			crc = crc & 1 ? 0xedb88320UL ^ (crc >> 1) : crc >> 1;
+	}
+	crc ^= 0xffffffffUL;
+	for (int k = 0; k < 4; k++)
+		b[29 + k] = (unsigned char)(crc >> (24 - 8 * k));
+	return 33;
+}
+
+/* path must fail with a message naming it and holding want; with
+ * fallback, it must become the magenta checker with one warning. */
+static void refused(const char *path, const char *want)
+{
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_texture t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	struct srt_error err = {0};
+	CHECK(srt_scene_add_texture(s, &t, &err) == -1);
+	CHECK(strstr(err.message, path) == err.message);
+	CHECK(strstr(err.message, want) != NULL);
+	if (!strstr(err.message, want))
+		fprintf(stderr, "  message: %s\n", err.message);
+	CHECK(srt_scene_texture_count(s) == 0);
+	CHECK(srt_scene_warning_count(s) == 0);
+	t.fallback = true;
+	int id = srt_scene_add_texture(s, &t, &err);
+	CHECK(id == 1);
+	CHECK(srt_scene_warning_count(s) == 1);
+	const char *w = srt_scene_warning(s, 0);
+	CHECK(w && strstr(w, path) == w);
+	CHECK(w && strstr(w, want) != NULL);
+	CHECK(w && strstr(w, "a magenta and black checker stands in") != NULL);
+	CHECK(srt_scene_warning(s, 1) == NULL);
+	const struct texture *tx = scene_texture(s, id);
+	if (tx) {
+		/* 8 x 8 cells: (0, 0) magenta, (1, 0) black */
+		struct uv_footprint p = point(1.0 / 16, 1.0 / 16);
+		struct rgb c = texture_eval(tx, &p);
+		CHECK(c.r == 1 && c.g == 0 && c.b == 1);
+		p = point(3.0 / 16, 1.0 / 16);
+		c = texture_eval(tx, &p);
+		CHECK(c.r == 0 && c.g == 0 && c.b == 0);
+	}
+	srt_scene_destroy(s);
+}
+
+static void bad_images_are_refused(void)
+{
+	char path[512];
+	static char buf[1 << 16];
+	/* a PNG cut in half */
+	unsigned char big[64 * 64 * 3];
+	struct test_rng g = {77};
+	for (size_t i = 0; i < sizeof big; i++)
+		big[i] = (unsigned char)(test_rand(&g) * 256);
+	tmp_path(path, sizeof path, "whole.png");
+	CHECK(write_png(path, 64, 64, 8, PNG_COLOR_TYPE_RGB, big));
+	FILE *f = fopen(path, "rb");
+	size_t n = f ? fread(buf, 1, sizeof buf, f) : 0;
+	if (f)
+		fclose(f);
+	CHECK(n > 1000 && n < sizeof buf);
+	tmp_path(path, sizeof path, "truncated.png");
+	CHECK(write_bytes(path, buf, n / 2));
+	refused(path, "cannot decode the image (stb_image: ");
+	/* random bytes named .png */
+	for (size_t i = 0; i < 3000; i++)
+		buf[i] = (char)(test_rand(&g) * 256);
+	tmp_path(path, sizeof path, "random.png");
+	CHECK(write_bytes(path, buf, 3000));
+	refused(path, "not an image stb_image can read (");
+	/* a header claiming 100000 x 100000 texels: refused before decoding */
+	unsigned char hdr[64];
+	size_t hn = png_header_only(hdr, 100000, 100000);
+	tmp_path(path, sizeof path, "huge.png");
+	CHECK(write_bytes(path, hdr, hn));
+	refused(path, "100000 x 100000 texels, over the limit");
+	/* within the side limit, over the pixel limit */
+	hn = png_header_only(hdr, 32768, 16385);
+	tmp_path(path, sizeof path, "many.png");
+	CHECK(write_bytes(path, hdr, hn));
+	refused(path, "32768 x 16385 texels, over the limit");
+	/* empty, a directory, missing */
+	tmp_path(path, sizeof path, "empty.png");
+	CHECK(write_bytes(path, "", 0));
+	refused(path, "empty");
+	tmp_path(path, sizeof path, "folder.png");
+	mkdir(path, 0755);
+	refused(path, "Is a directory");
+	tmp_path(path, sizeof path, "missing.png");
+	unlink(path);
+	refused(path, "No such file");
+}
+
+/* ---- calibration targets -------------------------------------------- */
+
+static void target_corners_and_print(void)
+{
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_target t = {
+		.rows = 3, .cols = 4, .square = 0.1, .margin = 0.05,
+		.dark = {0.02, 0.02, 0.02}, .light = {0.9, 0.9, 0.9}, .material = -1,
+	};
+	/* rotated 90 degrees about y, then moved by (1, 2, 3) */
+	struct srt_pivot pv = {.translate = {1, 2, 3}, .rotate_deg = {0, 90, 0}, .scale = 1};
+	struct srt_error err = {0};
+	int obj = srt_scene_add_target(s, &t, &pv, &err);
+	CHECK(obj == 0);
+	CHECK(srt_scene_texture_count(s) == 1);
+	CHECK(s->nmaterials == 1 && s->materials[0].texture == 1);
+	CHECK(s->materials[0].color.r == 1 && s->materials[0].diffuse == 0.9);
+	/* the board: 4 * 0.1 + 2 * 0.05 = 0.5 wide, 3 * 0.1 + 0.1 = 0.4 deep */
+	CHECK_NEAR(s->objects[0].shape.local.board.width, 0.5, 1e-15);
+	CHECK_NEAR(s->objects[0].shape.local.board.depth, 0.4, 1e-15);
+	struct srt_vec3 c[6];
+	CHECK(srt_scene_target_corners(s, obj, c, 6) == 6);
+	/* corner (i, j) at local x = -0.25 + 0.05 + 0.1 j, z = -0.2 + 0.05 +
+	 * 0.1 i; R_y(90) takes (x, y, z) to (z, y, -x) */
+	for (int i = 1; i <= 2; i++)
+		for (int j = 1; j <= 3; j++) {
+			double x = -0.2 + 0.1 * j, z = -0.15 + 0.1 * i;
+			const struct srt_vec3 *q = &c[(i - 1) * 3 + (j - 1)];
+			CHECK_NEAR(q->x, 1 + z, 1e-12);
+			CHECK_NEAR(q->y, 2, 1e-12);
+			CHECK_NEAR(q->z, 3 - x, 1e-12);
+		}
+	/* corner (1, 1) by hand: local (-0.1, 0, -0.05) -> (0.95, 2, 3.1) */
+	CHECK_NEAR(c[0].x, 0.95, 1e-12);
+	CHECK_NEAR(c[0].z, 3.1, 1e-12);
+	/* room for fewer: the count all the same, only max written */
+	struct srt_vec3 few[2] = {{7, 7, 7}, {7, 7, 7}};
+	CHECK(srt_scene_target_corners(s, obj, few, 1) == 6);
+	CHECK(few[1].x == 7);
+	CHECK(srt_scene_target_corners(s, 5, c, 6) == 0);
+	/* the print around corner (i, j) = (1, 2), at u = 0.5 + x / 0.5, v =
+	 * 0.5 - z / 0.4: the square (col, row) is dark where col + row is
+	 * even; at +x, +z of the corner is (2, 1), light; at -x, +z (1, 1),
+	 * dark; at -x, -z (1, 0), light; at +x, -z (2, 0), dark (+z is -v) */
+	const struct texture *tx = scene_texture(s, 1);
+	double x = -0.2 + 0.1 * 2, z = -0.15 + 0.1 * 1;
+	double u = 0.5 + x / 0.5, v = 0.5 - z / 0.4, e = 1e-3;
+	struct uv_footprint p = point(u + e, v - e); /* +x, +z */
+	CHECK_NEAR(texture_eval(tx, &p).r, 0.9, 1e-12);
+	p = point(u - e, v - e);
+	CHECK_NEAR(texture_eval(tx, &p).r, 0.02, 1e-12);
+	p = point(u - e, v + e);
+	CHECK_NEAR(texture_eval(tx, &p).r, 0.9, 1e-12);
+	p = point(u + e, v + e);
+	CHECK_NEAR(texture_eval(tx, &p).r, 0.02, 1e-12);
+	/* the first square, at local (-x, -z): u near 0, v near 1, dark; the
+	 * margin light */
+	p = point(0.1 + 0.05 / 0.5, 0.9 - 0.05 / 0.4);
+	CHECK_NEAR(texture_eval(tx, &p).r, 0.02, 1e-12);
+	p = point(0.05, 0.5);
+	CHECK_NEAR(texture_eval(tx, &p).r, 0.9, 1e-12);
+	/* a footprint over the four squares at a corner averages them */
+	struct uv_footprint f = box(u, v, 0.05 / 0.5, 0.05 / 0.4);
+	CHECK_NEAR(texture_eval(tx, &f).r, (0.9 + 0.02) / 2, 1e-12);
+	/* rows and cols at least 2 */
+	t.rows = 1;
+	CHECK(srt_scene_add_target(s, &t, NULL, &err) == -1);
+	CHECK(!strcmp(err.field, "rows"));
+	t.rows = 3;
+	t.square = 0;
+	CHECK(srt_scene_add_target(s, &t, NULL, &err) == -1);
+	CHECK(!strcmp(err.field, "square"));
+	t.square = 0.1;
+	t.material = 4;
+	CHECK(srt_scene_add_target(s, &t, NULL, &err) == -1);
+	CHECK(!strcmp(err.field, "material"));
+	CHECK(srt_scene_object_count(s) == 1 && srt_scene_texture_count(s) == 1);
+	srt_scene_destroy(s);
+}
+
+/* A brute-force check of the target's exact box filter, as for the
+ * patterns: squares of 1/4 in a margin of 1/2 on a 4 x 4 target (a 2 x 2
+ * board) put every edge at a multiple of 1/8 in uv. */
+static void target_box_is_exact(void)
+{
+	struct srt_target t = {
+		.rows = 4, .cols = 4, .square = 0.25, .margin = 0.5,
+		.dark = {0, 0, 0}, .light = {1, 1, 1}, .material = -1,
+	};
+	struct texture *tx = texture_create_target(&t, NULL);
+	struct test_rng g = {99};
+	double worst = 0;
+	for (int k = 0; k < 6; k++) {
+		double u = floor(test_rand(&g) * 64) / 64, v = floor(test_rand(&g) * 64) / 64;
+		double hu = ldexp(1, (int)(test_rand(&g) * 5)) / 64;
+		double hv = ldexp(1, (int)(test_rand(&g) * 5)) / 64;
+		struct uv_footprint f = box(u, v, hu, hv);
+		struct rgb want = brute_box(tx, u, v, hu, hv, 512);
+		worst = fmax(worst, fabs(texture_eval(tx, &f).r - want.r));
+	}
+	CHECK(worst <= 1e-9);
+	texture_destroy(tx);
+}
+
 const struct test_case tests_texture[] = {
 	{"checker_point_values", checker_point_values},
 	{"grid_point_values", grid_point_values},
@@ -578,5 +917,12 @@ const struct test_case tests_texture[] = {
 	{"large_footprint_gives_the_mean", large_footprint_gives_the_mean},
 	{"anisotropic_probes", anisotropic_probes},
 	{"transform_moves_a_texel", transform_moves_a_texel},
+	{"cache_decodes_a_file_once", cache_decodes_a_file_once},
+	{"memory_images_decode_and_share", memory_images_decode_and_share},
+	{"sixteen_bit_png", sixteen_bit_png},
+	{"radiance_hdr_is_linear", radiance_hdr_is_linear},
+	{"bad_images_are_refused", bad_images_are_refused},
+	{"target_corners_and_print", target_corners_and_print},
+	{"target_box_is_exact", target_box_is_exact},
 	{NULL, NULL},
 };

@@ -94,6 +94,32 @@ static unsigned char *read_all(const char *path, size_t *n, struct srt_error *er
 	return buf;
 }
 
+/* A PNG's size from its IHDR chunk (always the first: bytes 16 to 23),
+ * read here since stb_image's own header check refuses a PNG of more
+ * than 2^30 samples without saying its size. */
+static bool png_size(const unsigned char *b, size_t n, long long *w, long long *h)
+{
+	static const unsigned char sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+	if (n < 24 || memcmp(b, sig, 8) != 0 || memcmp(b + 12, "IHDR", 4) != 0)
+		return false;
+	*w = (long long)b[16] << 24 | b[17] << 16 | b[18] << 8 | b[19];
+	*h = (long long)b[20] << 24 | b[21] << 16 | b[22] << 8 | b[23];
+	return true;
+}
+
+static bool size_ok(long long w, long long h)
+{
+	return w >= 1 && h >= 1 && w <= SRT_MAX_TEXTURE_SIDE && h <= SRT_MAX_TEXTURE_SIDE &&
+	       w * h <= SRT_MAX_TEXTURE_PIXELS;
+}
+
+static void size_error(struct srt_error *err, const char *name, long long w, long long h)
+{
+	error_fail(err, SRT_ERR_INVALID,
+		   "%s: the image is %lld x %lld texels, over the limit of %d a side and %lld "
+		   "in all", name, w, h, SRT_MAX_TEXTURE_SIDE, (long long)SRT_MAX_TEXTURE_PIXELS);
+}
+
 /* In the child: decode, then send. Nothing is freed: the child's end
  * returns it all. */
 static void decode_child(int fd, void *argp)
@@ -107,19 +133,18 @@ static void decode_child(int fd, void *argp)
 	if (a->path)
 		buf = read_all(a->path, &n, &err);
 	int w = 0, hh = 0, comp = 0;
+	long long pw, ph;
 	if (!buf) {
 		/* err says why */
 	} else if (n == 0) {
 		error_fail(&err, SRT_ERR_PARSE, "%s: the image file is empty", a->name);
+	} else if (png_size(buf, n, &pw, &ph) && !size_ok(pw, ph)) {
+		size_error(&err, a->name, pw, ph);
 	} else if (!stbi_info_from_memory(buf, (int)n, &w, &hh, &comp)) {
 		error_fail(&err, SRT_ERR_PARSE, "%s: not an image stb_image can read (%s)",
 			   a->name, stbi_failure_reason() ? stbi_failure_reason() : "unknown");
-	} else if (w < 1 || hh < 1 || w > SRT_MAX_TEXTURE_SIDE || hh > SRT_MAX_TEXTURE_SIDE ||
-		   (long long)w * hh > SRT_MAX_TEXTURE_PIXELS) {
-		error_fail(&err, SRT_ERR_INVALID,
-			   "%s: the image is %d x %d texels, over the limit of %d a side and "
-			   "%lld in all", a->name, w, hh, SRT_MAX_TEXTURE_SIDE,
-			   (long long)SRT_MAX_TEXTURE_PIXELS);
+	} else if (!size_ok(w, hh)) {
+		size_error(&err, a->name, w, hh);
 	} else {
 		int dw, dh, dc;
 		if (stbi_is_hdr_from_memory(buf, (int)n)) {
@@ -133,7 +158,7 @@ static void decode_child(int fd, void *argp)
 			pixels = stbi_load_from_memory(buf, (int)n, &dw, &dh, &dc, 3);
 		}
 		if (!pixels)
-			error_fail(&err, SRT_ERR_PARSE, "%s: cannot decode the image (%s)", a->name,
+			error_fail(&err, SRT_ERR_PARSE, "%s: cannot decode the image (stb_image: %s)", a->name,
 				   stbi_failure_reason() ? stbi_failure_reason() : "unknown");
 		else if (dw != w || dh != hh) {
 			pixels = NULL;
