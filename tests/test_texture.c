@@ -902,6 +902,50 @@ static void target_box_is_exact(void)
 	texture_destroy(tx);
 }
 
+
+static bool finite_rgb_of(struct rgb c)
+{
+	return isfinite(c.r) && isfinite(c.g) && isfinite(c.b);
+}
+
+/* NaN, infinite and huge look-ups give a finite colour of the texture,
+ * for every kind, wrap mode and filter (and no undefined conversion:
+ * UBSan runs this too) */
+static void odd_lookups_stay_finite(void)
+{
+	struct texture_pixels *px = pixels_of(5, 3, checker_8);
+	struct srt_target tg = {.rows = 2, .cols = 3, .square = 1, .margin = 0.5,
+				.dark = {0, 0, 0}, .light = {1, 1, 1}, .material = -1};
+	const double vals[] = {NAN, INFINITY, -INFINITY, 1e300, -1e300, 1e17, 0.5, -3.25};
+	size_t nv = sizeof vals / sizeof vals[0];
+	int bad = 0;
+	for (int kind = 0; kind < 4; kind++)
+		for (int wrap = 0; wrap < 3; wrap++)
+			for (int filter = 0; filter < 3; filter++) {
+				struct srt_texture d = image_desc("(test)",
+								  (enum srt_texture_filter)filter,
+								  (enum srt_wrap)wrap);
+				d.pattern = kind == 0 ? SRT_PATTERN_IMAGE
+					    : kind == 1 ? SRT_PATTERN_CHECKER : SRT_PATTERN_GRID;
+				d.uv.scale[0] = 1e10;
+				struct texture *tx = kind == 0 ? texture_create(&d, px, NULL)
+						     : kind == 3 ? texture_create_target(&tg, NULL)
+								 : texture_create(&d, NULL, NULL);
+				for (size_t i = 0; i < nv; i++)
+					for (size_t j = 0; j < nv; j++) {
+						struct uv_footprint f = {
+							.uv = {vals[i], vals[j]},
+							.a = {vals[j], 0.01},
+							.b = {vals[(i + j) % nv], vals[i]},
+						};
+						bad += !finite_rgb_of(texture_eval(tx, &f));
+					}
+				texture_destroy(tx);
+			}
+	CHECK(bad == 0);
+	texture_pixels_destroy(px);
+}
+
 const struct test_case tests_texture[] = {
 	{"checker_point_values", checker_point_values},
 	{"grid_point_values", grid_point_values},
@@ -924,5 +968,6 @@ const struct test_case tests_texture[] = {
 	{"bad_images_are_refused", bad_images_are_refused},
 	{"target_corners_and_print", target_corners_and_print},
 	{"target_box_is_exact", target_box_is_exact},
+	{"odd_lookups_stay_finite", odd_lookups_stay_finite},
 	{NULL, NULL},
 };

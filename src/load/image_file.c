@@ -158,7 +158,8 @@ static void decode_child(int fd, void *argp)
 			pixels = stbi_load_from_memory(buf, (int)n, &dw, &dh, &dc, 3);
 		}
 		if (!pixels)
-			error_fail(&err, SRT_ERR_PARSE, "%s: cannot decode the image (stb_image: %s)", a->name,
+			error_fail(&err, SRT_ERR_PARSE, "%s: cannot decode the image (stb_image: %s)",
+				   a->name,
 				   stbi_failure_reason() ? stbi_failure_reason() : "unknown");
 		else if (dw != w || dh != hh) {
 			pixels = NULL;

@@ -38,7 +38,10 @@
  * clipped to the squares, over the unclipped width.
  *
  * A box of zero width in an axis reads that axis's value at the point:
- * the look-up of NEAREST and BILINEAR, the unfiltered baseline. */
+ * the look-up of NEAREST and BILINEAR, the unfiltered baseline.
+ *
+ * The patterns fill the whole plane, so the wrap modes (which bring an
+ * image's [0, 1) square back) leave them as they are. */
 #include <math.h>
 
 #include "shade/texture_impl.h"
