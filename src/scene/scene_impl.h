@@ -17,6 +17,14 @@ struct object {
 	struct shape_desc shape; /* as given, its mesh owned */
 };
 
+struct texture;
+struct texture_cache;
+/* a calibration target's board (srt_scene_add_target), for its corners */
+struct scene_target {
+	int object;
+	struct srt_target target;
+};
+
 struct srt_scene {
 	struct srt_material *materials;
 	size_t nmaterials, cap_materials;
@@ -49,13 +57,6 @@ struct srt_scene {
 	size_t nwarnings, cap_warnings;
 	struct scene_target *targets;
 	size_t ntargets, cap_targets;
-};
-
-struct texture;
-struct texture_cache;
-struct scene_target {
-	int object;
-	struct srt_target target;
 };
 
 /* The texture of id (>= 1) for the tracer; NULL for 0 (none) and any id
