@@ -380,8 +380,9 @@ struct ramp {
 static struct adaptive_sample ramp_trace(void *ctx, int x, int y)
 {
 	struct ramp *r = ctx;
-	struct adaptive_sample s = {{x * 0.01, y * 0.02, 0.5}, x + 2 * y > r->w ? 1 : 0, 1,
-				    true};
+	struct adaptive_sample s = {.color = {x * 0.01, y * 0.02, 0.5},
+				    .object = x + 2 * y > r->w ? 1 : 0, .lights = 1,
+				    .valid = true};
 	double dx = x + 0.5 - r->w / 2.0, dy = y + 0.5 - r->h / 2.0;
 	s.valid = dx * dx + dy * dy <= 0.2 * r->w * r->w;
 	if (!s.valid)

@@ -1028,7 +1028,8 @@ struct srt_work_estimate {
 	double rays_per_primary; /* bound on the rays of one ray tree, shadow rays apart */
 	int depth;               /* deepest level a branch can reach (primary: 0) */
 	double branching;        /* most children of one hit (0, 1 or 2) */
-	double ray_tests;        /* primary_rays x rays_per_primary x (1 + lights) */
+	double ray_tests;        /* primary_rays x rays_per_primary x (1 + shadow
+				    rays a hit: 1 a point light, samples an area one) */
 };
 SRT_API bool srt_render_estimate(const struct srt_scene *scene,
 				 const struct srt_render_settings *settings,

@@ -52,7 +52,7 @@ static bool similar(struct adaptive_tile *t, const struct adaptive_sample *c[4],
 	double worst = 0.0;
 	for (int k = 1; k < 4; k++) {
 		if (c[k]->object != c[0]->object || c[k]->lights != c[0]->lights ||
-		    c[k]->valid != c[0]->valid)
+		    c[k]->partial != c[0]->partial || c[k]->valid != c[0]->valid)
 			return false;
 		for (int j = 0; j < k; j++)
 			worst = fmax(worst, max_diff(c[k]->color, c[j]->color));

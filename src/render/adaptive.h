@@ -1,7 +1,9 @@
 /* Adaptive subsampling (thesis 3.4.1): the image is cut into 8 x 8
  * blocks on a grid fixed to the image; a block's corner pixels are
  * traced, and when they are similar — the same object, the same lights
- * visible, colours within a threshold, and the camera giving all or none
+ * visible (each light lit, unlit, or for an area light partly lit: a
+ * penumbra's corner never blends with a lit or an umbra's one as if it
+ * were either), colours within a threshold, and the camera giving all or none
  * of the block's pixels a ray — the block's pixels are interpolated
  * bilinearly from them; otherwise the block splits into four and each is
  * tried again, down to single pixels. A block owns its pixels up to, not
@@ -24,6 +26,9 @@ struct adaptive_sample {
 	int object;      /* -1: no hit */
 	uint64_t lights; /* bit per light that lit the hit */
 	bool valid;      /* the camera gave it a ray */
+	/* bit per area light that lit the hit in part (its penumbra): a
+	 * corner in a penumbra is neither lit nor unlit by that light */
+	uint64_t partial;
 };
 
 /* How the caller traces a pixel's centre, and asks whether it has a ray. */

@@ -22,8 +22,9 @@
  *   N = sum_{d=0}^{D'} min(B^d, S^d / m),  D' = min(max_depth, D)
  * rays (m = 0: the min is B^d, and with B = 2 the tree doubles each level,
  * N = 2^(D'+1) - 1: 3.7e19 at depth 64), and each ray that hits sends at
- * most one shadow ray a light: the ray tests are at most
- *   primaries * N * (1 + lights).
+ * most one shadow ray a point light and samples an area light: the ray
+ * tests are at most
+ *   primaries * N * (1 + shadow rays a hit).
  * The bound is the worst case: it assumes every ray hits the scene's most
  * branching material. On the thesis scene it is about 90 times the rays
  * actually traced (docs/rendering.md). */
@@ -31,6 +32,7 @@
 
 #include "core/error.h"
 #include "scene/scene_impl.h"
+#include "shade/light.h"
 
 bool srt_render_estimate(const struct srt_scene *scene, const struct srt_render_settings *st,
 			 struct srt_work_estimate *out, struct srt_error *err)
@@ -73,6 +75,10 @@ bool srt_render_estimate(const struct srt_scene *scene, const struct srt_render_
 		level *= branching;
 		weight *= sum;
 	}
+	/* a hit sends one shadow ray a point light, samples an area light */
+	double shadow = 0.0;
+	for (size_t k = 0; k < scene->nlights; k++)
+		shadow += light_sample_count(&scene->lights[k]);
 	int samples = st->adaptive > 0.0 || st->samples < 1 ? 1 : st->samples;
 	double pixels = (double)st->width * (double)st->height;
 	/* the ground truth traces one more ray through each pixel's centre */
@@ -82,7 +88,7 @@ bool srt_render_estimate(const struct srt_scene *scene, const struct srt_render_
 		.rays_per_primary = rays,
 		.depth = depth,
 		.branching = branching,
-		.ray_tests = primary * rays * (1.0 + (double)scene->nlights),
+		.ray_tests = primary * rays * (1.0 + shadow),
 	};
 	return true;
 }

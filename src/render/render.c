@@ -110,7 +110,7 @@ static void render_pixel(struct worker *w, int x, int y)
 static struct adaptive_sample adaptive_trace(void *ctx, int x, int y)
 {
 	struct worker *w = ctx;
-	struct adaptive_sample s = {background(w->job), -1, 0, false};
+	struct adaptive_sample s = {.color = background(w->job), .object = -1};
 	struct ray r;
 	if (!camera_generate(w->job->cam, x + 0.5, y + 0.5, 0.5, 0.5, &r))
 		return s;
@@ -118,6 +118,7 @@ static struct adaptive_sample adaptive_trace(void *ctx, int x, int y)
 	s.color = trace_ray(&w->tracer, &r, 0, 1.0);
 	s.object = w->tracer.first_object;
 	s.lights = w->tracer.first_lights;
+	s.partial = w->tracer.first_partial;
 	s.valid = true;
 	return s;
 }

@@ -4,6 +4,7 @@
 
 #include "render/query.h"
 #include "scene/surface.h"
+#include "shade/light.h"
 #include "shade/optics.h"
 #include "shade/phong.h"
 
@@ -37,16 +38,84 @@ static void cache_blocker(struct tracer *t, size_t light, int object)
 			    ? object : -1;
 }
 
-/* Steps 3-4: one shadow ray per light, Phong from the unoccluded ones. */
+/* Does the segment sr reach light k? The shadow cache first, then the
+ * hierarchy; pass is what comes through (coloured glass filters it). */
+static bool shadow_passes(struct tracer *t, size_t k, const struct ray *sr, struct rgb *pass)
+{
+	t->shadow_rays++;
+	if (cached_blocker_stops(t, k, sr))
+		return false;
+	int blocker;
+	*pass = scene_shadow(t->scene, sr, t->mode, &blocker);
+	if (pass->r <= 0.0 && pass->g <= 0.0 && pass->b <= 0.0) {
+		cache_blocker(t, k, blocker);
+		return false;
+	}
+	return true;
+}
+
+/* An area light: a shadow ray to each of its samples (shade/light.h), each
+ * a point light of the sample's weight for Phong. The segment stops just
+ * short of the light's surface, so that a surface the light lies on (a
+ * panel on a ceiling) does not shadow it. A light some of whose samples
+ * were blocked and some not is marked partial: adaptive subsampling must
+ * not take a penumbra's corner for a lit or an unlit one. */
+static struct rgb shade_area_light(struct tracer *t, size_t k, const struct surface *sf,
+				   const struct srt_material *m, struct rgb surface,
+				   struct vec3 n, struct vec3 ng, struct vec3 v, double eps,
+				   uint64_t *lit, uint64_t *partial)
+{
+	const struct srt_light *L = &t->scene->lights[k];
+	struct rgb sum = rgb(0, 0, 0);
+	struct light_sampler ls;
+	if (!light_sampler_init(&ls, L, k, sf->point))
+		return sum;
+	struct rgb color = to_rgb(L->color);
+	int passed = 0, blocked = 0;
+	for (int i = 0; i < ls.n; i++) {
+		struct light_sample smp;
+		if (!light_sample(&ls, i, &smp) || !(smp.dist > eps))
+			continue;
+		struct vec3 l = smp.dir;
+		if (v3_dot(l, n) <= 0.0 || v3_dot(l, ng) <= 0.0)
+			continue; /* this part of the light is below the horizon */
+		struct vec3 origin = ray_offset_origin(sf->point, ng, l, eps);
+		struct vec3 end = v3_madd(sf->point, l, smp.dist);
+		double tmax = smp.dist - ray_offset_eps(end, origin);
+		struct ray sr = {origin, l, 0.0, tmax};
+		struct rgb pass;
+		if (!shadow_passes(t, k, &sr, &pass)) {
+			blocked++;
+			continue;
+		}
+		passed++;
+		struct rgb light = rgb_mul(rgb_scale(color, smp.weight), pass);
+		sum = rgb_add(sum, phong_light(m, surface, n, l, v, light));
+	}
+	uint64_t bit = (uint64_t)1 << (k < 63 ? k : 63);
+	if (passed)
+		*lit |= bit;
+	if (passed && blocked)
+		*partial |= bit;
+	return sum;
+}
+
+/* Steps 3-4: one shadow ray per point light, Phong from the unoccluded
+ * ones; area lights through shade_area_light. */
 static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 			       const struct srt_material *m, struct rgb surface,
 			       struct vec3 n, struct vec3 ng, struct vec3 v, double eps,
-			       uint64_t *lit)
+			       uint64_t *lit, uint64_t *partial)
 {
 	const struct srt_scene *s = t->scene;
 	struct rgb sum = rgb(0, 0, 0);
 	for (size_t k = 0; k < s->nlights; k++) {
 		const struct srt_light *L = &s->lights[k];
+		if (L->shape != SRT_LIGHT_POINT) {
+			sum = rgb_add(sum, shade_area_light(t, k, sf, m, surface, n, ng, v, eps,
+							    lit, partial));
+			continue;
+		}
 		struct vec3 to = v3_sub(v3(L->position.x, L->position.y, L->position.z),
 					sf->point);
 		double dist = v3_len(to);
@@ -57,15 +126,9 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 			continue; /* light behind the surface: no shadow ray needed */
 		/* the segment ends at the light: occluders beyond it do not count */
 		struct ray sr = {ray_offset_origin(sf->point, ng, l, eps), l, 0.0, dist};
-		t->shadow_rays++;
-		if (cached_blocker_stops(t, k, &sr))
+		struct rgb pass;
+		if (!shadow_passes(t, k, &sr, &pass))
 			continue;
-		int blocker;
-		struct rgb pass = scene_shadow(s, &sr, t->mode, &blocker);
-		if (pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0) {
-			cache_blocker(t, k, blocker);
-			continue;
-		}
 		*lit |= (uint64_t)1 << (k < 63 ? k : 63);
 		double k_int = L->intensity;
 		if (L->falloff == SRT_FALLOFF_INVERSE_SQUARE)
@@ -112,6 +175,7 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 	if (depth == 0) {
 		t->first_object = -1;
 		t->first_lights = 0;
+		t->first_partial = 0;
 	}
 	if (!scene_intersect(s, r, &h, t->mode))
 		return to_rgb(t->settings->background); /* step 2 */
@@ -132,10 +196,12 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 	struct vec3 v = v3_neg(r->dir);
 
 	struct rgb color = phong_ambient(m, surface, to_rgb(t->settings->ambient));
-	uint64_t lit = 0;
-	color = rgb_add(color, shade_lights(t, &sf, m, surface, n, ng, v, eps, &lit));
-	if (depth == 0)
+	uint64_t lit = 0, partial = 0;
+	color = rgb_add(color, shade_lights(t, &sf, m, surface, n, ng, v, eps, &lit, &partial));
+	if (depth == 0) {
 		t->first_lights = lit;
+		t->first_partial = partial;
+	}
 
 	if (depth >= t->settings->max_depth) /* step 5 */
 		return saturate(color);

@@ -17,9 +17,11 @@ struct tracer {
 	uint64_t secondary_rays, shadow_rays;
 	/* What the last primary ray (depth 0) met, for adaptive subsampling's
 	 * "same object, same lights" test: the object id (-1: none) and a
-	 * bit per light that lit the hit (lights past 64 share bit 63). */
+	 * bit per light that lit the hit (lights past 64 share bit 63), and
+	 * a bit per area light that lit it in part (some shadow rays
+	 * blocked, some not: the hit is in its penumbra). */
 	int first_object;
-	uint64_t first_lights;
+	uint64_t first_lights, first_partial;
 	/* per light, the opaque sphere or board that last stopped a shadow
 	 * ray to it (-1: none); starts all -1 (tracer_init) */
 	int blocker[TRACER_SHADOW_CACHE];

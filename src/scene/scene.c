@@ -4,6 +4,7 @@
 #include "accel/bvh.h"
 #include "core/error.h"
 #include "scene/scene_impl.h"
+#include "shade/light.h"
 
 struct srt_pivot srt_pivot_identity(void)
 {
@@ -264,6 +265,42 @@ int scene_add_materials(struct srt_scene *s, const struct srt_material *m, size_
 	return (int)saved;
 }
 
+/* The shape and an area light's own fields; a point light ignores them
+ * (callers from before area lights leave them zero or anything). */
+static bool area_light_valid(const struct srt_light *l, struct srt_error *err)
+{
+	if (l->shape != SRT_LIGHT_POINT && l->shape != SRT_LIGHT_SPHERE &&
+	    l->shape != SRT_LIGHT_RECT)
+		return error_fail_field(err, SRT_ERR_INVALID, "shape", "unknown value");
+	if (l->shape == SRT_LIGHT_POINT)
+		return true;
+	if (l->samples < 0 || l->samples > LIGHT_MAX_SAMPLES)
+		return error_fail_field(err, SRT_ERR_INVALID, "samples",
+				"must be 0 (for %d) or 1 to %d, got %d",
+				LIGHT_DEFAULT_SAMPLES, LIGHT_MAX_SAMPLES, l->samples);
+	if (l->shape == SRT_LIGHT_SPHERE) {
+		if (!isfinite(l->radius) || l->radius <= 0 || l->radius > SRT_MAX_COORD)
+			return error_fail_field(err, SRT_ERR_INVALID, "radius",
+					"must be a finite number > 0, at most %g, got %g",
+					SRT_MAX_COORD, l->radius);
+		return true;
+	}
+	struct vec3 u = {l->edge_u.x, l->edge_u.y, l->edge_u.z};
+	struct vec3 v = {l->edge_v.x, l->edge_v.y, l->edge_v.z};
+	if (!coord_ok(u) || !(v3_maxabs(u) > 0))
+		return error_fail_field(err, SRT_ERR_INVALID, "edge_u",
+				"must be finite, non-zero, within +-%g", SRT_MAX_COORD);
+	if (!coord_ok(v) || !(v3_maxabs(v) > 0))
+		return error_fail_field(err, SRT_ERR_INVALID, "edge_v",
+				"must be finite, non-zero, within +-%g", SRT_MAX_COORD);
+	/* |u x v| = |u| |v| sin(angle); lengths near 1e-160 underflow the
+	 * product, which then refuses them too (no area to emit from) */
+	if (!(v3_len(v3_cross(u, v)) > LIGHT_MIN_EDGE_SIN * v3_len(u) * v3_len(v)))
+		return error_fail_field(err, SRT_ERR_INVALID, "edge_v",
+				"must not be parallel to edge_u");
+	return true;
+}
+
 int srt_scene_add_light(struct srt_scene *s, const struct srt_light *l,
 			struct srt_error *err)
 {
@@ -286,6 +323,8 @@ int srt_scene_add_light(struct srt_scene *s, const struct srt_light *l,
 		error_fail_field(err, SRT_ERR_INVALID, "falloff", "unknown value");
 		return -1;
 	}
+	if (!area_light_valid(l, err))
+		return -1;
 	if (s->nlights >= INT32_MAX ||
 	    !grow((void **)&s->lights, &s->cap_lights, s->nlights, sizeof *s->lights)) {
 		error_fail(err, SRT_ERR_NOMEM, "out of memory adding a light");
