@@ -20,6 +20,7 @@
 	X(bvh)        \
 	X(json)       \
 	X(tracer)     \
+	X(area_light) \
 	X(render)     \
 	X(sampling)   \
 	X(truth)      \

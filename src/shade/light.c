@@ -114,13 +114,49 @@ bool light_sampler_init(struct light_sampler *ls, const struct srt_light *L, siz
 	return true;
 }
 
+/* Where sample i falls in the unit square [0, 1]^2 of the light's two
+ * parameters (a, b): in row i / n_b, column i % n_b of the n_a x n_b
+ * strata, uniform in its stratum (so the estimate is unbiased).
+ *
+ * A sphere (a = (1 - cos theta) / (1 - cos alpha), b = phi / 2 pi) ties
+ * the jitters so that the estimate is exact for any function linear in
+ * a and in cos, sin of 2 pi b — the receiver's cosine wherever the whole
+ * cap is above its horizon, so that unshadowed points are noise-free:
+ *  - a: one jitter a row, rows r and n_a - 1 - r taking j and 1 - j, so
+ *    that the a of each pair average to 1/2 (an odd n_a's middle row has
+ *    its own jitter: exactness needs an even n_a, n = 4, 8, 16, 64, ...);
+ *  - b: one shift a row, the row's n_b samples evenly spaced by 1 / n_b
+ *    (a rotated grid, apt for the periodic phi), so that their cos and
+ *    sin of 2 pi b sum to 0 for n_b >= 2.
+ * A rectangle's integrand (cos cos / d^2) is smooth but not periodic: an
+ * independent jitter a stratum (the classic stratified estimate, error of
+ * order n^-1 for a smooth integrand in two dimensions). */
+static void stratum_point(const struct light_sampler *ls, int i, double *xa, double *xb)
+{
+	int row = i / ls->n_b, col = i % ls->n_b;
+	double ja, jb;
+	if (ls->shape == SRT_LIGHT_SPHERE) {
+		int mirror = ls->n_a - 1 - row;
+		int pair = row < mirror ? row : mirror;
+		uint64_t ha = mix64(ls->seed ^ mix64((uint64_t)pair));
+		uint64_t hb = mix64(ls->seed ^ mix64((uint64_t)row + 0x8000000000000000u));
+		ja = (double)(ha >> 11) * 0x1p-53;
+		if (row > mirror)
+			ja = 1.0 - ja;
+		jb = (double)(hb >> 11) * 0x1p-53;
+	} else {
+		uint64_t h = mix64(ls->seed ^ mix64((uint64_t)i));
+		ja = (double)(h >> 32) * 0x1p-32;
+		jb = (double)(h & 0xffffffffu) * 0x1p-32;
+	}
+	*xa = ((double)row + ja) / ls->n_a;
+	*xb = ((double)col + jb) / ls->n_b;
+}
+
 bool light_sample(const struct light_sampler *ls, int i, struct light_sample *out)
 {
-	uint64_t h = mix64(ls->seed ^ mix64((uint64_t)i));
-	/* two 32-bit uniforms in [0, 1), one for each dimension of the
-	 * stratum (row i / n_b, column i % n_b) */
-	double xa = ((double)(i / ls->n_b) + (double)(h >> 32) * 0x1p-32) / ls->n_a;
-	double xb = ((double)(i % ls->n_b) + (double)(h & 0xffffffffu) * 0x1p-32) / ls->n_b;
+	double xa, xb;
+	stratum_point(ls, i, &xa, &xb);
 	if (ls->shape == SRT_LIGHT_SPHERE) {
 		/* uniform in solid angle: 1 - cos theta uniform in
 		 * [0, 1 - cos alpha] (or [0, 2] from inside), phi in [0, 2 pi) */
