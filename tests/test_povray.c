@@ -19,8 +19,17 @@
  * centres (tracepixel.cpp moves to the centre) as we do; the centroid
  * differences below would show a half-pixel offset as 0.5.
  *
+ * Soft shadows: POV-Ray's rectangular area light (a grid of point
+ * lights, made a cosine emitter of inverse-square falloff) against our
+ * rectangle light, image against image (rect_light_matches_povray_area_light
+ * states the model and the tolerances). Its circular, oriented area light
+ * is no match for our sphere: its grid is squeezed onto a disc
+ * (lighting.cpp's square-to-circle map), not uniform in area or solid
+ * angle.
+ *
  * Skipped, not passed, when povray is not on PATH. */
 #include <math.h>
+#include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -351,10 +360,199 @@ static void fisheye_matches_equidistant(void)
 	labels_free(&b);
 }
 
+/* Soft shadows. POV-Ray's area light is an n x n grid of point lights
+ * spanning its axes edge to edge (lighting.cpp: axis * (j / (n - 1) -
+ * 0.5)), each of colour / n^2; with area_illumination each grid light
+ * shades with its own direction; a spotlight of radius -90, falloff 90,
+ * tightness 1 weights each grid light by the cosine between its ray and
+ * point_at (pow(cos, tightness), no smoothing below the radius), and
+ * fade_power 2 over a fade_distance f attenuates by 2 / (1 + (d / f)^2) =
+ * (2 f^2 / d^2)(1 - O(f^2 / d^2)). With f = 1e-3 and colour I / (2 f^2)
+ * each grid light gives (I / n^2) cos_light / d^2: our rectangle's
+ * samples (falloff inverse square, one-sided cosine emitter), at the
+ * centres of its n x n strata when our edges are POV-Ray's times
+ * n / (n - 1). Both then estimate the same integral: POV-Ray by the
+ * midpoint rule, we with a jitter a stratum. No `adaptive` (POV-Ray then
+ * tests every grid light; `adaptive 0` would start from the corners and
+ * may skip the rest) and no `jitter` (its jitter is random each run).
+ *
+ * Reading: 16-bit PNG with File_Gamma 1.0 (gAMA 1.0: linear values). */
+static float *povray_render16(const char *scene, int w, int h)
+{
+	char dir[512], pov[600], png[600], cmd[2400];
+	snprintf(dir, sizeof dir, "%s/povray-XXXXXX", test_build_dir());
+	if (!CHECK(mkdtemp(dir) != NULL))
+		return NULL;
+	snprintf(pov, sizeof pov, "%s/scene.pov", dir);
+	snprintf(png, sizeof png, "%s/scene.png", dir);
+	FILE *f = fopen(pov, "w");
+	if (!CHECK(f != NULL))
+		return NULL;
+	fputs(scene, f);
+	fclose(f);
+	snprintf(cmd, sizeof cmd,
+		 "cd '%s' && povray +W%d +H%d -A -D +FN16 File_Gamma=1.0 +Oscene.png scene.pov "
+		 ">povray.log 2>&1", dir, w, h);
+	float *out = NULL;
+	png_image img = {.version = PNG_IMAGE_VERSION};
+	if (CHECK(system(cmd) == 0) && CHECK(png_image_begin_read_from_file(&img, png))) {
+		img.format = PNG_FORMAT_LINEAR_RGB;
+		uint16_t *buf = malloc(PNG_IMAGE_SIZE(img));
+		if (CHECK(buf && img.width == (unsigned)w && img.height == (unsigned)h) &&
+		    CHECK(png_image_finish_read(&img, NULL, buf, 0, NULL))) {
+			out = malloc(sizeof *out * 3 * w * h);
+			for (int k = 0; out && k < 3 * w * h; k++)
+				out[k] = buf[k] / 65535.0f;
+		}
+		png_image_free(&img);
+		free(buf);
+	}
+	if (!out) {
+		fprintf(stderr, "  povray failed; see %s/povray.log\n", dir);
+		return NULL;
+	}
+	char log[600];
+	snprintf(log, sizeof log, "%s/povray.log", dir);
+	remove(log);
+	remove(png);
+	remove(pov);
+	rmdir(dir);
+	return out;
+}
+
+/* Our half of the cross-check: a white board, a black sphere occluder
+ * (with_occluder), the rectangle light at (0, 20, 0) emitting down, seen
+ * from above through the plain camera. */
+static struct srt_image *area_light_ours(bool with_occluder, double I, double edge, int n,
+					 const struct srt_camera_desc *cam, int w, int h)
+{
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material m = srt_material_default();
+	m.color = (struct srt_color){1, 1, 1};
+	m.ambient = 0;
+	m.diffuse = 1;
+	int white = srt_scene_add_material(s, &m, NULL);
+	m.diffuse = 0;
+	int black = srt_scene_add_material(s, &m, NULL);
+	struct srt_pivot pv = srt_pivot_identity();
+	srt_scene_add_board(s, 24, 24, white, &pv, NULL);
+	if (with_occluder)
+		srt_scene_add_sphere(s, (struct srt_vec3){-0.3, 18, 0.2}, 0.35, black, NULL, NULL);
+	/* edges x and z: x cross z = -y, emitting down */
+	struct srt_light L = {.position = {0, 20, 0}, .color = {1, 1, 1}, .intensity = I,
+			      .falloff = SRT_FALLOFF_INVERSE_SQUARE, .shape = SRT_LIGHT_RECT,
+			      .edge_u = {edge, 0, 0}, .edge_v = {0, 0, edge}, .samples = n * n};
+	CHECK(srt_scene_add_light(s, &L, NULL) == 0);
+	CHECK(srt_scene_commit(s, NULL));
+	struct srt_render_settings st = srt_scene_settings(s);
+	st.width = w;
+	st.height = h;
+	st.max_depth = 0;
+	st.background = (struct srt_color){0, 0, 0};
+	st.ambient = (struct srt_color){0, 0, 0};
+	st.threads = 2;
+	struct srt_image *img = test_render(s, cam, &st, NULL, NULL);
+	srt_scene_destroy(s);
+	return img;
+}
+
+/* A 0.5 x 0.5 light 20 above a board, a sphere of radius 0.35 2 below
+ * the light: the light subtends 1.4 degrees, so its integrand
+ * g = cos_light cos / d^2 varies by at most 3.5% over it from any board
+ * point in view, while the occluder so near the light spreads the
+ * penumbra over 4.5 units (54 pixels).
+ *
+ * Where no sample of either is blocked the two images must agree to
+ * 0.2% + 2/65535: a jittered and a midpoint estimate of a smooth
+ * integrand (both within 1e-4 here), the 16-bit file's rounding.
+ *
+ * In the penumbra POV-Ray (measured, and as its code reads) multiplies
+ * the unoccluded sum by the share of grid lights unblocked, where we sum
+ * the unblocked samples' own weights: with k of N unblocked the two
+ * differ by I (k/N)(1 - k/N)(g_max - g_min) <= 3.5% / 4 = 0.9% of the
+ * value. And the two sample sets see the occluder's edge differently:
+ * its silhouette on the light (a circle of radius 0.39 over the 0.5
+ * square) crosses about 30 of the 256 strata, each off by a fraction
+ * about uniform in (-1/2, 1/2) of 1/256: sigma = sqrt(30 / 12) / 256 =
+ * 0.6% of the value for one image, 0.9% for the difference. We ask: the
+ * penumbra's RMS within 2% (2 sigma plus the model's 0.9% at most) and
+ * every pixel within 8% of the unoccluded value (measured: RMS 0.7%,
+ * largest 3.4%, PSNR 44.5 dB). */
+static void rect_light_matches_povray_area_light(void)
+{
+	if (!have_povray()) {
+		test_skip("povray not installed");
+		return;
+	}
+	const int w = 96, h = 96, n = 16;
+	const double I = 200, fade = 1e-3;
+	struct srt_camera_desc cam = {.kind = SRT_CAMERA_PLAIN, .position = {-3, 25, 0},
+				      .look_at = {-3, 0, 0}, .up = {0, 0, -1},
+				      .real_width = 12, .real_height = 12};
+	/* our strata's centres are POV-Ray's grid: edges 0.5 n / (n - 1) */
+	double edge = 0.5 * n / (n - 1.0);
+	struct srt_image *ours = area_light_ours(true, I, edge, n, &cam, w, h);
+	struct srt_image *open = area_light_ours(false, I, edge, n, &cam, w, h);
+	char scene[2048];
+	snprintf(scene, sizeof scene,
+		 "#version 3.7;\n"
+		 "global_settings { assumed_gamma 1.0 ambient_light 0 }\n"
+		 "background { rgb 0 }\n"
+		 "camera { orthographic location <-3, 25, 0> sky <0, 0, 1> right x*12 up y*12 "
+		 "look_at <-3, 0, 0> }\n"
+		 "box { <-12, -1, -12>, <12, 0, 12> pigment { rgb 1 } "
+		 "finish { ambient 0 diffuse 1 specular 0 phong 0 } }\n"
+		 "sphere { <-0.3, 18, -0.2>, 0.35 pigment { rgb 0 } "
+		 "finish { ambient 0 diffuse 0 specular 0 phong 0 } }\n"
+		 "light_source { <0, 20, 0> color rgb %.17g\n"
+		 "  spotlight point_at <0, 19, 0> radius -90 falloff 90 tightness 1\n"
+		 "  area_light <0.5, 0, 0>, <0, 0, 0.5>, %d, %d area_illumination on\n"
+		 "  fade_distance %g fade_power 2 }\n",
+		 I / (2 * fade * fade), n, n, fade);
+	float *pov = povray_render16(scene, w, h);
+	if (CHECK(ours && open) && pov) {
+		const double lsb = 1.0 / 65535;
+		double peak = 0, sq = 0, pen_sq = 0, pen_worst = 0, lit_worst = 0;
+		int lit = 0, pen = 0, black = 0;
+		for (int y = 0; y < h; y++)
+			for (int x = 0; x < w; x++) {
+				double a = srt_image_pixel(ours, x, y).g;
+				double e = srt_image_pixel(open, x, y).g;
+				double b = pov[3 * (y * w + x) + 1];
+				peak = fmax(peak, a);
+				sq += (a - b) * (a - b);
+				if (a == 0 && b <= 2 * lsb) { /* the black occluder, the umbra */
+					black++;
+				} else if (a >= e * (1 - 1e-6) && b >= e * (1 - 2e-3) - 2 * lsb) {
+					lit++;
+					CHECK(fabs(a - b) <= 2e-3 * e + 2 * lsb);
+					lit_worst = fmax(lit_worst, fabs(a - b) / e);
+				} else {
+					pen++;
+					CHECK(fabs(a - b) <= 0.08 * e);
+					pen_worst = fmax(pen_worst, fabs(a - b) / e);
+					pen_sq += (a - b) * (a - b) / (e * e);
+				}
+			}
+		double pen_rms = pen ? sqrt(pen_sq / pen) : 0;
+		CHECK(pen_rms <= 0.02);
+		CHECK(lit > 1000 && pen > 1000 && black > 20);
+		double psnr = 10 * log10(peak * peak / (sq / (w * h)));
+		printf("     povray rect area light %dx%d: PSNR %.1f dB; %d lit pixels within "
+		       "%.2g, %d penumbra pixels RMS %.3f, largest %.3f of the unoccluded value, "
+		       "%d black in both\n",
+		       n, n, psnr, lit, lit_worst, pen, pen_rms, pen_worst, black);
+	}
+	free(pov);
+	srt_image_destroy(ours);
+	srt_image_destroy(open);
+}
+
 const struct test_case tests_povray[] = {
 	{"perspective_matches_pinhole", perspective_matches_pinhole},
 	{"orthographic_matches_plain", orthographic_matches_plain},
 	{"povray_fisheye_is_equidistant", povray_fisheye_is_equidistant},
 	{"fisheye_matches_equidistant", fisheye_matches_equidistant},
+	{"rect_light_matches_povray_area_light", rect_light_matches_povray_area_light},
 	{NULL, NULL},
 };
