@@ -188,7 +188,8 @@ enum srt_light_shape {
  * radiance is I / (pi r^2) for a sphere and I / area for a rectangle,
  * which emits as cos of the angle to its normal. Shading integrates it
  * with samples shadow rays a point, stratified over the light and the
- * same for every run (docs/scene-format.md). */
+ * same for every run (docs/lights.md). A point light ignores shape's
+ * fields (radius, edges, samples). */
 struct srt_light {
 	struct srt_vec3 position;
 	struct srt_color color;

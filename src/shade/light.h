@@ -23,8 +23,10 @@
  * away the light gives I as a point light of falloff NONE does.
  *
  * The jitter within each stratum is a hash of p's coordinate bits, k and
- * i: a pure function of what is shaded, so images do not depend on the
- * thread count, the tile order or the MPI split. */
+ * i (a sphere's: of its row, light.c's stratum_point): a pure function of
+ * what is shaded, so images do not depend on the thread count, the tile
+ * order or the MPI split. A sphere's estimate is exact, not only
+ * unbiased, wherever its cap is wholly above the receiver's horizon. */
 #ifndef SRT_SHADE_LIGHT_H
 #define SRT_SHADE_LIGHT_H
 
