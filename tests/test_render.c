@@ -88,7 +88,8 @@ static void lit_board_exact_values(void)
 	struct srt_material m = {{1, 1, 1}, 0, 0.5, 0, 1, 0, 0, 1};
 	int mi = srt_scene_add_material(s, &m, NULL);
 	srt_scene_add_board(s, 40, 40, mi, NULL, NULL);
-	struct srt_light l = {{0, 10, 0}, {1, 1, 1}, 100, SRT_FALLOFF_INVERSE_SQUARE};
+	struct srt_light l = {.position = {0, 10, 0}, .color = {1, 1, 1}, .intensity = 100,
+			      .falloff = SRT_FALLOFF_INVERSE_SQUARE};
 	srt_scene_add_light(s, &l, NULL);
 	CHECK(srt_scene_commit(s, NULL));
 	/* 21 x 21 pixels over 21 x 21 units: pixel (x, y) centre sees
@@ -287,7 +288,7 @@ static struct srt_scene *tree_scene(struct srt_material glass, struct srt_materi
 	int mi = srt_scene_add_material(s, &mirror, NULL);
 	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1, gi, NULL, NULL);
 	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 3, mi, NULL, NULL);
-	struct srt_light light = {{0, 2, 0}, {1, 1, 1}, 1, SRT_FALLOFF_NONE};
+	struct srt_light light = {.position = {0, 2, 0}, .color = {1, 1, 1}, .intensity = 1};
 	srt_scene_add_light(s, &light, NULL);
 	return s;
 }

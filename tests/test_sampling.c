@@ -340,7 +340,7 @@ static void adaptive_splits_where_the_lights_differ(void)
 	struct srt_material m = srt_material_default();
 	int mi = srt_scene_add_material(s, &m, NULL);
 	srt_scene_add_board(s, 20, 20, mi, NULL, NULL);
-	struct srt_light L = {{0, 10, 0}, {1, 1, 1}, 1.0, SRT_FALLOFF_NONE};
+	struct srt_light L = {.position = {0, 10, 0}, .color = {1, 1, 1}, .intensity = 1.0};
 	srt_scene_add_light(s, &L, NULL);
 	CHECK(srt_scene_commit(s, NULL));
 	struct srt_camera_desc c = {.kind = SRT_CAMERA_PLAIN, .position = {0, 5, 0},

@@ -144,7 +144,7 @@ static void bad_values_are_refused(void)
 	struct srt_material m = srt_material_default();
 	m.ior = 0;
 	CHECK(srt_scene_add_material(s, &m, &err) == -1 && strstr(err.message, "ior"));
-	struct srt_light l = {{0, 0, 0}, {1, 1, 1}, -2, SRT_FALLOFF_NONE};
+	struct srt_light l = {.position = {0, 0, 0}, .color = {1, 1, 1}, .intensity = -2};
 	CHECK(srt_scene_add_light(s, &l, &err) == -1 && strstr(err.message, "intensity"));
 	CHECK(srt_scene_object_count(s) == 0 && srt_scene_light_count(s) == 0);
 	srt_scene_destroy(s);

@@ -149,7 +149,7 @@ static void occluder_beyond_the_light_casts_no_shadow(void)
 		srt_scene_add_board(s, 10, 10, mi, NULL, NULL);
 		double y = between ? 2.5 : 9.0;
 		srt_scene_add_sphere(s, (struct srt_vec3){0, y, 0}, 1, mi, NULL, NULL);
-		struct srt_light l = {{0, 5, 0}, {1, 1, 1}, 1, SRT_FALLOFF_NONE};
+		struct srt_light l = {.position = {0, 5, 0}, .color = {1, 1, 1}, .intensity = 1};
 		srt_scene_add_light(s, &l, NULL);
 		/* look from the side at the point under the light, (0, 0, 0),
 		 * past the sphere (x = 0, y 1.5..3.5) */
