@@ -2,9 +2,10 @@
 
 #include <float.h>
 
+#include "render/area_light.h"
 #include "render/query.h"
+#include "render/shadow_cache.h"
 #include "scene/surface.h"
-#include "shade/light.h"
 #include "shade/optics.h"
 #include "shade/phong.h"
 
@@ -13,95 +14,9 @@ static struct rgb to_rgb(struct srt_color c)
 	return rgb(c.r, c.g, c.b);
 }
 
-/* Does the opaque sphere or board that last stopped a shadow ray to this
- * light stop this one too? Neighbouring points are mostly shadowed by the
- * same object, and one exact test then replaces a walk of the hierarchy.
- * The answer is the hierarchy's own (any opaque crossing gives 0), so the
- * image does not depend on what the cache held. */
-static bool cached_blocker_stops(const struct tracer *t, size_t light, const struct ray *sr)
-{
-	if (light >= TRACER_SHADOW_CACHE || t->blocker[light] < 0)
-		return false;
-	struct tri_hit th;
-	return shape_prim_intersect(&t->scene->shapes[t->blocker[light]], 0, sr, NULL, &th);
-}
-
-/* Remembers an opaque sphere or board that stopped a shadow ray. */
-static void cache_blocker(struct tracer *t, size_t light, int object)
-{
-	if (light >= TRACER_SHADOW_CACHE)
-		return;
-	const struct srt_scene *s = t->scene;
-	/* a single primitive: the cache tests it alone (primitive 0) */
-	t->blocker[light] = object >= 0 && !shape_has_triangles(&s->shapes[object]) &&
-			    s->materials[s->objects[object].material].transparency <= 0.0
-			    ? object : -1;
-}
-
-/* Does the segment sr reach light k? The shadow cache first, then the
- * hierarchy; pass is what comes through (coloured glass filters it). */
-static bool shadow_passes(struct tracer *t, size_t k, const struct ray *sr, struct rgb *pass)
-{
-	t->shadow_rays++;
-	if (cached_blocker_stops(t, k, sr))
-		return false;
-	int blocker;
-	*pass = scene_shadow(t->scene, sr, t->mode, &blocker);
-	if (pass->r <= 0.0 && pass->g <= 0.0 && pass->b <= 0.0) {
-		cache_blocker(t, k, blocker);
-		return false;
-	}
-	return true;
-}
-
-/* An area light: a shadow ray to each of its samples (shade/light.h), each
- * a point light of the sample's weight for Phong. The segment stops just
- * short of the light's surface, so that a surface the light lies on (a
- * panel on a ceiling) does not shadow it. A light some of whose samples
- * were blocked and some not is marked partial: adaptive subsampling must
- * not take a penumbra's corner for a lit or an unlit one. */
-static struct rgb shade_area_light(struct tracer *t, size_t k, const struct surface *sf,
-				   const struct srt_material *m, struct rgb surface,
-				   struct vec3 n, struct vec3 ng, struct vec3 v, double eps,
-				   uint64_t *lit, uint64_t *partial)
-{
-	const struct srt_light *L = &t->scene->lights[k];
-	struct rgb sum = rgb(0, 0, 0);
-	struct light_sampler ls;
-	if (!light_sampler_init(&ls, L, k, sf->point))
-		return sum;
-	struct rgb color = to_rgb(L->color);
-	int passed = 0, blocked = 0;
-	for (int i = 0; i < ls.n; i++) {
-		struct light_sample smp;
-		if (!light_sample(&ls, i, &smp) || !(smp.dist > eps))
-			continue;
-		struct vec3 l = smp.dir;
-		if (v3_dot(l, n) <= 0.0 || v3_dot(l, ng) <= 0.0)
-			continue; /* this part of the light is below the horizon */
-		struct vec3 origin = ray_offset_origin(sf->point, ng, l, eps);
-		struct vec3 end = v3_madd(sf->point, l, smp.dist);
-		double tmax = smp.dist - ray_offset_eps(end, origin);
-		struct ray sr = {origin, l, 0.0, tmax};
-		struct rgb pass;
-		if (!shadow_passes(t, k, &sr, &pass)) {
-			blocked++;
-			continue;
-		}
-		passed++;
-		struct rgb light = rgb_mul(rgb_scale(color, smp.weight), pass);
-		sum = rgb_add(sum, phong_light(m, surface, n, l, v, light));
-	}
-	uint64_t bit = (uint64_t)1 << (k < 63 ? k : 63);
-	if (passed)
-		*lit |= bit;
-	if (passed && blocked)
-		*partial |= bit;
-	return sum;
-}
-
 /* Steps 3-4: one shadow ray per point light, Phong from the unoccluded
- * ones; area lights through shade_area_light. */
+ * ones; area lights through shade_area_light (render/area_light.c: its
+ * own unit, so that its loop does not change how this one inlines). */
 static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 			       const struct srt_material *m, struct rgb surface,
 			       struct vec3 n, struct vec3 ng, struct vec3 v, double eps,
@@ -112,7 +27,8 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 	for (size_t k = 0; k < s->nlights; k++) {
 		const struct srt_light *L = &s->lights[k];
 		if (L->shape != SRT_LIGHT_POINT) {
-			sum = rgb_add(sum, shade_area_light(t, k, sf, m, surface, n, ng, v, eps,
+			struct shadow_query q = {s, t->mode, t->blocker, &t->shadow_rays};
+			sum = rgb_add(sum, shade_area_light(&q, k, sf, m, surface, n, ng, v, eps,
 							    lit, partial));
 			continue;
 		}
@@ -126,9 +42,15 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 			continue; /* light behind the surface: no shadow ray needed */
 		/* the segment ends at the light: occluders beyond it do not count */
 		struct ray sr = {ray_offset_origin(sf->point, ng, l, eps), l, 0.0, dist};
-		struct rgb pass;
-		if (!shadow_passes(t, k, &sr, &pass))
+		t->shadow_rays++;
+		if (shadow_cache_stops(s, t->blocker, k, &sr))
 			continue;
+		int blocker;
+		struct rgb pass = scene_shadow(s, &sr, t->mode, &blocker);
+		if (pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0) {
+			shadow_cache_keep(s, t->blocker, k, blocker);
+			continue;
+		}
 		*lit |= (uint64_t)1 << (k < 63 ? k : 63);
 		double k_int = L->intensity;
 		if (L->falloff == SRT_FALLOFF_INVERSE_SQUARE)

@@ -6,8 +6,9 @@
 
 #include "math/ray.h"
 #include "render/query.h"
+#include "render/shadow_cache.h"
 
-#define TRACER_SHADOW_CACHE 16 /* lights with a remembered blocker */
+#define TRACER_SHADOW_CACHE SHADOW_CACHE_LIGHTS
 
 struct tracer {
 	const struct srt_scene *scene;
