@@ -340,7 +340,7 @@ static void adaptive_splits_where_the_lights_differ(void)
 	struct srt_material m = srt_material_default();
 	int mi = srt_scene_add_material(s, &m, NULL);
 	srt_scene_add_board(s, 20, 20, mi, NULL, NULL);
-	struct srt_light L = {{0, 10, 0}, {1, 1, 1}, 1.0, SRT_FALLOFF_NONE};
+	struct srt_light L = {.position = {0, 10, 0}, .color = {1, 1, 1}, .intensity = 1.0};
 	srt_scene_add_light(s, &L, NULL);
 	CHECK(srt_scene_commit(s, NULL));
 	struct srt_camera_desc c = {.kind = SRT_CAMERA_PLAIN, .position = {0, 5, 0},
@@ -380,8 +380,9 @@ struct ramp {
 static struct adaptive_sample ramp_trace(void *ctx, int x, int y)
 {
 	struct ramp *r = ctx;
-	struct adaptive_sample s = {{x * 0.01, y * 0.02, 0.5}, x + 2 * y > r->w ? 1 : 0, 1,
-				    true};
+	struct adaptive_sample s = {.color = {x * 0.01, y * 0.02, 0.5},
+				    .object = x + 2 * y > r->w ? 1 : 0, .lights = 1,
+				    .valid = true};
 	double dx = x + 0.5 - r->w / 2.0, dy = y + 0.5 - r->h / 2.0;
 	s.valid = dx * dx + dy * dy <= 0.2 * r->w * r->w;
 	if (!s.valid)

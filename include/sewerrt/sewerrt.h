@@ -188,7 +188,8 @@ enum srt_light_shape {
  * radiance is I / (pi r^2) for a sphere and I / area for a rectangle,
  * which emits as cos of the angle to its normal. Shading integrates it
  * with samples shadow rays a point, stratified over the light and the
- * same for every run (docs/scene-format.md). */
+ * same for every run (docs/lights.md). A point light ignores shape's
+ * fields (radius, edges, samples). */
 struct srt_light {
 	struct srt_vec3 position;
 	struct srt_color color;
@@ -1028,7 +1029,8 @@ struct srt_work_estimate {
 	double rays_per_primary; /* bound on the rays of one ray tree, shadow rays apart */
 	int depth;               /* deepest level a branch can reach (primary: 0) */
 	double branching;        /* most children of one hit (0, 1 or 2) */
-	double ray_tests;        /* primary_rays x rays_per_primary x (1 + lights) */
+	double ray_tests;        /* primary_rays x rays_per_primary x (1 + shadow
+				    rays a hit: 1 a point light, samples an area one) */
 };
 SRT_API bool srt_render_estimate(const struct srt_scene *scene,
 				 const struct srt_render_settings *settings,

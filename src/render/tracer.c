@@ -2,7 +2,9 @@
 
 #include <float.h>
 
+#include "render/area_light.h"
 #include "render/query.h"
+#include "render/shadow_cache.h"
 #include "scene/surface.h"
 #include "shade/optics.h"
 #include "shade/phong.h"
@@ -12,41 +14,24 @@ static struct rgb to_rgb(struct srt_color c)
 	return rgb(c.r, c.g, c.b);
 }
 
-/* Does the opaque sphere or board that last stopped a shadow ray to this
- * light stop this one too? Neighbouring points are mostly shadowed by the
- * same object, and one exact test then replaces a walk of the hierarchy.
- * The answer is the hierarchy's own (any opaque crossing gives 0), so the
- * image does not depend on what the cache held. */
-static bool cached_blocker_stops(const struct tracer *t, size_t light, const struct ray *sr)
-{
-	if (light >= TRACER_SHADOW_CACHE || t->blocker[light] < 0)
-		return false;
-	struct tri_hit th;
-	return shape_prim_intersect(&t->scene->shapes[t->blocker[light]], 0, sr, NULL, &th);
-}
-
-/* Remembers an opaque sphere or board that stopped a shadow ray. */
-static void cache_blocker(struct tracer *t, size_t light, int object)
-{
-	if (light >= TRACER_SHADOW_CACHE)
-		return;
-	const struct srt_scene *s = t->scene;
-	/* a single primitive: the cache tests it alone (primitive 0) */
-	t->blocker[light] = object >= 0 && !shape_has_triangles(&s->shapes[object]) &&
-			    s->materials[s->objects[object].material].transparency <= 0.0
-			    ? object : -1;
-}
-
-/* Steps 3-4: one shadow ray per light, Phong from the unoccluded ones. */
+/* Steps 3-4: one shadow ray per point light, Phong from the unoccluded
+ * ones; area lights through shade_area_light (render/area_light.c: its
+ * own unit, so that its loop does not change how this one inlines). */
 static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 			       const struct srt_material *m, struct rgb surface,
 			       struct vec3 n, struct vec3 ng, struct vec3 v, double eps,
-			       uint64_t *lit)
+			       uint64_t *lit, uint64_t *partial)
 {
 	const struct srt_scene *s = t->scene;
 	struct rgb sum = rgb(0, 0, 0);
 	for (size_t k = 0; k < s->nlights; k++) {
 		const struct srt_light *L = &s->lights[k];
+		if (L->shape != SRT_LIGHT_POINT) {
+			struct shadow_query q = {s, t->mode, t->blocker, &t->shadow_rays};
+			sum = rgb_add(sum, shade_area_light(&q, k, sf, m, surface, n, ng, v, eps,
+							    lit, partial));
+			continue;
+		}
 		struct vec3 to = v3_sub(v3(L->position.x, L->position.y, L->position.z),
 					sf->point);
 		double dist = v3_len(to);
@@ -58,12 +43,12 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 		/* the segment ends at the light: occluders beyond it do not count */
 		struct ray sr = {ray_offset_origin(sf->point, ng, l, eps), l, 0.0, dist};
 		t->shadow_rays++;
-		if (cached_blocker_stops(t, k, &sr))
+		if (shadow_cache_stops(s, t->blocker, k, &sr))
 			continue;
 		int blocker;
 		struct rgb pass = scene_shadow(s, &sr, t->mode, &blocker);
 		if (pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0) {
-			cache_blocker(t, k, blocker);
+			shadow_cache_keep(s, t->blocker, k, blocker);
 			continue;
 		}
 		*lit |= (uint64_t)1 << (k < 63 ? k : 63);
@@ -112,6 +97,7 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 	if (depth == 0) {
 		t->first_object = -1;
 		t->first_lights = 0;
+		t->first_partial = 0;
 	}
 	if (!scene_intersect(s, r, &h, t->mode))
 		return to_rgb(t->settings->background); /* step 2 */
@@ -132,10 +118,12 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 	struct vec3 v = v3_neg(r->dir);
 
 	struct rgb color = phong_ambient(m, surface, to_rgb(t->settings->ambient));
-	uint64_t lit = 0;
-	color = rgb_add(color, shade_lights(t, &sf, m, surface, n, ng, v, eps, &lit));
-	if (depth == 0)
+	uint64_t lit = 0, partial = 0;
+	color = rgb_add(color, shade_lights(t, &sf, m, surface, n, ng, v, eps, &lit, &partial));
+	if (depth == 0) {
 		t->first_lights = lit;
+		t->first_partial = partial;
+	}
 
 	if (depth >= t->settings->max_depth) /* step 5 */
 		return saturate(color);
