@@ -283,6 +283,10 @@ fi
 floor "adaptive: share of pixels traced (%)" "$share" "<=" 40
 floor "adaptive: PSNR vs full sampling (dB)" "$apsnr" ">=" 38
 
+# ---- a textured scene and area lights, against POV-Ray ----------------------
+
+. "$HERE/textured.sh"
+
 # ---- ray throughput and builds on meshes, against Embree -------------------
 
 EMBREE=$OUT/embree_rays
