@@ -56,7 +56,9 @@ static inline struct shape_desc shape_mesh(struct mesh *mesh)
 struct shape {
 	enum shape_kind kind;
 	union {
-		struct { struct vec3 center; double radius; } sphere;
+		/* ax, ay: the sphere's local x and y axes in the world (unit;
+		 * local z is ax x ay), which its texture coordinates need */
+		struct { struct vec3 center; double radius; struct vec3 ax, ay; } sphere;
 		struct board_geom board;
 		struct mesh *mesh; /* transformed copy, owned */
 	} w;
@@ -80,7 +82,13 @@ struct surface {
 	struct vec3 ng;      /* geometric normal, unit */
 	struct vec3 ns;      /* shading normal, unit */
 	struct rgb vcolor;   /* interpolated vertex colour (white when none) */
+	/* Texture coordinates (a mesh's own by shape_surface; every shape's
+	 * by shape_surface_uv) and, from shape_surface_uv only, their
+	 * derivatives: the world vectors dp/du and dp/dv, tangent to the
+	 * surface (both zero where the mapping has none: a triangle whose uvs
+	 * are collinear, a sphere's poles). */
 	double uv[2];
+	struct vec3 dpdu, dpdv;
 	int material;        /* the scene's material (not set by shape_surface) */
 	bool thin;           /* a sheet with no inside (a board): no bending */
 };
@@ -100,6 +108,24 @@ void shape_prim_bounds(const struct shape *sh, uint32_t prim, double lo[3], doub
 /* The surface at h (a hit on sh by r): all of *out but the material. */
 void shape_surface(const struct shape *sh, const struct ray *r, const struct hit *h,
 		   struct surface *out);
+
+/* The texture coordinates of the surface *out (which shape_surface filled
+ * for the hit h on sh) and their derivatives dp/du, dp/dv. Only textured
+ * materials ask, so untextured hits pay nothing. The mappings:
+ * - sphere, in its local frame (before the pivot's rotation), d = (p -
+ *   centre) / r: u = 0.5 + atan2(d.x, d.z) / (2 pi), v = 0.5 + asin(d.y) / pi;
+ * - board (local x-z, width x depth): u = 0.5 + x / width, v = 0.5 - z / depth;
+ * - mesh: the file's uv, barycentrically interpolated (zero without). */
+void shape_surface_uv(const struct shape *sh, const struct hit *h, struct surface *out);
+
+/* The curvature of the surface at a hit along its modelled normal (the
+ * derivative of the unit normal is curvature times that of the point): a
+ * sphere's 1 / r; 0 for the flat board and triangles (a mesh's
+ * interpolated normals are not counted: flat, for ray cones). */
+static inline double shape_curvature(const struct shape *sh)
+{
+	return sh->kind == SHAPE_SPHERE ? 1.0 / sh->w.sphere.radius : 0.0;
+}
 
 /* How many primitives the shape has. */
 static inline size_t shape_prim_count(const struct shape *sh)

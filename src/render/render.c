@@ -33,6 +33,7 @@ struct job {
 	uint64_t rays;
 	double t0;
 	atomic_bool cancelled;
+	bool cones; /* rays carry cones (tracer_needs_cones) */
 };
 
 /* Each worker on cache lines of its own: its counters change on every
@@ -79,19 +80,37 @@ static void render_pixel(struct worker *w, int x, int y)
 	struct pixel_samples *ps = w->samples;
 	sampler_pixel(st->samples, st->filter, &rng, ps);
 	struct rgb sum = rgb(0, 0, 0);
-	bool centre_valid = false;
+	bool centre_valid = false, any_valid = false;
+	/* The pixel's cone, from its centre's ray, serves all its samples
+	 * (render/cone.h); a centre with no ray leaves it to the first
+	 * sample that has one. */
+	struct ray centre;
+	struct ray_cone cone, *cp = NULL;
+	bool centre_known = false;
+	if (job->cones && ps->n > 1) {
+		centre_valid = camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre);
+		centre_known = true;
+		if (centre_valid) {
+			cone_primary(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre, &cone);
+			cp = &cone;
+		}
+	}
 	for (int k = 0; k < ps->n; k++) {
 		struct ray r;
-		bool valid = camera_generate(cam, reflect(x + 0.5 + ps->dx[k], cam->width),
-					     reflect(y + 0.5 + ps->dy[k], cam->height),
-					     ps->lu[k], ps->lv[k], &r);
-		centre_valid |= valid; /* one sample is the centre */
+		double sx = reflect(x + 0.5 + ps->dx[k], cam->width);
+		double sy = reflect(y + 0.5 + ps->dy[k], cam->height);
+		bool valid = camera_generate(cam, sx, sy, ps->lu[k], ps->lv[k], &r);
+		any_valid |= valid; /* samples 0 or 1: the one is the centre */
 		if (!valid) {
 			sum = rgb_add(sum, background(job));
 			continue;
 		}
+		if (job->cones && !cp) {
+			cone_primary(cam, sx, sy, ps->lu[k], ps->lv[k], &r, &cone);
+			cp = &cone;
+		}
 		w->primary++;
-		sum = rgb_add(sum, trace_ray(&w->tracer, &r, 0, 1.0));
+		sum = rgb_add(sum, trace_ray(&w->tracer, &r, cp, 0, 1.0));
 	}
 	struct rgb c = rgb_scale(sum, 1.0 / ps->n);
 	size_t k = (size_t)y * cam->width + x;
@@ -99,9 +118,10 @@ static void render_pixel(struct worker *w, int x, int y)
 	px[0] = (float)c.r;
 	px[1] = (float)c.g;
 	px[2] = (float)c.b;
-	struct ray centre;
-	if (ps->n > 1)
+	if (ps->n > 1 && !centre_known)
 		centre_valid = camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre);
+	if (ps->n <= 1)
+		centre_valid = any_valid;
 	job->img->mask[k] = centre_valid;
 	w->traced += centre_valid;
 	w->with_ray += centre_valid;
@@ -115,7 +135,10 @@ static struct adaptive_sample adaptive_trace(void *ctx, int x, int y)
 	if (!camera_generate(w->job->cam, x + 0.5, y + 0.5, 0.5, 0.5, &r))
 		return s;
 	w->primary++;
-	s.color = trace_ray(&w->tracer, &r, 0, 1.0);
+	struct ray_cone cone;
+	if (w->job->cones)
+		cone_primary(w->job->cam, x + 0.5, y + 0.5, 0.5, 0.5, &r, &cone);
+	s.color = trace_ray(&w->tracer, &r, w->job->cones ? &cone : NULL, 0, 1.0);
 	s.object = w->tracer.first_object;
 	s.lights = w->tracer.first_lights;
 	s.valid = true;
@@ -334,7 +357,8 @@ struct srt_image *srt_render(const struct srt_scene *scene, const struct srt_cam
 	}
 
 	double t0 = clock_seconds();
-	struct job job = {.scene = scene, .settings = st, .cam = &cam, .img = img, .t0 = t0};
+	struct job job = {.scene = scene, .settings = st, .cam = &cam, .img = img, .t0 = t0,
+			  .cones = tracer_needs_cones(scene)};
 	pthread_mutex_init(&job.lock, NULL);
 	job.tiles_x = (st->width + TILE - 1) / TILE;
 	job.tiles = job.tiles_x * ((st->height + TILE - 1) / TILE);

@@ -6,6 +6,8 @@
 #include "scene/surface.h"
 #include "shade/optics.h"
 #include "shade/phong.h"
+#include "shade/texture.h"
+#include "shade/texture_stub.h"
 
 static struct rgb to_rgb(struct srt_color c)
 {
@@ -76,25 +78,6 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 	return sum;
 }
 
-/* The refracted direction, or false on total internal reflection. An
- * interpolated normal can bend the ray back to the incident side of the
- * true surface; the geometric normal decides then. Boards are thin sheets:
- * they have no inside to bend into, so light passes straight through. */
-static bool refracted_dir(const struct ray *r, const struct surface *sf,
-			  const struct srt_material *m, bool entering,
-			  struct vec3 n, struct vec3 ng, struct vec3 *dt)
-{
-	if (sf->thin) {
-		*dt = r->dir;
-		return true;
-	}
-	/* Snell with air outside every object (media are not nested). */
-	double eta = entering ? 1.0 / m->ior : m->ior;
-	if (optics_refract(r->dir, n, eta, dt) && v3_dot(*dt, ng) < 0.0)
-		return true;
-	return optics_refract(r->dir, ng, eta, dt);
-}
-
 /* Radiance saturates at the image's largest value (it stores float): a
  * scene of finite but huge colours and intensities (colour^3 through two
  * glasses and a mirror overflows double) gives white, never +inf, and no
@@ -105,7 +88,52 @@ static struct rgb saturate(struct rgb c)
 	return rgb(fmin(c.r, FLT_MAX), fmin(c.g, FLT_MAX), fmin(c.b, FLT_MAX));
 }
 
-struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
+/* The refracted direction, or false on total internal reflection. An
+ * interpolated normal can bend the ray back to the incident side of the
+ * true surface; the geometric normal decides then. Boards are thin sheets:
+ * they have no inside to bend into, so light passes straight through. */
+static bool refracted_dir(const struct ray *r, const struct surface *sf,
+			  const struct srt_material *m, bool entering,
+			  struct vec3 n, struct vec3 ng, struct vec3 *dt, bool *by_ng)
+{
+	*by_ng = false;
+	if (sf->thin) {
+		*dt = r->dir;
+		return true;
+	}
+	/* Snell with air outside every object (media are not nested). */
+	double eta = entering ? 1.0 / m->ior : m->ior;
+	if (optics_refract(r->dir, n, eta, dt) && v3_dot(*dt, ng) < 0.0)
+		return true;
+	*by_ng = true;
+	return optics_refract(r->dir, ng, eta, dt);
+}
+
+/* What a ray that leaves the scene sees: the environment, filtered by the
+ * ray's spread, or the background colour. */
+static struct rgb miss(const struct tracer *t, const struct ray *r, const struct ray_cone *cone)
+{
+	if (!t->env.tex)
+		return to_rgb(t->settings->background); /* step 2 */
+	return saturate(environment_eval(&t->env, r->dir, cone ? &cone->ddx : NULL,
+					 cone ? &cone->ddy : NULL));
+}
+
+/* The material's texture at the hit, filtered over the cone's footprint
+ * there (dpx, dpy: its cross-section), or at the point with no cone. */
+static struct rgb texture_at(const struct srt_scene *s, const struct texture *tx,
+			     const struct hit *h, struct surface *sf, const struct ray_cone *cone,
+			     struct vec3 dpx, struct vec3 dpy)
+{
+	shape_surface_uv(&s->shapes[h->object], h, sf);
+	struct uv_footprint fp = {{sf->uv[0], sf->uv[1]}, {0, 0}, {0, 0}};
+	if (cone)
+		cone_footprint(sf, dpx, dpy, &fp);
+	return texture_eval(tx, &fp);
+}
+
+struct rgb trace_ray(struct tracer *t, struct ray *r, const struct ray_cone *cone, int depth,
+		     double weight)
 {
 	const struct srt_scene *s = t->scene;
 	struct hit h;
@@ -114,7 +142,7 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 		t->first_lights = 0;
 	}
 	if (!scene_intersect(s, r, &h, t->mode))
-		return to_rgb(t->settings->background); /* step 2 */
+		return miss(t, r, cone);
 	if (depth == 0)
 		t->first_object = h.object;
 
@@ -123,6 +151,13 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 	const struct srt_material *m = &s->materials[sf.material];
 	struct rgb surface = rgb_mul(to_rgb(m->color), sf.vcolor);
 	double eps = ray_offset_eps(sf.point, r->origin);
+	/* the cone's cross-section on the surface's plane at the hit */
+	struct vec3 dpx = v3(0, 0, 0), dpy = dpx;
+	if (cone)
+		cone_at_hit(cone, r, h.t, sf.ng, &dpx, &dpy);
+	const struct texture *tx = m->texture ? scene_texture(s, m->texture) : NULL;
+	if (tx)
+		surface = rgb_mul(surface, texture_at(s, tx, &h, &sf, cone, dpx, dpy));
 
 	/* Shade with normals on the viewer's side; the side the ray came from
 	 * tells entering from leaving. */
@@ -130,6 +165,13 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 	struct vec3 ng = entering ? sf.ng : v3_neg(sf.ng);
 	struct vec3 n = v3_dot(r->dir, sf.ns) < 0.0 ? sf.ns : v3_neg(sf.ns);
 	struct vec3 v = v3_neg(r->dir);
+	/* the curvature along n, for the cones of reflection and refraction:
+	 * n is the modelled normal or its opposite */
+	double curv = 0.0;
+	if (cone) {
+		curv = shape_curvature(&s->shapes[h.object]);
+		curv = v3_dot(n, sf.ns) >= 0.0 ? curv : -curv;
+	}
 
 	struct rgb color = phong_ambient(m, surface, to_rgb(t->settings->ambient));
 	uint64_t lit = 0;
@@ -142,27 +184,44 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight)
 	double k_reflect = m->reflection;
 	if (m->transparency > 0.0) {
 		struct vec3 dt;
-		if (!refracted_dir(r, &sf, m, entering, n, ng, &dt)) {
+		bool by_ng;
+		if (!refracted_dir(r, &sf, m, entering, n, ng, &dt, &by_ng)) {
 			k_reflect += m->transparency; /* total internal reflection */
 		} else if (weight * m->transparency >= t->settings->min_weight) {
 			struct ray rr = {ray_offset_origin(sf.point, ng, dt, eps), dt, 0.0,
 					 INFINITY};
 			t->secondary_rays++;
+			struct ray_cone rc, *rcp = NULL;
+			if (cone && sf.thin) { /* a sheet: the cone goes on straight */
+				rc = (struct ray_cone){dpx, cone->ddx, dpy, cone->ddy};
+				rcp = &rc;
+			} else if (cone) {
+				double eta = entering ? 1.0 / m->ior : m->ior;
+				cone_refract(cone, r->dir, by_ng ? ng : n, by_ng ? 0.0 : curv, eta,
+					     dt, dpx, dpy, &rc);
+				rcp = &rc;
+			}
 			/* Coloured glass filters what is seen through it once a
 			 * passage (on the way in), as it filters a shadow once. */
-			struct rgb seen = trace_ray(t, &rr, depth + 1, weight * m->transparency);
+			struct rgb seen = trace_ray(t, &rr, rcp, depth + 1, weight * m->transparency);
 			if (entering || sf.thin)
 				seen = rgb_mul(seen, to_rgb(m->color));
 			color = rgb_madd(color, seen, m->transparency);
 		}
 	}
 	if (k_reflect > 0.0 && weight * k_reflect >= t->settings->min_weight) {
-		struct vec3 dr = optics_reflect(r->dir, n);
-		if (v3_dot(dr, ng) <= 0.0) /* below the true surface */
+		struct vec3 dr = optics_reflect(r->dir, n), nr = n;
+		if (v3_dot(dr, ng) <= 0.0) { /* below the true surface */
 			dr = optics_reflect(r->dir, ng);
+			nr = ng;
+		}
 		struct ray rr = {ray_offset_origin(sf.point, ng, dr, eps), dr, 0.0, INFINITY};
 		t->secondary_rays++;
-		color = rgb_madd(color, trace_ray(t, &rr, depth + 1, weight * k_reflect),
+		struct ray_cone rc;
+		if (cone)
+			cone_reflect(cone, r->dir, nr, curv, dpx, dpy, &rc);
+		color = rgb_madd(color, trace_ray(t, &rr, cone ? &rc : NULL, depth + 1,
+						  weight * k_reflect),
 				 k_reflect);
 	}
 	return saturate(color);
@@ -175,4 +234,17 @@ void tracer_init(struct tracer *t, const struct srt_scene *s,
 			     .first_object = -1};
 	for (int k = 0; k < TRACER_SHADOW_CACHE; k++)
 		t->blocker[k] = -1;
+	environment_init(&t->env, scene_texture(s, s->environment.texture), &s->environment);
+}
+
+bool tracer_needs_cones(const struct srt_scene *s)
+{
+	if (scene_texture(s, s->environment.texture))
+		return true;
+	for (size_t k = 0; k < s->nmaterials; k++) {
+		const struct texture *tx = scene_texture(s, s->materials[k].texture);
+		if (tx && texture_filter(tx) == SRT_TEXTURE_FOOTPRINT)
+			return true;
+	}
+	return false;
 }

@@ -5,7 +5,9 @@
 #include <stdint.h>
 
 #include "math/ray.h"
+#include "render/cone.h"
 #include "render/query.h"
+#include "shade/environment.h"
 
 #define TRACER_SHADOW_CACHE 16 /* lights with a remembered blocker */
 
@@ -23,13 +25,24 @@ struct tracer {
 	/* per light, the opaque sphere or board that last stopped a shadow
 	 * ray to it (-1: none); starts all -1 (tracer_init) */
 	int blocker[TRACER_SHADOW_CACHE];
+	/* what rays that leave the scene see (env.tex NULL: the background) */
+	struct environment env;
 };
 
 void tracer_init(struct tracer *t, const struct srt_scene *s,
 		 const struct srt_render_settings *st);
 
+/* Does rendering s need ray cones (render/cone.h)? Only a texture that
+ * filters by footprint or an environment does; without, no ray carries
+ * one and the camera makes no extra rays. */
+bool tracer_needs_cones(const struct srt_scene *s);
+
 /* The colour seen along r (unit direction) at recursion depth depth, for
- * a ray that carries weight of the pixel's colour (1 for primary rays). */
-struct rgb trace_ray(struct tracer *t, struct ray *r, int depth, double weight);
+ * a ray that carries weight of the pixel's colour (1 for primary rays).
+ * cone: the ray's cone (per pixel), which the texture and environment
+ * look-ups filter by and reflection and refraction carry on; NULL: point
+ * look-ups (and none carried on). */
+struct rgb trace_ray(struct tracer *t, struct ray *r, const struct ray_cone *cone, int depth,
+		     double weight);
 
 #endif

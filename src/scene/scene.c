@@ -58,6 +58,7 @@ struct srt_scene *srt_scene_create(struct srt_error *err)
 	}
 	s->camera = scene_default_camera();
 	s->settings = scene_default_settings();
+	s->environment = (struct srt_environment){.intensity = 1.0};
 	return s;
 }
 

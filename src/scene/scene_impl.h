@@ -26,6 +26,8 @@ struct srt_scene {
 	size_t nlights, cap_lights;
 	struct srt_camera_desc camera;
 	struct srt_render_settings settings;
+	/* srt_scene_set_environment's (scene_environment.c); texture 0: none */
+	struct srt_environment environment;
 	/* the rig (scene/rig.c); nrig 0: the one-camera rig of camera */
 	struct srt_rig_camera rig[SRT_RIG_MAX_CAMERAS];
 	int nrig;
