@@ -35,7 +35,8 @@
 	X(trajectory) \
 	X(exr)        \
 	X(export)     \
-	X(dataset)
+	X(dataset)    \
+	X(footprint)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];
 SUITES(DECLARE)

@@ -48,16 +48,24 @@ static void uv_axis(struct vec3 e, double rho2, struct vec3 de, double out[2])
 	out[1] = fmax(-0.5, fmin(0.5, dv));
 }
 
+void environment_footprint(const struct environment *env, struct vec3 dir,
+			   const struct vec3 *ddx, const struct vec3 *ddy,
+			   struct uv_footprint *out)
+{
+	struct vec3 e = to_env(env, dir);
+	*out = (struct uv_footprint){{0, 0}, {0, 0}, {0, 0}};
+	environment_uv(e, out->uv);
+	if (ddx && ddy) {
+		double rho2 = e.x * e.x + e.z * e.z;
+		uv_axis(e, rho2, to_env(env, *ddx), out->a);
+		uv_axis(e, rho2, to_env(env, *ddy), out->b);
+	}
+}
+
 struct rgb environment_eval(const struct environment *env, struct vec3 dir,
 			    const struct vec3 *ddx, const struct vec3 *ddy)
 {
-	struct vec3 e = to_env(env, dir);
-	struct uv_footprint fp = {{0, 0}, {0, 0}, {0, 0}};
-	environment_uv(e, fp.uv);
-	if (ddx && ddy) {
-		double rho2 = e.x * e.x + e.z * e.z;
-		uv_axis(e, rho2, to_env(env, *ddx), fp.a);
-		uv_axis(e, rho2, to_env(env, *ddy), fp.b);
-	}
+	struct uv_footprint fp;
+	environment_footprint(env, dir, ddx, ddy, &fp);
 	return rgb_scale(texture_eval(env->tex, &fp), env->intensity);
 }

@@ -33,6 +33,12 @@ void environment_init(struct environment *env, const struct texture *tex,
  * frame. */
 void environment_uv(struct vec3 e, double uv[2]);
 
+/* The footprint in the texture's uv of a ray leaving along dir with
+ * direction derivatives ddx, ddy (NULL: a point), environment_eval's. */
+void environment_footprint(const struct environment *env, struct vec3 dir,
+			   const struct vec3 *ddx, const struct vec3 *ddy,
+			   struct uv_footprint *out);
+
 /* What a ray leaving along the world direction dir (unit) sees, times the
  * intensity: the texture filtered over the footprint of the direction's
  * derivatives ddx, ddy (per pixel, the ray cone's: render/cone.h; NULL,
