@@ -36,6 +36,7 @@
 	X(exr)        \
 	X(export)     \
 	X(dataset)    \
+	X(texture)    \
 	X(footprint)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];

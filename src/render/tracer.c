@@ -7,7 +7,6 @@
 #include "shade/optics.h"
 #include "shade/phong.h"
 #include "shade/texture.h"
-#include "shade/texture_stub.h"
 
 static struct rgb to_rgb(struct srt_color c)
 {
