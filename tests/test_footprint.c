@@ -513,6 +513,176 @@ static void environment_is_checked(void)
 	srt_scene_destroy(s);
 }
 
+/* ---- renders ------------------------------------------------------------ */
+
+static struct srt_render_settings small_settings(int w, int h)
+{
+	return (struct srt_render_settings){.width = w, .height = h, .max_depth = 1,
+					    .background = {0, 0, 0}, .ambient = {1, 1, 1},
+					    .threads = 2, .min_weight = 1.0 / 512,
+					    .filter = SRT_FILTER_BOX};
+}
+
+/* A checker of cols x rows cells over uv [0, 1)^2, filtered by filter. */
+static int add_checker(struct srt_scene *s, double cols, double rows,
+		       enum srt_texture_filter filter)
+{
+	struct srt_texture t = srt_texture_default();
+	t.pattern = SRT_PATTERN_CHECKER;
+	t.filter = filter;
+	t.color = (struct srt_color){0.9, 0.8, 0.7};
+	t.color2 = (struct srt_color){0.1, 0.2, 0.05};
+	t.uv.scale[0] = cols;
+	t.uv.scale[1] = rows;
+	struct srt_error err = {0};
+	int id = srt_scene_add_texture(s, &t, &err);
+	if (!CHECK(id >= 1))
+		fprintf(stderr, "  texture: %s\n", err.message);
+	return id;
+}
+
+/* The checker's colour at uv by the pattern's own definition (the cell
+ * (floor(cols u), floor(rows v)) is color where the sum is even). */
+static struct srt_color checker_at(double u, double v, double cols, double rows)
+{
+	double i = floor(cols * u), j = floor(rows * v);
+	bool even = fmod(i + j, 2.0) == 0;
+	return even ? (struct srt_color){0.9f, 0.8f, 0.7f} : (struct srt_color){0.1f, 0.2f, 0.05f};
+}
+
+static struct srt_scene *environment_scene(double cols, double rows,
+					   enum srt_texture_filter filter, double rot_y)
+{
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_environment env = {.texture = add_checker(s, cols, rows, filter),
+				      .rotate_deg = {0, rot_y, 0}, .intensity = 1};
+	CHECK(srt_scene_set_environment(s, &env, NULL));
+	CHECK(srt_scene_commit(s, NULL));
+	return s;
+}
+
+static const struct srt_camera_desc equirect_desc = {
+	.kind = SRT_CAMERA_EQUIRECTANGULAR, .look_at = {0, 0, -1}, .up = {0, 1, 0}};
+
+static void equirectangular_camera_sees_the_environment_image(void)
+{
+	/* 360 x 180 pixels, a checker of 36 x 18 cells: 10 x 10 pixels a
+	 * cell, pixel centres half a pixel from any edge. NEAREST reads the
+	 * point, the texel itself: equal to the last bit of the float. */
+	struct srt_scene *s = environment_scene(36, 18, SRT_TEXTURE_NEAREST, 0);
+	struct srt_render_settings st = small_settings(360, 180);
+	struct srt_image *img = test_render(s, &equirect_desc, &st, NULL, NULL);
+	if (!CHECK(img != NULL))
+		goto done;
+	int wrong = 0;
+	for (int y = 0; y < 180; y++)
+		for (int x = 0; x < 360; x++) {
+			struct srt_color want = checker_at((x + 0.5) / 360, 1 - (y + 0.5) / 180, 36, 18);
+			struct srt_color got = srt_image_pixel(img, x, y);
+			wrong += got.r != want.r || got.g != want.g || got.b != want.b;
+		}
+	CHECK(wrong == 0);
+	srt_image_destroy(img);
+	/* Filtered by the footprint: this camera's pixel spans 1 / W of a
+	 * turn of longitude, its spread across the meridians cos(lat) of
+	 * that, which the environment's map divides by cos(lat) again: the
+	 * footprint is the pixel's own box in uv, 1 / W x 1 / H, inside one
+	 * cell at every latitude. The box average of a cell is its colour:
+	 * the image again, to rounding (a footprint twice as wide would blend
+	 * the cells' edge pixels by a quarter, some 20 dB). */
+	srt_scene_destroy(s);
+	s = environment_scene(36, 18, SRT_TEXTURE_FOOTPRINT, 0);
+	img = test_render(s, &equirect_desc, &st, NULL, NULL);
+	if (!CHECK(img != NULL))
+		goto done;
+	double se = 0;
+	for (int y = 0; y < 180; y++)
+		for (int x = 0; x < 360; x++) {
+			struct srt_color want = checker_at((x + 0.5) / 360, 1 - (y + 0.5) / 180, 36, 18);
+			struct srt_color got = srt_image_pixel(img, x, y);
+			se += (got.r - want.r) * (got.r - want.r) + (got.g - want.g) * (got.g - want.g) +
+			      (got.b - want.b) * (got.b - want.b);
+		}
+	double psnr = se > 0 ? 10 * log10(1.0 / (se / (3.0 * 360 * 180))) : INFINITY;
+	printf("    environment through the footprint filter vs the image: %.1f dB\n", psnr);
+	CHECK(psnr >= 100);
+	srt_image_destroy(img);
+done:
+	srt_scene_destroy(s);
+}
+
+static void fisheye_360_sees_the_environment_through_its_own_rays(void)
+{
+	/* The render with NEAREST against the environment remapped in the
+	 * test: each pixel centre's ray from the camera, its uv by the
+	 * brief's formula written out here, the texture read at that point. */
+	struct srt_scene *s = environment_scene(24, 12, SRT_TEXTURE_NEAREST, 0);
+	struct srt_camera_desc d = {.kind = SRT_CAMERA_FISHEYE, .law = SRT_FISHEYE_EQUIDISTANT,
+				    .fov_deg = 360, .look_at = {0, 0, -1}, .up = {0, 1, 0}};
+	const int W = 160, H = 120;
+	struct srt_render_settings st = small_settings(W, H);
+	struct srt_camera *cam = srt_camera_create(&d, W, H, NULL);
+	struct srt_image *img = test_render(s, &d, &st, NULL, NULL);
+	if (!CHECK(img != NULL && cam != NULL))
+		goto done;
+	const struct texture *tx = scene_texture(s, 1);
+	double worst = 0;
+	int with_ray = 0, mask_wrong = 0;
+	for (int y = 0; y < H; y++)
+		for (int x = 0; x < W; x++) {
+			struct srt_vec3 o, dir;
+			bool has = srt_camera_ray(cam, x + 0.5, y + 0.5, 0.5, 0.5, &o, &dir);
+			mask_wrong += has != (srt_image_mask(img, x, y) != 0);
+			if (!has)
+				continue;
+			with_ray++;
+			struct uv_footprint fp = {
+				{0.5 + atan2(dir.x, -dir.z) / (2 * PI), 0.5 + asin(dir.y) / PI},
+				{0, 0}, {0, 0}};
+			struct rgb want = texture_eval(tx, &fp);
+			struct srt_color got = srt_image_pixel(img, x, y);
+			worst = fmax(worst, fabs(got.r - want.r));
+			worst = fmax(worst, fabs(got.g - want.g));
+			worst = fmax(worst, fabs(got.b - want.b));
+		}
+	CHECK(mask_wrong == 0);
+	CHECK(with_ray > 0.75 * PI * 60 * 60); /* the image circle, radius 60 */
+	CHECK(worst <= 1e-6);
+done:
+	srt_image_destroy(img);
+	srt_camera_destroy(cam);
+	srt_scene_destroy(s);
+}
+
+static void rotated_environment_shifts_the_panorama_a_quarter(void)
+{
+	/* Rotated 90 degrees about y, the image's centre is seen along -x
+	 * (R (0, 0, -1) = (-1, 0, 0)): the world's direction at pixel x sees
+	 * what the unrotated environment shows at pixel x + 90 (mod 360). */
+	struct srt_scene *a = environment_scene(36, 18, SRT_TEXTURE_NEAREST, 0);
+	struct srt_scene *b = environment_scene(36, 18, SRT_TEXTURE_NEAREST, 90);
+	struct srt_render_settings st = small_settings(360, 180);
+	struct srt_image *ia = test_render(a, &equirect_desc, &st, NULL, NULL);
+	struct srt_image *ib = test_render(b, &equirect_desc, &st, NULL, NULL);
+	if (CHECK(ia && ib)) {
+		int wrong = 0, differs = 0;
+		for (int y = 0; y < 180; y++)
+			for (int x = 0; x < 360; x++) {
+				struct srt_color p = srt_image_pixel(ib, x, y);
+				struct srt_color q = srt_image_pixel(ia, (x + 90) % 360, y);
+				struct srt_color r = srt_image_pixel(ia, x, y);
+				wrong += p.r != q.r || p.g != q.g || p.b != q.b;
+				differs += p.r != r.r;
+			}
+		CHECK(wrong == 0);
+		CHECK(differs > 180 * 360 / 4); /* the shift is not one of the checker's periods */
+	}
+	srt_image_destroy(ia);
+	srt_image_destroy(ib);
+	srt_scene_destroy(a);
+	srt_scene_destroy(b);
+}
+
 const struct test_case tests_footprint[] = {
 	{"sphere_uv_and_derivatives_at_known_points", sphere_uv_and_derivatives_at_known_points},
 	{"rotated_sphere_keeps_its_map_in_its_own_frame",
@@ -534,5 +704,11 @@ const struct test_case tests_footprint[] = {
 	 environment_footprint_widens_towards_the_poles},
 	{"environment_rotation_turns_the_panorama", environment_rotation_turns_the_panorama},
 	{"environment_is_checked", environment_is_checked},
+	{"equirectangular_camera_sees_the_environment_image",
+	 equirectangular_camera_sees_the_environment_image},
+	{"fisheye_360_sees_the_environment_through_its_own_rays",
+	 fisheye_360_sees_the_environment_through_its_own_rays},
+	{"rotated_environment_shifts_the_panorama_a_quarter",
+	 rotated_environment_shifts_the_panorama_a_quarter},
 	{NULL, NULL},
 };
