@@ -12,6 +12,7 @@
 #include "camera/camera.h"
 #include "geometry/shape.h"
 #include "render/cone.h"
+#include "render/tracer.h"
 #include "scene/scene_impl.h"
 #include "sewerrt/sewerrt.h"
 #include "shade/environment.h"
@@ -513,6 +514,40 @@ static void environment_is_checked(void)
 	srt_scene_destroy(s);
 }
 
+static void refraction_into_a_sphere_bends_the_cone_as_a_lens(void)
+{
+	/* Parallel rays (spread 0, width w) entering a glass sphere of radius
+	 * rs, index n, on its axis: Igehy's dT = eta dD - (mu dn + dmu n) with
+	 * D.n = T.n = -1, mu = 1 - eta, dn = dP / rs and d(D.n) = 0 gives
+	 * dT = -(1 - 1/n) dP / rs: converging by the paraxial refraction of a
+	 * spherical surface, (n - 1) h / (n R) for a ray at height h. */
+	double rs = 2.0, n = 1.5, w = 4.0 / 160;
+	struct shape sh;
+	struct shape_desc sd = shape_sphere(v3(0, 0, 0), rs);
+	CHECK(shape_place(&sd, &identity, &sh, NULL));
+	struct camera cam;
+	struct srt_camera_desc d = {.kind = SRT_CAMERA_PLAIN, .position = {0, 0, 10},
+				    .real_width = 4, .real_height = 3};
+	if (!make_camera(&cam, d, 160, 120))
+		return;
+	struct ray r;
+	struct ray_cone c;
+	cone_at(&cam, 80, 60, &r, &c);
+	struct tri_hit th;
+	CHECK(shape_prim_intersect(&sh, 0, &r, NULL, &th));
+	struct hit h = {.t = th.t};
+	struct surface sf;
+	shape_surface(&sh, &r, &h, &sf);
+	struct vec3 dpx, dpy;
+	cone_at_hit(&c, &r, th.t, sf.ng, &dpx, &dpy);
+	struct ray_cone rc;
+	cone_refract(&c, r.dir, sf.ns, shape_curvature(&sh), 1 / n, r.dir, dpx, dpy, &rc);
+	CHECK_VEC(rc.ddx, -(1 - 1 / n) * w / rs, 0, 0, 1e-15);
+	CHECK_VEC(rc.ddy, 0, (1 - 1 / n) * w / rs, 0, 1e-15); /* doy points down */
+	CHECK_VEC(rc.dox, w, 0, 0, 1e-15);
+	shape_release(&sh);
+}
+
 /* ---- renders ------------------------------------------------------------ */
 
 static struct srt_render_settings small_settings(int w, int h)
@@ -683,6 +718,144 @@ static void rotated_environment_shifts_the_panorama_a_quarter(void)
 	srt_scene_destroy(b);
 }
 
+/* A board 10 x 10 on the ground (y = 0) from z = 0 to -10, printed with a
+ * checker of 64 x 64 cells (0.156 units), lit from above: seen from
+ * (0, 1, 0) towards (0, 0, -4), its cells are many pixels wide nearby
+ * and many cells a pixel towards its far edge. */
+static struct srt_scene *checker_board_scene(enum srt_texture_filter filter)
+{
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material m = srt_material_default();
+	m.color = (struct srt_color){1, 1, 1};
+	m.ambient = 0.2;
+	m.diffuse = 0.8;
+	m.specular = 0;
+	m.reflection = m.transparency = 0;
+	m.texture = add_checker(s, 64, 64, filter);
+	int mi = srt_scene_add_material(s, &m, NULL);
+	struct srt_pivot p = {.translate = {0, 0, -5}, .scale = 1};
+	CHECK(srt_scene_add_board(s, 10, 10, mi, &p, NULL) >= 0);
+	struct srt_light l = {.position = {0, 5, -5}, .color = {1, 1, 1}, .intensity = 1};
+	CHECK(srt_scene_add_light(s, &l, NULL) >= 0);
+	CHECK(srt_scene_commit(s, NULL));
+	return s;
+}
+
+static double psnr_of(const struct srt_image *a, const struct srt_image *b, int w, int h)
+{
+	double se = 0;
+	for (int y = 0; y < h; y++)
+		for (int x = 0; x < w; x++) {
+			struct srt_color p = srt_image_pixel(a, x, y), q = srt_image_pixel(b, x, y);
+			se += (p.r - q.r) * (p.r - q.r) + (p.g - q.g) * (p.g - q.g) +
+			      (p.b - q.b) * (p.b - q.b);
+		}
+	return 10 * log10(1.0 / (se / (3.0 * w * h)));
+}
+
+static void footprint_filter_is_closer_to_the_reference_for_three_cameras(void)
+{
+	/* For each camera, against a 256-samples-a-pixel reference (box
+	 * filter, the checker point-sampled, which the samples average): one
+	 * sample a pixel filtered by its cone's footprint must be at least
+	 * 6 dB closer than one sample point-sampled. */
+	const int W = 160, H = 120;
+	const enum srt_camera_kind kinds[3] = {SRT_CAMERA_PINHOLE, SRT_CAMERA_FISHEYE,
+					       SRT_CAMERA_EQUIRECTANGULAR};
+	const double fovs[3] = {70, 220, 0};
+	const char *names[3] = {"pinhole 70", "equidistant fisheye 220", "equirectangular"};
+	struct srt_scene *point = checker_board_scene(SRT_TEXTURE_NEAREST);
+	struct srt_scene *filtered = checker_board_scene(SRT_TEXTURE_FOOTPRINT);
+	for (int k = 0; k < 3; k++) {
+		struct srt_camera_desc d = {0};
+		srt_camera_desc_reset(&d, kinds[k]);
+		d.fov_deg = fovs[k];
+		d.law = SRT_FISHEYE_EQUIDISTANT;
+		d.position = (struct srt_vec3){0, 1, 0};
+		d.look_at = (struct srt_vec3){0, 0, -4};
+		d.up = (struct srt_vec3){0, 1, 0};
+		struct srt_render_settings one = small_settings(W, H), ref = one;
+		ref.samples = 256;
+		struct srt_image *r = test_render(point, &d, &ref, NULL, NULL);
+		struct srt_image *p = test_render(point, &d, &one, NULL, NULL);
+		struct srt_image *f = test_render(filtered, &d, &one, NULL, NULL);
+		if (CHECK(r && p && f)) {
+			double dp = psnr_of(p, r, W, H), df = psnr_of(f, r, W, H);
+			printf("    %s: point-sampled %.1f dB, footprint %.1f dB (+%.1f dB)\n",
+			       names[k], dp, df, df - dp);
+			CHECK(df >= dp + 6);
+		}
+		srt_image_destroy(r);
+		srt_image_destroy(p);
+		srt_image_destroy(f);
+	}
+	srt_scene_destroy(point);
+	srt_scene_destroy(filtered);
+}
+
+static void cones_only_for_footprint_textures_and_environments(void)
+{
+	/* untextured, and point-sampled textures: no cones (no extra camera
+	 * rays); a footprint texture on a material, or an environment: cones */
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_material m = srt_material_default();
+	int plain = srt_scene_add_material(s, &m, NULL);
+	CHECK(srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1, plain, &identity, NULL) >= 0);
+	CHECK(!tracer_needs_cones(s));
+	m.texture = add_checker(s, 8, 8, SRT_TEXTURE_NEAREST);
+	srt_scene_add_material(s, &m, NULL);
+	m.texture = add_checker(s, 8, 8, SRT_TEXTURE_BILINEAR);
+	srt_scene_add_material(s, &m, NULL);
+	CHECK(!tracer_needs_cones(s));
+	struct srt_environment env = {.texture = 1, .intensity = 1};
+	CHECK(srt_scene_set_environment(s, &env, NULL));
+	CHECK(tracer_needs_cones(s));
+	env.texture = 0;
+	CHECK(srt_scene_set_environment(s, &env, NULL));
+	CHECK(!tracer_needs_cones(s));
+	m.texture = add_checker(s, 8, 8, SRT_TEXTURE_FOOTPRINT);
+	srt_scene_add_material(s, &m, NULL);
+	CHECK(tracer_needs_cones(s));
+	srt_scene_destroy(s);
+}
+
+static void filtered_render_is_the_same_for_any_thread_count(void)
+{
+	/* cones come from the pixel alone: 1 or 2 threads, the same bits,
+	 * with several samples a pixel and with adaptive subsampling */
+	struct srt_scene *s = checker_board_scene(SRT_TEXTURE_FOOTPRINT);
+	struct srt_camera_desc d = {0};
+	srt_camera_desc_reset(&d, SRT_CAMERA_PINHOLE);
+	d.position = (struct srt_vec3){0, 1, 0};
+	d.look_at = (struct srt_vec3){0, 0, -4};
+	d.up = (struct srt_vec3){0, 1, 0};
+	for (int mode = 0; mode < 2; mode++) {
+		struct srt_render_settings a = small_settings(80, 60), b;
+		if (mode == 0)
+			a.samples = 4;
+		else
+			a.adaptive = 0.05;
+		a.threads = 1;
+		b = a;
+		b.threads = 2;
+		struct srt_image *ia = test_render(s, &d, &a, NULL, NULL);
+		struct srt_image *ib = test_render(s, &d, &b, NULL, NULL);
+		if (CHECK(ia && ib)) {
+			int differ = 0;
+			for (int y = 0; y < 60; y++)
+				for (int x = 0; x < 80; x++) {
+					struct srt_color p = srt_image_pixel(ia, x, y);
+					struct srt_color q = srt_image_pixel(ib, x, y);
+					differ += memcmp(&p, &q, sizeof p) != 0;
+				}
+			CHECK(differ == 0);
+		}
+		srt_image_destroy(ia);
+		srt_image_destroy(ib);
+	}
+	srt_scene_destroy(s);
+}
+
 const struct test_case tests_footprint[] = {
 	{"sphere_uv_and_derivatives_at_known_points", sphere_uv_and_derivatives_at_known_points},
 	{"rotated_sphere_keeps_its_map_in_its_own_frame",
@@ -710,5 +883,13 @@ const struct test_case tests_footprint[] = {
 	 fisheye_360_sees_the_environment_through_its_own_rays},
 	{"rotated_environment_shifts_the_panorama_a_quarter",
 	 rotated_environment_shifts_the_panorama_a_quarter},
+	{"footprint_filter_is_closer_to_the_reference_for_three_cameras",
+	 footprint_filter_is_closer_to_the_reference_for_three_cameras},
+	{"refraction_into_a_sphere_bends_the_cone_as_a_lens",
+	 refraction_into_a_sphere_bends_the_cone_as_a_lens},
+	{"cones_only_for_footprint_textures_and_environments",
+	 cones_only_for_footprint_textures_and_environments},
+	{"filtered_render_is_the_same_for_any_thread_count",
+	 filtered_render_is_the_same_for_any_thread_count},
 	{NULL, NULL},
 };
