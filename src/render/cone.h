@@ -18,7 +18,9 @@
  * within a pixel (samples > 1, adaptive subsampling) keep the pixel's
  * cone: each stands for the whole pixel's footprint, which a texture then
  * averages once per sample (slightly blurrier than the pixel's own
- * filter, never aliased). */
+ * filter, never aliased). A thin lens's cone is that of its lens point
+ * (the pixel's: the lens centre): the defocus blur is the lens samples'
+ * work, as without textures. */
 #ifndef SRT_RENDER_CONE_H
 #define SRT_RENDER_CONE_H
 
@@ -62,9 +64,13 @@ void cone_footprint(const struct surface *sf, struct vec3 dpx, struct vec3 dpy,
  * d(D.n) = dD.n + D.dn, n the unit normal the reflection used (on the
  * incident side). inv_radius is the surface's curvature there, dn = dP *
  * inv_radius (a sphere of radius r, n outward: 1 / r; n facing inward:
- * -1 / r; planes and flat triangles: 0, and the spread is unchanged). At
- * normal incidence on a sphere this adds 2 |dP| / r to the spread, and
- * more towards grazing, where |dP| itself grows as 1 / cos. */
+ * -1 / r; planes and flat triangles: 0, and the spread is unchanged).
+ * On a convex sphere, for a cone of width w at incidence angle a: in the
+ * plane of incidence dP = w / cos(a) along the surface and the spread
+ * grows by 2 w / (r cos a); across that plane dP = w and it grows by
+ * 2 w cos(a) / r. At normal incidence both are 2 w / r (a convex mirror of
+ * focal length r / 2); towards grazing the in-plane one is unbounded, as
+ * the footprint itself is. */
 void cone_reflect(const struct ray_cone *c, struct vec3 d, struct vec3 n, double inv_radius,
 		  struct vec3 dpx, struct vec3 dpy, struct ray_cone *out);
 
