@@ -146,7 +146,6 @@ void shape_surface(const struct shape *sh, const struct ray *r, const struct hit
 	out->point = ray_at(r, h->t);
 	out->vcolor = rgb(1, 1, 1);
 	out->uv[0] = out->uv[1] = 0.0;
-	out->dpdu = out->dpdv = v3(0, 0, 0);
 	out->thin = sh->kind == SHAPE_BOARD;
 	switch (sh->kind) {
 	case SHAPE_SPHERE:

@@ -83,10 +83,11 @@ struct surface {
 	struct vec3 ns;      /* shading normal, unit */
 	struct rgb vcolor;   /* interpolated vertex colour (white when none) */
 	/* Texture coordinates (a mesh's own by shape_surface; every shape's
-	 * by shape_surface_uv) and, from shape_surface_uv only, their
-	 * derivatives: the world vectors dp/du and dp/dv, tangent to the
-	 * surface (both zero where the mapping has none: a triangle whose uvs
-	 * are collinear, a sphere's poles). */
+	 * by shape_surface_uv) and, set by shape_surface_uv only (unset
+	 * before: untextured hits never pay for them), their derivatives:
+	 * the world vectors dp/du and dp/dv, tangent to the surface (both
+	 * zero where the mapping has none: a triangle whose uvs are
+	 * collinear, a sphere's poles). */
 	double uv[2];
 	struct vec3 dpdu, dpdv;
 	int material;        /* the scene's material (not set by shape_surface) */

@@ -68,6 +68,19 @@ static double reflect(double p, int size)
 	return p;
 }
 
+/* The pixel's cone (render/cone.h), from its centre's ray, which every
+ * sample of the pixel keeps; NULL when the centre has no ray (a pixel
+ * cut by a fisheye's image circle: its samples look up points). */
+static const struct ray_cone *pixel_cone(const struct camera *cam, int x, int y,
+					 struct ray_cone *cone)
+{
+	struct ray centre;
+	if (!camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre))
+		return NULL;
+	cone_primary(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre, cone);
+	return cone;
+}
+
 /* One pixel from settings.samples samples, averaged (the tent's weights
  * are in where the samples fall). A sample that the camera gives no ray
  * sees the background; the mask tells whether the centre has a ray. */
@@ -79,35 +92,19 @@ static void render_pixel(struct worker *w, int x, int y)
 	struct pixel_rng rng = pixel_rng_make(st->seed, x, y);
 	struct pixel_samples *ps = w->samples;
 	sampler_pixel(st->samples, st->filter, &rng, ps);
+	struct ray_cone cone;
+	const struct ray_cone *cp = job->cones ? pixel_cone(cam, x, y, &cone) : NULL;
 	struct rgb sum = rgb(0, 0, 0);
-	bool centre_valid = false, any_valid = false;
-	/* The pixel's cone, from its centre's ray, serves all its samples
-	 * (render/cone.h); a centre with no ray leaves it to the first
-	 * sample that has one. */
-	struct ray centre;
-	struct ray_cone cone, *cp = NULL;
-	bool centre_known = false;
-	if (job->cones && ps->n > 1) {
-		centre_valid = camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre);
-		centre_known = true;
-		if (centre_valid) {
-			cone_primary(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre, &cone);
-			cp = &cone;
-		}
-	}
+	bool centre_valid = false;
 	for (int k = 0; k < ps->n; k++) {
 		struct ray r;
-		double sx = reflect(x + 0.5 + ps->dx[k], cam->width);
-		double sy = reflect(y + 0.5 + ps->dy[k], cam->height);
-		bool valid = camera_generate(cam, sx, sy, ps->lu[k], ps->lv[k], &r);
-		any_valid |= valid; /* samples 0 or 1: the one is the centre */
+		bool valid = camera_generate(cam, reflect(x + 0.5 + ps->dx[k], cam->width),
+					     reflect(y + 0.5 + ps->dy[k], cam->height),
+					     ps->lu[k], ps->lv[k], &r);
+		centre_valid |= valid; /* one sample is the centre */
 		if (!valid) {
 			sum = rgb_add(sum, background(job));
 			continue;
-		}
-		if (job->cones && !cp) {
-			cone_primary(cam, sx, sy, ps->lu[k], ps->lv[k], &r, &cone);
-			cp = &cone;
 		}
 		w->primary++;
 		sum = rgb_add(sum, trace_ray(&w->tracer, &r, cp, 0, 1.0));
@@ -118,10 +115,9 @@ static void render_pixel(struct worker *w, int x, int y)
 	px[0] = (float)c.r;
 	px[1] = (float)c.g;
 	px[2] = (float)c.b;
-	if (ps->n > 1 && !centre_known)
+	struct ray centre;
+	if (ps->n > 1)
 		centre_valid = camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre);
-	if (ps->n <= 1)
-		centre_valid = any_valid;
 	job->img->mask[k] = centre_valid;
 	w->traced += centre_valid;
 	w->with_ray += centre_valid;
@@ -136,9 +132,12 @@ static struct adaptive_sample adaptive_trace(void *ctx, int x, int y)
 		return s;
 	w->primary++;
 	struct ray_cone cone;
-	if (w->job->cones)
+	const struct ray_cone *cp = NULL;
+	if (w->job->cones) {
 		cone_primary(w->job->cam, x + 0.5, y + 0.5, 0.5, 0.5, &r, &cone);
-	s.color = trace_ray(&w->tracer, &r, w->job->cones ? &cone : NULL, 0, 1.0);
+		cp = &cone;
+	}
+	s.color = trace_ray(&w->tracer, &r, cp, 0, 1.0);
 	s.object = w->tracer.first_object;
 	s.lights = w->tracer.first_lights;
 	s.valid = true;
