@@ -5,6 +5,7 @@
  * textures) renders: the environment remapped exactly, and footprint
  * filtering against a many-samples reference for three cameras. */
 #include <float.h>
+#include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -646,6 +647,102 @@ done:
 	srt_scene_destroy(s);
 }
 
+/* An 8-bit RGB PNG of w x h texels (rows top first), from bytes. */
+static bool write_png8(const char *path, int w, int h, const unsigned char *rgb)
+{
+	FILE *f = fopen(path, "wb");
+	if (!f)
+		return false;
+	png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+	png_infop info = png ? png_create_info_struct(png) : NULL;
+	if (!png || !info || setjmp(png_jmpbuf(png))) {
+		png_destroy_write_struct(&png, &info);
+		fclose(f);
+		return false;
+	}
+	png_init_io(png, f);
+	png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB,
+		     PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+	png_write_info(png, info);
+	for (int y = 0; y < h; y++)
+		png_write_row(png, rgb + (size_t)y * 3 * (size_t)w);
+	png_write_end(png, info);
+	png_destroy_write_struct(&png, &info);
+	return fclose(f) == 0;
+}
+
+static void equirectangular_camera_sees_an_environment_image_file(void)
+{
+	/* A 360 x 180 PNG, linear (srgb 0: texel = byte / 255): two ramps and
+	 * a wave of 24 x 18 texels. An equirectangular camera at its size sees
+	 * texel (x, y) at pixel (x, y): NEAREST exactly (to the float of byte
+	 * / 255); FOOTPRINT, whose footprint is the texel's own box
+	 * (environment_map_is_the_equirectangular_cameras), within the image
+	 * filter's reconstruction of it: at least 40 dB (measured 52). (Detail
+	 * at the texel's own scale loses more: a box over a bilinear
+	 * reconstruction blends neighbours. CLAMP: REPEAT, right across the
+	 * seam, would also blend the top row with the bottom one at the
+	 * poles, one wrap mode serving both axes.) */
+	enum { W = 360, H = 180 };
+	unsigned char *px = malloc(3 * W * H);
+	if (!CHECK(px != NULL))
+		return;
+	for (int y = 0; y < H; y++)
+		for (int x = 0; x < W; x++) {
+			unsigned char *p = px + 3 * (y * W + x);
+			p[0] = (unsigned char)(x * 255 / (W - 1));
+			p[1] = (unsigned char)(y * 255 / (H - 1));
+			p[2] = (unsigned char)(127.5 + 127.4 * sin(2 * PI * (x + 0.5) / 24) *
+							   cos(2 * PI * (y + 0.5) / 18));
+		}
+	char path[512];
+	snprintf(path, sizeof path, "%s/footprint-environment.png", test_build_dir());
+	CHECK(write_png8(path, W, H, px));
+	const enum srt_texture_filter filters[2] = {SRT_TEXTURE_NEAREST, SRT_TEXTURE_FOOTPRINT};
+	for (int k = 0; k < 2; k++) {
+		struct srt_scene *s = srt_scene_create(NULL);
+		struct srt_texture t = srt_texture_default();
+		t.path = path;
+		t.srgb = 0;
+		t.wrap = SRT_WRAP_CLAMP;
+		t.filter = filters[k];
+		struct srt_error err = {0};
+		struct srt_environment env = {.texture = srt_scene_add_texture(s, &t, &err),
+					      .intensity = 1};
+		if (!CHECK(env.texture == 1))
+			fprintf(stderr, "  texture: %s\n", err.message);
+		CHECK(srt_scene_set_environment(s, &env, NULL));
+		CHECK(srt_scene_commit(s, NULL));
+		struct srt_render_settings st = small_settings(W, H);
+		struct srt_image *img = test_render(s, &equirect_desc, &st, NULL, NULL);
+		if (CHECK(img != NULL)) {
+			double worst = 0, se = 0;
+			for (int y = 0; y < H; y++)
+				for (int x = 0; x < W; x++) {
+					const unsigned char *p = px + 3 * (y * W + x);
+					struct srt_color c = srt_image_pixel(img, x, y);
+					double e[3] = {c.r - p[0] / 255.0, c.g - p[1] / 255.0,
+						       c.b - p[2] / 255.0};
+					for (int i = 0; i < 3; i++) {
+						worst = fmax(worst, fabs(e[i]));
+						se += e[i] * e[i];
+					}
+				}
+			double psnr = se > 0 ? 10 * log10(1.0 / (se / (3.0 * W * H))) : INFINITY;
+			printf("    environment image, %s: worst %.2g, %.1f dB\n",
+			       k ? "footprint" : "nearest", worst, psnr);
+			if (k == 0)
+				CHECK(worst <= 1e-7); /* the float of byte / 255 */
+			else
+				CHECK(psnr >= 40);
+		}
+		srt_image_destroy(img);
+		srt_scene_destroy(s);
+	}
+	remove(path);
+	free(px);
+}
+
 static void fisheye_360_sees_the_environment_through_its_own_rays(void)
 {
 	/* The render with NEAREST against the environment remapped in the
@@ -879,6 +976,8 @@ const struct test_case tests_footprint[] = {
 	{"environment_is_checked", environment_is_checked},
 	{"equirectangular_camera_sees_the_environment_image",
 	 equirectangular_camera_sees_the_environment_image},
+	{"equirectangular_camera_sees_an_environment_image_file",
+	 equirectangular_camera_sees_an_environment_image_file},
 	{"fisheye_360_sees_the_environment_through_its_own_rays",
 	 fisheye_360_sees_the_environment_through_its_own_rays},
 	{"rotated_environment_shifts_the_panorama_a_quarter",
