@@ -77,16 +77,6 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 	return sum;
 }
 
-/* Radiance saturates at the image's largest value (it stores float): a
- * scene of finite but huge colours and intensities (colour^3 through two
- * glasses and a mirror overflows double) gives white, never +inf, and no
- * infinity meets a zero weight to make NaN further up the tree. fmin also
- * takes NaN to FLT_MAX. Finite images are unchanged to the bit. */
-static struct rgb saturate(struct rgb c)
-{
-	return rgb(fmin(c.r, FLT_MAX), fmin(c.g, FLT_MAX), fmin(c.b, FLT_MAX));
-}
-
 /* The refracted direction, or false on total internal reflection. An
  * interpolated normal can bend the ray back to the incident side of the
  * true surface; the geometric normal decides then. Boards are thin sheets:
@@ -106,6 +96,16 @@ static bool refracted_dir(const struct ray *r, const struct surface *sf,
 		return true;
 	*by_ng = true;
 	return optics_refract(r->dir, ng, eta, dt);
+}
+
+/* Radiance saturates at the image's largest value (it stores float): a
+ * scene of finite but huge colours and intensities (colour^3 through two
+ * glasses and a mirror overflows double) gives white, never +inf, and no
+ * infinity meets a zero weight to make NaN further up the tree. fmin also
+ * takes NaN to FLT_MAX. Finite images are unchanged to the bit. */
+static struct rgb saturate(struct rgb c)
+{
+	return rgb(fmin(c.r, FLT_MAX), fmin(c.g, FLT_MAX), fmin(c.b, FLT_MAX));
 }
 
 /* What a ray that leaves the scene sees: the environment, filtered by the
