@@ -819,7 +819,8 @@ static void rotated_environment_shifts_the_panorama_a_quarter(void)
  * checker of 64 x 64 cells (0.156 units), lit from above: seen from
  * (0, 1, 0) towards (0, 0, -4), its cells are many pixels wide nearby
  * and many cells a pixel towards its far edge. */
-static struct srt_scene *checker_board_scene(enum srt_texture_filter filter)
+static struct srt_scene *checker_board_scene_of(enum srt_texture_filter filter,
+						const char *image)
 {
 	struct srt_scene *s = srt_scene_create(NULL);
 	struct srt_material m = srt_material_default();
@@ -828,7 +829,16 @@ static struct srt_scene *checker_board_scene(enum srt_texture_filter filter)
 	m.diffuse = 0.8;
 	m.specular = 0;
 	m.reflection = m.transparency = 0;
-	m.texture = add_checker(s, 64, 64, filter);
+	if (image) {
+		struct srt_texture t = srt_texture_default();
+		t.path = image;
+		t.srgb = 0;
+		t.filter = filter;
+		m.texture = srt_scene_add_texture(s, &t, NULL);
+		CHECK(m.texture >= 1);
+	} else {
+		m.texture = add_checker(s, 64, 64, filter);
+	}
 	int mi = srt_scene_add_material(s, &m, NULL);
 	struct srt_pivot p = {.translate = {0, 0, -5}, .scale = 1};
 	CHECK(srt_scene_add_board(s, 10, 10, mi, &p, NULL) >= 0);
@@ -836,6 +846,11 @@ static struct srt_scene *checker_board_scene(enum srt_texture_filter filter)
 	CHECK(srt_scene_add_light(s, &l, NULL) >= 0);
 	CHECK(srt_scene_commit(s, NULL));
 	return s;
+}
+
+static struct srt_scene *checker_board_scene(enum srt_texture_filter filter)
+{
+	return checker_board_scene_of(filter, NULL);
 }
 
 static double psnr_of(const struct srt_image *a, const struct srt_image *b, int w, int h)
@@ -850,19 +865,20 @@ static double psnr_of(const struct srt_image *a, const struct srt_image *b, int 
 	return 10 * log10(1.0 / (se / (3.0 * w * h)));
 }
 
-static void footprint_filter_is_closer_to_the_reference_for_three_cameras(void)
+/* For each camera, against a 256-samples-a-pixel reference (box filter,
+ * the texture point-sampled, which the samples average): one sample a
+ * pixel filtered by its cone's footprint must be at least 6 dB closer
+ * than one sample point-sampled. image: the checker as a PNG file (NULL:
+ * the exact pattern). */
+static void closer_for_three_cameras(const char *image, const char *what)
 {
-	/* For each camera, against a 256-samples-a-pixel reference (box
-	 * filter, the checker point-sampled, which the samples average): one
-	 * sample a pixel filtered by its cone's footprint must be at least
-	 * 6 dB closer than one sample point-sampled. */
 	const int W = 160, H = 120;
 	const enum srt_camera_kind kinds[3] = {SRT_CAMERA_PINHOLE, SRT_CAMERA_FISHEYE,
 					       SRT_CAMERA_EQUIRECTANGULAR};
 	const double fovs[3] = {70, 220, 0};
 	const char *names[3] = {"pinhole 70", "equidistant fisheye 220", "equirectangular"};
-	struct srt_scene *point = checker_board_scene(SRT_TEXTURE_NEAREST);
-	struct srt_scene *filtered = checker_board_scene(SRT_TEXTURE_FOOTPRINT);
+	struct srt_scene *point = checker_board_scene_of(SRT_TEXTURE_NEAREST, image);
+	struct srt_scene *filtered = checker_board_scene_of(SRT_TEXTURE_FOOTPRINT, image);
 	for (int k = 0; k < 3; k++) {
 		struct srt_camera_desc d = {0};
 		srt_camera_desc_reset(&d, kinds[k]);
@@ -878,8 +894,8 @@ static void footprint_filter_is_closer_to_the_reference_for_three_cameras(void)
 		struct srt_image *f = test_render(filtered, &d, &one, NULL, NULL);
 		if (CHECK(r && p && f)) {
 			double dp = psnr_of(p, r, W, H), df = psnr_of(f, r, W, H);
-			printf("    %s: point-sampled %.1f dB, footprint %.1f dB (+%.1f dB)\n",
-			       names[k], dp, df, df - dp);
+			printf("    %s, %s: point-sampled %.1f dB, footprint %.1f dB (+%.1f dB)\n",
+			       what, names[k], dp, df, df - dp);
 			CHECK(df >= dp + 6);
 		}
 		srt_image_destroy(r);
@@ -888,6 +904,35 @@ static void footprint_filter_is_closer_to_the_reference_for_three_cameras(void)
 	}
 	srt_scene_destroy(point);
 	srt_scene_destroy(filtered);
+}
+
+static void footprint_filter_is_closer_to_the_reference_for_three_cameras(void)
+{
+	closer_for_three_cameras(NULL, "checker");
+}
+
+static void mip_mapped_image_is_closer_to_the_reference_for_three_cameras(void)
+{
+	/* the same checker as a 256 x 256 PNG of 4 x 4-texel cells (linear,
+	 * repeat): the image filter's mip-maps and anisotropic probes over
+	 * the same footprints */
+	enum { N = 256 };
+	unsigned char *px = malloc(3 * N * N);
+	if (!CHECK(px != NULL))
+		return;
+	for (int y = 0; y < N; y++)
+		for (int x = 0; x < N; x++) {
+			bool even = ((x / 4) + (y / 4)) % 2 == 0;
+			const unsigned char c[3] = {even ? 230 : 25, even ? 204 : 51,
+						    even ? 178 : 13};
+			memcpy(px + 3 * (y * N + x), c, 3);
+		}
+	char path[512];
+	snprintf(path, sizeof path, "%s/footprint-checker.png", test_build_dir());
+	if (CHECK(write_png8(path, N, N, px)))
+		closer_for_three_cameras(path, "mip-mapped image");
+	remove(path);
+	free(px);
 }
 
 static void cones_only_for_footprint_textures_and_environments(void)
@@ -984,6 +1029,8 @@ const struct test_case tests_footprint[] = {
 	 rotated_environment_shifts_the_panorama_a_quarter},
 	{"footprint_filter_is_closer_to_the_reference_for_three_cameras",
 	 footprint_filter_is_closer_to_the_reference_for_three_cameras},
+	{"mip_mapped_image_is_closer_to_the_reference_for_three_cameras",
+	 mip_mapped_image_is_closer_to_the_reference_for_three_cameras},
 	{"refraction_into_a_sphere_bends_the_cone_as_a_lens",
 	 refraction_into_a_sphere_bends_the_cone_as_a_lens},
 	{"cones_only_for_footprint_textures_and_environments",
