@@ -37,7 +37,8 @@
 	X(exr)        \
 	X(export)     \
 	X(dataset)    \
-	X(texture)
+	X(texture)    \
+	X(footprint)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];
 SUITES(DECLARE)

@@ -33,6 +33,7 @@ struct job {
 	uint64_t rays;
 	double t0;
 	atomic_bool cancelled;
+	bool cones; /* rays carry cones (tracer_needs_cones) */
 };
 
 /* Each worker on cache lines of its own: its counters change on every
@@ -67,6 +68,19 @@ static double reflect(double p, int size)
 	return p;
 }
 
+/* The pixel's cone (render/cone.h), from its centre's ray, which every
+ * sample of the pixel keeps; NULL when the centre has no ray (a pixel
+ * cut by a fisheye's image circle: its samples look up points). */
+static const struct ray_cone *pixel_cone(const struct camera *cam, int x, int y,
+					 struct ray_cone *cone)
+{
+	struct ray centre;
+	if (!camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre))
+		return NULL;
+	cone_primary(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre, cone);
+	return cone;
+}
+
 /* One pixel from settings.samples samples, averaged (the tent's weights
  * are in where the samples fall). A sample that the camera gives no ray
  * sees the background; the mask tells whether the centre has a ray. */
@@ -78,6 +92,8 @@ static void render_pixel(struct worker *w, int x, int y)
 	struct pixel_rng rng = pixel_rng_make(st->seed, x, y);
 	struct pixel_samples *ps = w->samples;
 	sampler_pixel(st->samples, st->filter, &rng, ps);
+	struct ray_cone cone;
+	const struct ray_cone *cp = job->cones ? pixel_cone(cam, x, y, &cone) : NULL;
 	struct rgb sum = rgb(0, 0, 0);
 	bool centre_valid = false;
 	for (int k = 0; k < ps->n; k++) {
@@ -91,7 +107,7 @@ static void render_pixel(struct worker *w, int x, int y)
 			continue;
 		}
 		w->primary++;
-		sum = rgb_add(sum, trace_ray(&w->tracer, &r, 0, 1.0));
+		sum = rgb_add(sum, trace_ray(&w->tracer, &r, cp, 0, 1.0));
 	}
 	struct rgb c = rgb_scale(sum, 1.0 / ps->n);
 	size_t k = (size_t)y * cam->width + x;
@@ -115,7 +131,13 @@ static struct adaptive_sample adaptive_trace(void *ctx, int x, int y)
 	if (!camera_generate(w->job->cam, x + 0.5, y + 0.5, 0.5, 0.5, &r))
 		return s;
 	w->primary++;
-	s.color = trace_ray(&w->tracer, &r, 0, 1.0);
+	struct ray_cone cone;
+	const struct ray_cone *cp = NULL;
+	if (w->job->cones) {
+		cone_primary(w->job->cam, x + 0.5, y + 0.5, 0.5, 0.5, &r, &cone);
+		cp = &cone;
+	}
+	s.color = trace_ray(&w->tracer, &r, cp, 0, 1.0);
 	s.object = w->tracer.first_object;
 	s.lights = w->tracer.first_lights;
 	s.partial = w->tracer.first_partial;
@@ -335,7 +357,8 @@ struct srt_image *srt_render(const struct srt_scene *scene, const struct srt_cam
 	}
 
 	double t0 = clock_seconds();
-	struct job job = {.scene = scene, .settings = st, .cam = &cam, .img = img, .t0 = t0};
+	struct job job = {.scene = scene, .settings = st, .cam = &cam, .img = img, .t0 = t0,
+			  .cones = tracer_needs_cones(scene)};
 	pthread_mutex_init(&job.lock, NULL);
 	job.tiles_x = (st->width + TILE - 1) / TILE;
 	job.tiles = job.tiles_x * ((st->height + TILE - 1) / TILE);

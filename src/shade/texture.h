@@ -39,6 +39,10 @@ struct uv_footprint {
  * reads as uv (0, 0), non-finite axes as a point. */
 struct rgb texture_eval(const struct texture *tx, const struct uv_footprint *fp);
 
+/* How the texture filters (its srt_texture's filter): the renderer makes
+ * ray cones only for scenes that have a FOOTPRINT texture. */
+enum srt_texture_filter texture_filter(const struct texture *tx);
+
 /* ---- making textures (the scene does; src/scene/scene_texture.c) ---- */
 
 /* A decoded image and its mip-map pyramid (shade/texture_image.c): linear
