@@ -13,6 +13,7 @@
 #include "load/image_file.h"
 #include "load/texture_cache.h"
 #include "scene/scene_impl.h"
+#include "shade/texture.h"
 #include "shade/texture_impl.h"
 #include "test.h"
 

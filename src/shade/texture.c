@@ -5,6 +5,7 @@
 #include <stdlib.h>
 
 #include "core/error.h"
+#include "shade/texture.h"
 #include "shade/texture_impl.h"
 
 /* cos and sin of deg degrees, exact at the multiples of 90 degrees (a
@@ -148,4 +149,9 @@ struct rgb texture_eval(const struct texture *tx, const struct uv_footprint *fp)
 	if (tx->kind == TEXTURE_IMAGE)
 		return rgb_mul(texture_image_eval(tx, c, a, b), tx->color);
 	return texture_pattern_eval(tx, c, a, b);
+}
+
+enum srt_texture_filter texture_filter(const struct texture *tx)
+{
+	return tx->filter;
 }

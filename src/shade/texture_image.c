@@ -31,6 +31,7 @@
 #include <stdlib.h>
 
 #include "core/error.h"
+#include "shade/texture.h"
 #include "shade/texture_impl.h"
 
 #define TEXTURE_MAX_PROBES 16

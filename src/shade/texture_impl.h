@@ -3,7 +3,8 @@
 #ifndef SRT_SHADE_TEXTURE_IMPL_H
 #define SRT_SHADE_TEXTURE_IMPL_H
 
-#include "shade/texture.h"
+#include "math/vec.h"
+#include "sewerrt/sewerrt.h"
 
 /* The kinds a texture can be: the public patterns, and the calibration
  * target's print, which is the scene's own (srt_scene_add_target). */

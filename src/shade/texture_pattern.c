@@ -44,6 +44,7 @@
  * image's [0, 1) square back) leave them as they are. */
 #include <math.h>
 
+#include "shade/texture.h"
 #include "shade/texture_impl.h"
 
 /* s(k) for an integer-valued k */
