@@ -29,6 +29,8 @@ struct loader {
 	struct json_path path; /* where we are */
 	struct named_material *materials;
 	size_t nmaterials;
+	struct named_material *textures; /* "textures": name and texture id */
+	size_t ntextures;
 };
 
 /* One member of a JSON object, looked up by key in a table of known keys. */
@@ -129,6 +131,25 @@ bool loader_read_pose(struct loader *ld, const cJSON *node, const char *what,
 		      struct srt_pose *out);
 bool loader_get_pose(struct loader *ld, const struct member *m, const char *what,
 		     struct srt_pose *out);
+
+/* ---- textures and the environment (json_texture.c) ----------------------- */
+
+/* "dir/file" for a relative file and a base directory, else file; NULL
+ * when out of memory. */
+char *loader_resolve_path(const char *base_dir, const char *file);
+/* The "textures" section: each texture added, its name kept in
+ * ld->textures. */
+bool loader_read_textures(struct loader *ld, const cJSON *node);
+/* A member naming a texture of "textures", or holding a texture object:
+ * *id its texture id (absent: *id unchanged). */
+bool loader_get_texture_ref(struct loader *ld, const struct member *m, int *id);
+/* The "environment" object, set on the scene. */
+bool loader_read_environment(struct loader *ld, const cJSON *node);
+/* The entry of list (n of them) the string node names: *index its
+ * index; else "unknown WHAT "x" (did you mean ...)" at the current path,
+ * section naming where they are defined. */
+bool loader_find_name(struct loader *ld, const cJSON *node, const struct named_material *list,
+		      size_t n, const char *what, const char *section, int *index);
 
 /* ---- the camera (json_camera.c) ------------------------------------------ */
 

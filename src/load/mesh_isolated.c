@@ -4,13 +4,17 @@
  * unchecked, since a file that corrupts assimp's memory may have made the
  * child write anything: counts within their limits, every index in range,
  * every number finite, every normal of length 0 or 1, every material
- * index in the list. The scene then checks the materials' ranges as it
- * does for any caller's (srt_scene_add_material).
+ * index in the list, every texture reference of a known kind, its
+ * strings ended, its bytes within their limit. The scene then checks the
+ * materials' ranges as it does for any caller's (srt_scene_add_material)
+ * and decodes the textures in a child of its own (srt_scene_add_texture).
  *
  * The message, in the byte order and layout of this very binary (the
  * child is a fork): a head; then either a struct srt_error, or the
- * arrays pos, normal, color, uv, tri, tri_material (those the flags name)
- * and the materials; then the tail, so that a child that stops half-way
+ * arrays pos, normal, color, uv, tri, tri_material (those the flags name),
+ * the materials, their texture references (struct mesh_texture_ref, the
+ * data pointer meaningless) and each embedded image's bytes in material
+ * order; then the tail, so that a child that stops half-way
  * is never mistaken for one that had less to say. */
 #include <math.h>
 #include <stdint.h>
@@ -27,6 +31,21 @@ struct child_arg {
 	bool use_file_materials;
 };
 
+static bool send_textures(int fd, const struct mesh_import *im)
+{
+	if (!im->nmaterials)
+		return true;
+	if (!isolate_send_frozen(fd, im->textures, im->nmaterials * sizeof *im->textures))
+		return false;
+	for (size_t i = 0; i < im->nmaterials; i++) {
+		const struct mesh_texture_ref *t = &im->textures[i];
+		if (t->kind == MESH_TEXTURE_EMBEDDED &&
+		    !isolate_send_frozen(fd, t->data, (size_t)t->size))
+			return false;
+	}
+	return true;
+}
+
 /* The arrays are not touched again: the child ends after sending. */
 static bool send_mesh(int fd, const struct mesh_import *im)
 {
@@ -39,7 +58,8 @@ static bool send_mesh(int fd, const struct mesh_import *im)
 	       isolate_send_frozen(fd, m->tri, nt * sizeof *m->tri) &&
 	       (!m->tri_material ||
 		isolate_send_frozen(fd, m->tri_material, nt * sizeof *m->tri_material)) &&
-	       isolate_send_frozen(fd, im->materials, im->nmaterials * sizeof *im->materials);
+	       isolate_send_frozen(fd, im->materials, im->nmaterials * sizeof *im->materials) &&
+	       send_textures(fd, im);
 }
 
 /* In the child. Nothing is freed: the child's end returns it all. */
@@ -104,7 +124,29 @@ static bool finite3(struct vec3 v)
 	return isfinite(v.x) && isfinite(v.y) && isfinite(v.z);
 }
 
-static const char *check_mesh(const struct mesh *m, size_t nmaterials)
+/* A texture reference as the child sent it, before its bytes: a known
+ * kind and wrap, strings ended within their arrays, a size in bounds. */
+static const char *check_texture_ref(struct mesh_texture_ref *t, uint64_t *embedded)
+{
+	t->data = NULL; /* the child's pointer means nothing here */
+	if (t->kind > MESH_TEXTURE_EMBEDDED || t->wrap > SRT_WRAP_MIRROR)
+		return "a texture reference of no known kind";
+	if (!memchr(t->material, 0, sizeof t->material) || !memchr(t->file, 0, sizeof t->file) ||
+	    !memchr(t->hint, 0, sizeof t->hint))
+		return "a texture reference's name does not end";
+	if (t->kind != MESH_TEXTURE_NONE && !t->file[0])
+		return "a texture reference names no file";
+	if (t->kind != MESH_TEXTURE_EMBEDDED ? t->size != 0
+					      : t->size == 0 || t->size > MESH_EMBEDDED_MAX)
+		return "an embedded image's size is out of range";
+	*embedded += t->size;
+	if (*embedded > MESH_EMBEDDED_MAX)
+		return "the embedded images' sizes are out of range";
+	return NULL;
+}
+
+static const char *check_mesh(const struct mesh *m, size_t nmaterials,
+			      const struct mesh_texture_ref *textures)
 {
 	for (size_t i = 0; i < m->nvert; i++) {
 		if (!finite3(m->pos[i]))
@@ -131,6 +173,11 @@ static const char *check_mesh(const struct mesh *m, size_t nmaterials)
 		if (m->tri_material && (m->tri_material[t] < 0 ||
 					(size_t)m->tri_material[t] >= nmaterials))
 			return "a material index is out of range";
+		/* the child refuses a textured material on a mesh without
+		 * texture coordinates; a merged mesh with none has uv NULL */
+		if (m->tri_material && !m->uv &&
+		    textures[m->tri_material[t]].kind != MESH_TEXTURE_NONE)
+			return "a textured material on triangles without texture coordinates";
 	}
 	return NULL;
 }
@@ -169,11 +216,15 @@ bool mesh_import_receive(struct isolate *iso, bool use_file_materials, struct me
 	struct mesh *m = mesh_create((size_t)h.nvert, (size_t)h.ntri, h.flags & HAS_NORMAL,
 				     h.flags & HAS_COLOR, h.flags & HAS_UV, tri_mat);
 	struct srt_material *mats = NULL;
-	if (h.nmaterials)
+	struct mesh_texture_ref *texs = NULL;
+	if (h.nmaterials) {
 		mats = malloc((size_t)h.nmaterials * sizeof *mats);
-	if (!m || (h.nmaterials && !mats)) {
+		texs = calloc((size_t)h.nmaterials, sizeof *texs);
+	}
+	if (!m || (h.nmaterials && (!mats || !texs))) {
 		mesh_destroy(m);
 		free(mats);
+		free(texs);
 		isolate_abandon(iso);
 		return error_fail(err, SRT_ERR_NOMEM, "%s: out of memory for %llu vertices",
 				iso->path, (unsigned long long)h.nvert);
@@ -188,19 +239,40 @@ bool mesh_import_receive(struct isolate *iso, bool use_file_materials, struct me
 		  (!m->tri_material ||
 		   isolate_read(iso, m->tri_material, nt * sizeof *m->tri_material, err)) &&
 		  (!mats || isolate_read(iso, mats, (size_t)h.nmaterials * sizeof *mats, err)) &&
-		  isolate_read(iso, &tail, sizeof tail, err);
-	const char *why = !ok ? NULL : tail != WIRE_TAIL ? "no end" : check_mesh(m, h.nmaterials);
-	if (ok && why)
+		  (!texs || isolate_read(iso, texs, (size_t)h.nmaterials * sizeof *texs, err));
+	const char *why = NULL;
+	uint64_t embedded = 0;
+	for (size_t i = 0; ok && !why && i < (size_t)h.nmaterials; i++)
+		why = check_texture_ref(&texs[i], &embedded);
+	/* each embedded image's bytes, read into memory once its size is
+	 * known to be in bounds */
+	for (size_t i = 0; ok && !why && i < (size_t)h.nmaterials; i++) {
+		if (texs[i].kind != MESH_TEXTURE_EMBEDDED)
+			continue;
+		texs[i].data = malloc((size_t)texs[i].size);
+		if (!texs[i].data) {
+			why = "out of memory for an embedded image";
+			break;
+		}
+		ok = isolate_read(iso, texs[i].data, (size_t)texs[i].size, err);
+	}
+	ok = ok && !why && isolate_read(iso, &tail, sizeof tail, err);
+	if (ok && !why)
+		why = tail != WIRE_TAIL ? "no end" : check_mesh(m, h.nmaterials, texs);
+	if (why)
 		ok = bad(iso, err, why);
 	if (ok)
 		ok = isolate_finish(iso, err);
 	if (!ok) {
 		mesh_destroy(m);
+		for (size_t i = 0; texs && i < (size_t)h.nmaterials; i++)
+			free(texs[i].data);
+		free(texs);
 		free(mats);
 		return false;
 	}
 	*out = (struct mesh_import){
-		.mesh = m, .materials = mats, .nmaterials = (size_t)h.nmaterials,
+		.mesh = m, .materials = mats, .textures = texs, .nmaterials = (size_t)h.nmaterials,
 		.zero_area = (size_t)h.zero_area, .duplicates = (size_t)h.duplicates,
 	};
 	return true;

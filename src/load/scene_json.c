@@ -54,13 +54,13 @@ static bool read_render(struct loader *ld, const cJSON *node,
 
 static const char *const material_keys[] = {"color", "ambient", "diffuse",
 					    "specular", "shininess", "reflection",
-					    "transparency", "ior"};
+					    "transparency", "ior", "texture"};
 
 /* A material object at the current path, added to the scene. */
 static bool read_material(struct loader *ld, const cJSON *node, int *index)
 {
 	enum { COLOR, AMBIENT, DIFFUSE, SPECULAR, SHININESS, REFLECTION,
-	       TRANSPARENCY, IOR, NKEYS };
+	       TRANSPARENCY, IOR, TEXTURE, NKEYS };
 	struct member m[NKEYS];
 	struct srt_material mat = srt_material_default();
 	if (!loader_read_members(ld, node, "a material", material_keys, NKEYS, m) ||
@@ -72,7 +72,8 @@ static bool read_material(struct loader *ld, const cJSON *node, int *index)
 	    /* range-checked here: the scene's message names both at once */
 	    !loader_get_range(ld, &m[REFLECTION], 0, false, 1, false, &mat.reflection) ||
 	    !loader_get_range(ld, &m[TRANSPARENCY], 0, false, 1, false, &mat.transparency) ||
-	    !loader_get_number(ld, &m[IOR], &mat.ior))
+	    !loader_get_number(ld, &m[IOR], &mat.ior) ||
+	    !loader_get_texture_ref(ld, &m[TEXTURE], &mat.texture))
 		return false;
 	struct srt_error e;
 	*index = srt_scene_add_material(ld->scene, &mat, &e);
@@ -123,26 +124,9 @@ static bool get_material_ref(struct loader *ld, const struct member *m, int *ind
 		if (!read_material(ld, m->node, index))
 			return false;
 	} else if (cJSON_IsString(m->node)) {
-		const char *name = m->node->valuestring, *best = NULL;
-		size_t best_d = SIZE_MAX, k;
-		for (k = 0; k < ld->nmaterials; k++) {
-			if (!strcmp(ld->materials[k].name, name))
-				break;
-			loader_consider(name, ld->materials[k].name, &best, &best_d);
-		}
-		if (k == ld->nmaterials) {
-			char got[48], h[128] = "";
-			if (best) {
-				char shown[64];
-				loader_quote_source(best, strlen(best), shown, sizeof shown);
-				snprintf(h, sizeof h, " (did you mean \"%s\"?)", shown);
-			}
-			else if (!ld->nmaterials)
-				snprintf(h, sizeof h, " (\"materials\" defines none)");
-			return loader_fail(ld, false, SRT_ERR_INVALID, "unknown material %s%s",
-					   loader_describe(ld, m->node, got, sizeof got), h);
-		}
-		*index = ld->materials[k].index;
+		if (!loader_find_name(ld, m->node, ld->materials, ld->nmaterials, "material",
+				      "materials", index))
+			return false;
 	} else {
 		return loader_fail_type(ld, m->node, "a material name or a material object");
 	}
@@ -175,67 +159,108 @@ static const char *const falloffs[] = {
 	[SRT_FALLOFF_INVERSE_SQUARE] = "inverse_square",
 };
 
+static const char *const light_shapes[] = {
+	[SRT_LIGHT_POINT] = "point",
+	[SRT_LIGHT_SPHERE] = "sphere",
+	[SRT_LIGHT_RECT] = "rect",
+};
+
 static bool read_light(struct loader *ld, const cJSON *node)
 {
-	static const char *const keys[] = {"position", "color", "intensity", "falloff"};
-	enum { POSITION, COLOR, INTENSITY, FALLOFF, NKEYS };
+	static const char *const keys[] = {"position", "color", "intensity", "falloff",
+					   "shape", "radius", "edge_u", "edge_v", "samples"};
+	enum { POSITION, COLOR, INTENSITY, FALLOFF, SHAPE, RADIUS, EDGE_U, EDGE_V, SAMPLES,
+	       NKEYS };
 	struct member m[NKEYS];
-	struct srt_light l = {{0, 0, 0}, {1, 1, 1}, 1.0, SRT_FALLOFF_NONE};
-	int falloff = (int)l.falloff;
+	struct srt_light l = {
+		.color = {1, 1, 1}, .intensity = 1.0, .falloff = SRT_FALLOFF_NONE,
+		.shape = SRT_LIGHT_POINT,
+	};
+	int falloff = (int)l.falloff, shape = (int)l.shape;
 	if (!loader_read_members(ld, node, "a light", keys, NKEYS, m) ||
 	    !loader_require(ld, &m[POSITION], "a light") ||
 	    !loader_get_vec3(ld, &m[POSITION], &l.position) ||
 	    !loader_get_color(ld, &m[COLOR], &l.color) ||
 	    !loader_get_number(ld, &m[INTENSITY], &l.intensity) ||
-	    !loader_get_choice(ld, &m[FALLOFF], "falloff", falloffs, 2, &falloff))
+	    !loader_get_choice(ld, &m[FALLOFF], "falloff", falloffs, 2, &falloff) ||
+	    !loader_get_choice(ld, &m[SHAPE], "light shape", light_shapes, 3, &shape))
 		return false;
 	l.falloff = (enum srt_falloff)falloff;
+	l.shape = (enum srt_light_shape)shape;
+	/* a key of another shape is refused, as one of another object type */
+	static const struct {
+		int key;
+		enum srt_light_shape shape;
+	} owner[] = {{RADIUS, SRT_LIGHT_SPHERE}, {EDGE_U, SRT_LIGHT_RECT}, {EDGE_V, SRT_LIGHT_RECT}};
+	for (size_t k = 0; k < sizeof owner / sizeof owner[0]; k++) {
+		if (m[owner[k].key].node && l.shape != owner[k].shape) {
+			loader_push_member(ld, &m[owner[k].key]);
+			return loader_fail(ld, true, SRT_ERR_INVALID, "is for a \"%s\" light, not a "
+					   "\"%s\" one", light_shapes[owner[k].shape],
+					   light_shapes[l.shape]);
+		}
+	}
+	if (m[SAMPLES].node && l.shape == SRT_LIGHT_POINT) {
+		loader_push_member(ld, &m[SAMPLES]);
+		return loader_fail(ld, true, SRT_ERR_INVALID,
+				   "is for area lights (\"shape\": \"sphere\" or \"rect\"); a point "
+				   "light casts one shadow ray");
+	}
+	if (l.shape == SRT_LIGHT_SPHERE && !loader_require(ld, &m[RADIUS], "a sphere light"))
+		return false;
+	if (l.shape == SRT_LIGHT_RECT && (!loader_require(ld, &m[EDGE_U], "a rect light") ||
+					  !loader_require(ld, &m[EDGE_V], "a rect light")))
+		return false;
+	if (!loader_get_number(ld, &m[RADIUS], &l.radius) ||
+	    !loader_get_vec3(ld, &m[EDGE_U], &l.edge_u) ||
+	    !loader_get_vec3(ld, &m[EDGE_V], &l.edge_v) ||
+	    !loader_get_int(ld, &m[SAMPLES], 1, SRT_MAX_SAMPLES, &l.samples))
+		return false;
 	struct srt_error e;
 	if (srt_scene_add_light(ld->scene, &l, &e) < 0)
 		return loader_fail_at_field(ld, &e, m, NKEYS);
 	return true;
 }
 
-/* "dir/file" for a relative file and a base directory, else file. */
-static char *resolve_path(const char *base_dir, const char *file)
-{
-	bool join = base_dir && base_dir[0] && file[0] != '/';
-	size_t nb = join ? strlen(base_dir) : 0, nf = strlen(file);
-	char *p = malloc(nb + nf + 2);
-	if (!p)
-		return NULL;
-	if (join) {
-		memcpy(p, base_dir, nb);
-		if (p[nb - 1] != '/')
-			p[nb++] = '/';
-	}
-	memcpy(p + nb, file, nf + 1);
-	return p;
-}
-
-enum object_type { OBJ_SPHERE, OBJ_BOARD, OBJ_MESH };
-static const char *const object_types[] = {"sphere", "board", "mesh"};
+enum object_type { OBJ_SPHERE, OBJ_BOARD, OBJ_MESH, OBJ_TARGET };
+static const char *const object_types[] = {"sphere", "board", "mesh", "target"};
 
 /* Keys by object type; the first three are common to all. */
-enum { K_TYPE, K_MATERIAL, K_PIVOT, K_A, K_B, K_MAX };
+enum { K_TYPE, K_MATERIAL, K_PIVOT, K_A, K_B, K_C, K_D, K_E, K_F, K_MAX };
 static const char *const sphere_keys[] = {"type", "material", "pivot", "center", "radius"};
 static const char *const board_keys[] = {"type", "material", "pivot", "width", "depth"};
-static const char *const mesh_keys[] = {"type", "material", "pivot", "file"};
+static const char *const mesh_keys[] = {"type", "material", "pivot", "file",
+					"texture_fallback"};
+static const char *const target_keys[] = {"type", "material", "pivot", "rows", "cols",
+					  "square", "margin", "dark", "light"};
 
 static bool add_mesh(struct loader *ld, struct member *m, int material,
 		     const struct srt_pivot *pivot)
 {
+	bool fallback = false;
+	if (!loader_get_bool(ld, &m[K_B], &fallback))
+		return false;
 	loader_push_member(ld, &m[K_A]);
 	if (!cJSON_IsString(m[K_A].node) || !m[K_A].node->valuestring[0])
 		return loader_fail_type(ld, m[K_A].node, "a file name");
-	char *path = resolve_path(ld->base_dir, m[K_A].node->valuestring);
+	char *path = loader_resolve_path(ld->base_dir, m[K_A].node->valuestring);
 	if (!path)
 		return loader_fail(ld, false, SRT_ERR_NOMEM, "out of memory");
 	struct srt_error e;
+	/* the file's textures that cannot be read: stand-ins and a warning
+	 * rather than the error (scene_impl.h says why a flag on the scene) */
+	ld->scene->mesh_texture_fallback = fallback;
 	int id = srt_scene_add_mesh_file(ld->scene, path, material, pivot, &e);
+	ld->scene->mesh_texture_fallback = false;
 	bool ok = id >= 0;
+	if (!ok && !strcmp(e.field, "material") && m[K_MATERIAL].node) {
+		/* a given material that does not fit the file: at the material */
+		loader_pop(ld);
+		loader_push_member(ld, &m[K_MATERIAL]);
+		loader_fail(ld, false, e.code, "%s", srt_error_detail(&e));
+	}
 	/* the importer's message names the file; make sure of it */
-	if (!ok && strstr(e.message, path))
+	else if (!ok && strstr(e.message, path))
 		loader_fail(ld, false, e.code, "%s", e.message);
 	else if (!ok)
 		loader_fail(ld, false, e.code, "%s: %s", path, e.message);
@@ -249,7 +274,7 @@ static bool read_object(struct loader *ld, const cJSON *node)
 {
 	struct member m[K_MAX] = {{NULL, NULL, 0}};
 	if (!cJSON_IsObject(node))
-		return loader_fail_type(ld, node, "an object (a sphere, board or mesh)");
+		return loader_fail_type(ld, node, "an object (a sphere, board, mesh or target)");
 	/* the type decides which keys are allowed, so it is read first */
 	struct member type = {"type", NULL, 0};
 	size_t ord = 0;
@@ -258,9 +283,9 @@ static bool read_object(struct loader *ld, const cJSON *node)
 			type = (struct member){"type", c, ord};
 	if (!type.node)
 		return loader_fail(ld, false, SRT_ERR_INVALID,
-				   "missing \"type\" (one of: sphere, board, mesh)");
+				   "missing \"type\" (one of: sphere, board, mesh, target)");
 	int kind;
-	if (!loader_get_choice(ld, &type, "object type", object_types, 3, &kind))
+	if (!loader_get_choice(ld, &type, "object type", object_types, 4, &kind))
 		return false;
 
 	static const struct {
@@ -270,7 +295,8 @@ static bool read_object(struct loader *ld, const cJSON *node)
 	} types[] = {
 		[OBJ_SPHERE] = {"a sphere", sphere_keys, 5},
 		[OBJ_BOARD] = {"a board", board_keys, 5},
-		[OBJ_MESH] = {"a mesh", mesh_keys, 4},
+		[OBJ_MESH] = {"a mesh", mesh_keys, 5},
+		[OBJ_TARGET] = {"a target", target_keys, 9},
 	};
 	const char *what = types[kind].what;
 	int material = -1;
@@ -308,6 +334,26 @@ static bool read_object(struct loader *ld, const cJSON *node)
 		if (!loader_require(ld, &m[K_A], what))
 			return false;
 		return add_mesh(ld, m, material, &pivot);
+	case OBJ_TARGET: {
+		/* a printed checkerboard: a margin of one square by default,
+		 * black on white */
+		struct srt_target t = {
+			.dark = {0, 0, 0}, .light = {1, 1, 1}, .material = material,
+		};
+		if (!loader_require(ld, &m[K_A], what) || !loader_require(ld, &m[K_B], what) ||
+		    !loader_require(ld, &m[K_C], what) ||
+		    !loader_get_int(ld, &m[K_A], 2, 10000, &t.rows) ||
+		    !loader_get_int(ld, &m[K_B], 2, 10000, &t.cols) ||
+		    !loader_get_range(ld, &m[K_C], 0, true, SRT_MAX_COORD, false, &t.square))
+			return false;
+		t.margin = t.square;
+		if (!loader_get_range(ld, &m[K_D], 0, false, SRT_MAX_COORD, false, &t.margin) ||
+		    !loader_get_color(ld, &m[K_E], &t.dark) ||
+		    !loader_get_color(ld, &m[K_F], &t.light))
+			return false;
+		id = srt_scene_add_target(ld->scene, &t, &pivot, &e);
+		break;
+	}
 	}
 	if (id < 0)
 		return loader_fail_at_field(ld, &e, m, types[kind].nkeys);
@@ -390,7 +436,7 @@ static bool read_rig(struct loader *ld, const struct member *m,
 	}
 	if (!cJSON_IsString(m->node) || !m->node->valuestring[0])
 		return loader_fail_type(ld, m->node, "a rig object or the name of a rig file");
-	char *path = resolve_path(ld->base_dir, m->node->valuestring);
+	char *path = loader_resolve_path(ld->base_dir, m->node->valuestring);
 	if (!path)
 		return loader_fail(ld, false, SRT_ERR_NOMEM, "out of memory");
 	struct srt_error e;
@@ -448,9 +494,10 @@ static bool read_list(struct loader *ld, const cJSON *node, const char *expected
 
 static bool read_scene(struct loader *ld, const cJSON *root)
 {
-	static const char *const keys[] = {"version", "render", "camera", "rig",
-					   "materials", "lights", "objects"};
-	enum { VERSION, RENDER, CAMERA, RIG, MATERIALS, LIGHTS, OBJECTS, NKEYS };
+	static const char *const keys[] = {"version", "render", "camera", "rig", "textures",
+					   "environment", "materials", "lights", "objects"};
+	enum { VERSION, RENDER, CAMERA, RIG, TEXTURES, ENVIRONMENT, MATERIALS, LIGHTS, OBJECTS,
+	       NKEYS };
 	struct member m[NKEYS];
 	struct srt_render_settings st = scene_default_settings();
 	struct srt_camera_desc cam = scene_default_camera();
@@ -498,7 +545,20 @@ static bool read_scene(struct loader *ld, const cJSON *root)
 				return loader_fail(ld, false, e.code, "%s", e.message);
 		}
 	}
-	/* materials before objects, whatever the order in the file */
+	/* textures before materials before objects, whatever the order in
+	 * the file */
+	if (m[TEXTURES].node) {
+		loader_push_member(ld, &m[TEXTURES]);
+		if (!loader_read_textures(ld, m[TEXTURES].node))
+			return false;
+		loader_pop(ld);
+	}
+	if (m[ENVIRONMENT].node) {
+		loader_push_member(ld, &m[ENVIRONMENT]);
+		if (!loader_read_environment(ld, m[ENVIRONMENT].node))
+			return false;
+		loader_pop(ld);
+	}
 	if (m[MATERIALS].node) {
 		loader_push_member(ld, &m[MATERIALS]);
 		if (!read_materials(ld, m[MATERIALS].node))
@@ -543,6 +603,7 @@ struct srt_scene *srt_scene_load_json(const char *text, size_t len, const char *
 		ld.scene = NULL;
 	}
 	free(ld.materials);
+	free(ld.textures);
 	cJSON_Delete(root);
 	return ld.scene;
 }

@@ -39,6 +39,12 @@ struct srt_scene {
 	/* triangles mesh files had that were dropped at load
 	 * (load/mesh_clean.h), for srt_scene_dropped_triangles */
 	size_t dropped_zero_area, dropped_duplicates;
+	/* While set, a mesh file's texture that cannot be read becomes the
+	 * visible fallback and a warning, not an error (load/mesh_file.c).
+	 * The scene loader sets it around srt_scene_add_mesh_file for a mesh
+	 * object's "texture_fallback", so that the call keeps its public
+	 * signature (and the fuzz harnesses' stand-in for it). */
+	bool mesh_texture_fallback;
 };
 
 /* Defaults used by srt_scene_create and the JSON loader. */
