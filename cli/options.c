@@ -17,7 +17,7 @@ enum {
 	OPT_FILTER, OPT_SEED, OPT_ADAPTIVE, OPT_CAMERA, OPT_POSITION, OPT_CENTER, OPT_LOOK_AT,
 	OPT_DIRECTION, OPT_UP, OPT_DEPTH, OPT_THREADS, OPT_MIN_WEIGHT, OPT_ACCEL,
 	OPT_NO_BOUNDS, OPT_VERSION, OPT_FORCE, OPT_ALLOW_LONG, OPT_QUIET, OPT_PROGRESS, OPT_DEPTH16,
-	OPT_DEPTH_SCALE, OPT_HALF, OPT_PREVIEW,
+	OPT_DEPTH_SCALE, OPT_HALF, OPT_PREVIEW, OPT_CORNERS, OPT_TARGET_YAML,
 	/* sewerrt dataset alone */
 	OPT_TRAJECTORY, OPT_ORBIT, OPT_LINE, OPT_FRAMES, OPT_FPS, OPT_NORMALISE, OPT_FILES,
 	OPT_EXPORT, OPT_OVERWRITE, OPT_RESUME,
@@ -30,6 +30,8 @@ static const struct option fixed_options[] = {
 	{"aov", required_argument, NULL, OPT_AOV},
 	{"camera-file", required_argument, NULL, OPT_CAMERA_FILE},
 	{"depth16", required_argument, NULL, OPT_DEPTH16},
+	{"corners", required_argument, NULL, OPT_CORNERS},
+	{"target-yaml", required_argument, NULL, OPT_TARGET_YAML},
 	{"depth-scale", required_argument, NULL, OPT_DEPTH_SCALE},
 	{"half", no_argument, NULL, OPT_HALF},
 	{"preview", no_argument, NULL, OPT_PREVIEW},
@@ -84,7 +86,8 @@ static bool dataset_only(int c)
 }
 static bool image_only(int c)
 {
-	return c == OPT_MASK || c == OPT_AOV || c == OPT_CAMERA_FILE || c == OPT_DEPTH16;
+	return c == OPT_MASK || c == OPT_AOV || c == OPT_CAMERA_FILE || c == OPT_DEPTH16 ||
+	       c == OPT_CORNERS || c == OPT_TARGET_YAML;
 }
 /* The options about the files a render writes, which the preview window
  * does not: it saves the views it is asked to, each with its camera. */
@@ -348,6 +351,8 @@ static bool parse_one(struct options *o, int c, char *arg)
 	case OPT_AOV: return parse_aov(o, arg);
 	case OPT_CAMERA_FILE: return add_output(o, SRT_OUTPUT_CAMERA, arg);
 	case OPT_DEPTH16: return add_output(o, SRT_OUTPUT_DEPTH16, arg);
+	case OPT_CORNERS: o->corners = arg; return true;
+	case OPT_TARGET_YAML: o->target_yaml = arg; return true;
 	case OPT_DEPTH_SCALE: return parse_positive("--depth-scale", arg, false, &o->depth_scale);
 	case OPT_HALF: o->half = true; return true;
 	case OPT_PREVIEW: o->preview = true; return true;

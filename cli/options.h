@@ -60,6 +60,8 @@ struct options {
 	bool progress;                    /* --progress: from the start, however short */
 	bool half;                        /* --half: .exr outputs in half floats */
 	double depth_scale;               /* --depth-scale; NAN: not given */
+	const char *corners;              /* --corners FILE: targets' corners, JSON */
+	const char *target_yaml;          /* --target-yaml FILE: Kalibr's target YAML */
 	struct cli_camera cam;
 };
 

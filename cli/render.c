@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "corners.h"
 #include "preview.h"
 #include "render.h"
 #include "sewerrt/sewerrt.h"
@@ -101,6 +102,7 @@ struct ready {
 	struct srt_camera *camera;
 	struct srt_render_settings st;
 	unsigned flags;
+	struct corner_files corners; /* --corners, --target-yaml */
 };
 
 static int prepare(const struct options *o, struct cli_spread *sp, struct ready *r, bool *said,
@@ -147,7 +149,21 @@ static int prepare(const struct options *o, struct cli_spread *sp, struct ready 
 		return 1;
 	if (!srt_scene_commit(r->scene, err))
 		return 1;
+	/* the targets' corners, known before the render */
+	if ((!sp || sp->rank == 0) && !corners_prepare(o, r->scene, r->camera, &r->corners)) {
+		*said = true;
+		return 1;
+	}
 	return 0;
+}
+
+/* The scene's warnings (a texture that fell back to its stand-in), said
+ * once. */
+static void say_warnings(const struct srt_scene *scene)
+{
+	size_t n = scene ? srt_scene_warning_count(scene) : 0;
+	for (size_t i = 0; i < n; i++)
+		fprintf(stderr, "sewerrt: warning: %s\n", srt_scene_warning(scene, i));
 }
 
 /* FNV-1a, 64 bits (Fowler, Noll and Vo), over n bytes from h. */
@@ -206,6 +222,8 @@ int render_main(const struct options *o, struct cli_spread *sp)
 	}
 	if (rc)
 		goto fail;
+	if (!sp || sp->rank == 0)
+		say_warnings(r.scene);
 	if (sp && !o->preview && !sp->same(sp, image_print(&r), &err)) {
 		rc = 1;
 		said = sp->rank != 0;
@@ -244,8 +262,20 @@ int render_main(const struct options *o, struct cli_spread *sp)
 	sigaddset(&stop, SIGTERM);
 	sigaddset(&stop, SIGHUP);
 	sigprocmask(SIG_BLOCK, &stop, &old);
+	/* the corner files beside the image's, all or nothing with them */
+	if (!corners_write_temps(&r.corners)) {
+		corners_discard(&r.corners);
+		sigprocmask(SIG_SETMASK, &old, NULL);
+		rc = 1;
+		said = true;
+		goto fail;
+	}
 	bool written = srt_write_outputs_flags(img, r.camera, o->outputs, o->noutputs, r.flags,
 					       &err);
+	if (!written)
+		corners_discard(&r.corners);
+	else if (!corners_commit(&r.corners))
+		written = false, said = true, err.code = SRT_ERR_IO;
 	sigprocmask(SIG_SETMASK, &old, NULL);
 	if (!written) {
 		rc = 1;
@@ -258,6 +288,7 @@ fail:
 	if (!said)
 		fprintf(stderr, "sewerrt: %s\n", err.message);
 done:
+	corners_discard(&r.corners);
 	srt_image_destroy(img);
 	srt_camera_destroy(r.camera);
 	srt_scene_destroy(r.scene);
