@@ -161,9 +161,13 @@ static bool read_texture(struct loader *ld, const cJSON *node, int *id)
 		loader_push_member(ld, &m[IMAGE]);
 		return loader_fail(ld, false, e.code, "%s", srt_error_detail(&e));
 	}
-	if (!strncmp(e.field, "uv", 2) && m[UV].node) {
+	/* "uv_scale": uv.scale, located at it where the file gives it */
+	if (!strncmp(e.field, "uv_", 3) && m[UV].node) {
 		loader_push_member(ld, &m[UV]);
-		return loader_fail(ld, false, e.code, "%s", e.message);
+		const cJSON *sub = cJSON_GetObjectItemCaseSensitive(m[UV].node, e.field + 3);
+		if (sub)
+			loader_push_key(ld, e.field + 3, JSON_BY_KEY);
+		return loader_fail(ld, false, e.code, "%s", srt_error_detail(&e));
 	}
 	return loader_fail_at_field(ld, &e, m, NKEYS);
 }

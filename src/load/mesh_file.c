@@ -4,12 +4,9 @@
  * the mesh file's folder, embedded images from their bytes), takes the
  * list, and the mesh's per-triangle indices move to where the list
  * landed. */
-#define _GNU_SOURCE /* mkstemps */
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "core/error.h"
 #include "load/mesh_file.h"
@@ -31,50 +28,20 @@ static char *beside(const char *path, const char *file)
 	return p;
 }
 
-/* An embedded image's bytes, decoded as a file: written to a private
- * temporary file (mode 0600, removed at once after the decode) that the
- * texture unit reads in its isolated child like any other. (The texture
- * unit reads files; this keeps the one decoding path, at the cost of a
- * write of the compressed bytes.) */
-static int add_embedded(struct srt_scene *s, struct srt_texture *tex,
+/* An embedded image, from its bytes: named "MESH#*0" (assimp's name for
+ * it) in messages and the texture cache. */
+static int add_embedded(struct srt_scene *s, const char *path, struct srt_texture *tex,
 			const struct mesh_texture_ref *ref, struct srt_error *err)
 {
-	const char *dir = getenv("TMPDIR");
-	char name[4096];
-	char hint[16];
-	size_t k = 0;
-	for (const char *c = ref->hint; *c && k + 1 < sizeof hint; c++)
-		if ((*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9'))
-			hint[k++] = *c;
-	hint[k] = '\0';
-	int n = snprintf(name, sizeof name, "%s/sewerrt-embedded-XXXXXX%s%s",
-			 dir && dir[0] ? dir : "/tmp", hint[0] ? "." : "", hint);
-	if (n < 0 || (size_t)n >= sizeof name)
-		return error_fail(err, SRT_ERR_IO, "TMPDIR is too long"), -1;
-	int fd = mkstemps(name, hint[0] ? (int)strlen(hint) + 1 : 0);
-	if (fd < 0)
-		return error_fail(err, SRT_ERR_IO, "cannot make a temporary file in %s: %s",
-				  dir && dir[0] ? dir : "/tmp", strerror(errno)), -1;
-	const unsigned char *p = ref->data;
-	size_t left = (size_t)ref->size;
-	while (left) {
-		ssize_t w = write(fd, p, left);
-		if (w < 0 && errno == EINTR)
-			continue;
-		if (w <= 0) {
-			int e = errno;
-			close(fd);
-			unlink(name);
-			return error_fail(err, SRT_ERR_IO, "cannot write a temporary file: %s",
-					  strerror(w < 0 ? e : ENOSPC)), -1;
-		}
-		p += w;
-		left -= (size_t)w;
+	size_t len = strlen(path) + strlen(ref->file) + 2;
+	char *name = malloc(len);
+	if (!name) {
+		error_fail(err, SRT_ERR_NOMEM, "out of memory");
+		return -1;
 	}
-	close(fd);
-	tex->path = name;
-	int id = srt_scene_add_texture(s, tex, err);
-	unlink(name);
+	snprintf(name, len, "%s#%s", path, ref->file);
+	int id = scene_add_texture_memory(s, tex, ref->data, (size_t)ref->size, name, err);
+	free(name);
 	return id;
 }
 
@@ -92,7 +59,7 @@ static bool make_textures(struct srt_scene *s, const char *path, struct mesh_imp
 		struct srt_error e = {0};
 		int id;
 		if (ref->kind == MESH_TEXTURE_EMBEDDED) {
-			id = add_embedded(s, &tex, ref, &e);
+			id = add_embedded(s, path, &tex, ref, &e);
 		} else {
 			char *file = beside(path, ref->file);
 			if (!file)
