@@ -1040,5 +1040,8 @@ else
 fi
 end
 
+# textures, the environment, targets, area lights (tests/cli_textures.sh)
+. "$ROOT/tests/cli_textures.sh"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

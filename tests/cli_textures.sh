@@ -1,0 +1,183 @@
+# End-to-end cases of textures, the environment, calibration targets and
+# area lights in scene files (docs/scene-format.md), sourced by
+# tests/cli_test.sh (its BIN, TMP, ROOT, scene, bad_input, begin, run, ...).
+# Each bad input: one line naming the file, the line and column and the
+# field, exit 1, nothing written.
+
+TEX=$ROOT/tests/data/textures
+
+# tex_scene NAME TEXTURE: a scene of one sphere whose material's texture
+# is TEXTURE (a JSON object), defined as "brick" in "textures".
+tex_scene() {
+	scene "$1" <<EOF
+{
+  "textures": {
+    "brick": $2
+  },
+  "materials": {"wall": {"texture": "brick"}},
+  "objects": [{"type": "sphere", "radius": 1, "material": "wall"}]
+}
+EOF
+}
+
+f=$(tex_scene tex_missing.json "{\"image\": \"$TEX/no_such.png\"}")
+bad_input texture_missing_image "$f" "tex_missing.json:3:14: textures.brick: " "no_such.png"
+
+for kind in truncated random huge; do
+	f=$(tex_scene "tex_$kind.json" "{\"image\": \"$TEX/$kind.png\"}")
+	bad_input "texture_${kind}_png" "$f" "tex_$kind.json:3:14: textures.brick: " "$kind.png"
+done
+
+f=$(scene tex_unknown_name.json <<'EOF'
+{
+  "textures": {"brick": {"pattern": "checker"}},
+  "materials": {"wall": {"texture": "brik"}},
+  "objects": [{"type": "sphere", "radius": 1, "material": "wall"}]
+}
+EOF
+)
+bad_input texture_unknown_name "$f" \
+	'tex_unknown_name.json:3:37: materials.wall.texture: unknown texture "brik" (did you mean "brick"?)'
+
+f=$(tex_scene tex_wrap.json '{"pattern": "checker", "wrap": "tile"}')
+bad_input texture_wrong_wrap "$f" \
+	'tex_wrap.json:3:45: textures.brick.wrap: unknown wrap mode "tile" (expected one of: repeat, clamp, mirror)'
+
+f=$(tex_scene tex_both.json "{\"image\": \"$TEX/small.png\", \"pattern\": \"grid\"}")
+bad_input texture_image_and_pattern "$f" 'textures.brick.pattern: give either "image"'
+
+f=$(tex_scene tex_uv.json '{"pattern": "checker", "uv": {"scale": [2, 0]}}')
+bad_input texture_singular_uv "$f" 'tex_uv.json:3:53: textures.brick.uv.scale: '
+
+# a mesh without texture coordinates: its own textured material, and one
+# the scene gives it
+f=$(scene mesh_no_uv.json <<EOF
+{"objects": [{"type": "mesh", "file": "$TEX/quad_no_uv.obj"}]}
+EOF
+)
+bad_input texture_mesh_without_uv "$f" "mesh_no_uv.json:1:39: objects[0].file: " \
+	"quad_no_uv.obj: mesh 0" 'material "painted" has a texture, but the mesh has no texture coordinates'
+
+f=$(scene mesh_no_uv_given.json <<EOF
+{"textures": {"t": {"pattern": "checker"}},
+ "objects": [{"type": "mesh", "file": "$ROOT/tests/data/json/tri.obj", "material": {"texture": "t"}}]}
+EOF
+)
+bad_input texture_given_to_mesh_without_uv "$f" "mesh_no_uv_given.json:2:" \
+	"objects[0].material: " "tri.obj: the mesh has no texture coordinates"
+
+# an OBJ whose MTL's map_Kd is missing: the file and the material named
+f=$(scene mesh_missing_map.json <<EOF
+{"objects": [{"type": "mesh", "file": "$TEX/quad_missing.obj"}]}
+EOF
+)
+bad_input texture_mtl_map_missing "$f" "mesh_missing_map.json:1:39: objects[0].file: " \
+	'quad_missing.obj: material "rusty": texture "no_such_texture.png": ' "no_such_texture.png"
+
+# the fallback, asked for: the stand-in and one warning, the image written
+f=$(scene mesh_fallback.json <<EOF
+{"objects": [{"type": "mesh", "file": "$TEX/quad_missing.obj", "texture_fallback": true}]}
+EOF
+)
+begin texture_fallback_warns
+run 0 "$f" --width 32 --height 24 -o "$out/img.png"
+lines=$(grep -c '^sewerrt: warning: .*quad_missing.obj: material "rusty": texture "no_such_texture.png"' "$stderr")
+[ "$lines" -eq 1 ] || bad "$lines warnings naming the mesh, material and texture, wanted 1"
+is_png "$out/img.png"
+end
+
+f=$(tex_scene tex_fallback.json "{\"image\": \"$TEX/random.png\", \"fallback\": true}")
+begin texture_image_fallback_warns
+run 0 "$f" --width 32 --height 24 -o "$out/img.png"
+lines=$(grep -c '^sewerrt: warning: .*random.png' "$stderr")
+[ "$lines" -eq 1 ] || bad "$lines warnings naming random.png, wanted 1"
+is_png "$out/img.png"
+end
+
+# ---- the other keys --------------------------------------------------------
+
+f=$(scene light_radius_on_point.json <<'EOF'
+{"lights": [{"position": [0, 5, 0], "radius": 1}]}
+EOF
+)
+bad_input light_radius_on_point_light "$f" \
+	'light_radius_on_point.json:1:37: lights[0].radius: is for a "sphere" light, not a "point" one'
+
+f=$(scene rect_needs_edges.json <<'EOF'
+{"lights": [{"position": [0, 5, 0], "shape": "rect", "edge_u": [1, 0, 0]}]}
+EOF
+)
+bad_input rect_light_needs_edge_v "$f" \
+	'rect_needs_edges.json:1:13: lights[0]: missing "edge_v", which a rect light needs'
+
+f=$(scene env_unknown.json <<'EOF'
+{"environment": {"texture": "sky", "intensity": 2}}
+EOF
+)
+bad_input environment_unknown_texture "$f" \
+	'env_unknown.json:1:29: environment.texture: unknown texture "sky" ("textures" defines none)'
+
+f=$(scene target_rows.json <<'EOF'
+{"objects": [{"type": "target", "rows": 1, "cols": 5, "square": 0.1}]}
+EOF
+)
+bad_input target_one_row "$f" \
+	'target_rows.json:1:41: objects[0].rows: must be an integer from 2 to 10000, got 1'
+
+# ---- the corners of a calibration target -----------------------------------
+
+f=$(scene target.json <<'EOF'
+{
+  "render": {"width": 160, "height": 120},
+  "camera": {"type": "pinhole", "center": [0, 2, 0], "look_at": [0, 0, 0],
+             "up": [0, 0, -1], "fov": 60},
+  "objects": [{"type": "target", "rows": 4, "cols": 6, "square": 0.25, "margin": 0.1}]
+}
+EOF
+)
+# seen from straight above, -z up the image: the corners' world and pixel
+# positions by hand (a pinhole of 60 degrees across 160 pixels has
+# f = 80 / tan(30 deg) = 138.564 pixels, 69.282 a unit on the board 2 away)
+begin target_corners_and_yaml
+run 0 "$f" -o "$out/img.png" --corners "$out/corners.json" --target-yaml "$out/target.yaml"
+is_png "$out/img.png"
+/usr/bin/python3 - "$out/corners.json" "$out/target.yaml" <<'EOF' >>"$stderr" 2>&1 ||
+import json, sys
+c = json.load(open(sys.argv[1]))
+t = c["targets"][0]
+assert (t["inner_rows"], t["inner_cols"], len(t["corners"])) == (3, 5, 15), t
+assert abs(t["square"] - 0.25) < 1e-12
+k = 80 / 0.57735026918962576 / 2
+for p in t["corners"]:
+    x, y, z = p["world"]
+    assert abs(x - (-0.5 + 0.25 * p["col"])) < 1e-12 and abs(y) < 1e-12, p
+    assert abs(z - (-0.25 + 0.25 * p["row"])) < 1e-12, p
+    u, v = p["pixel"]
+    assert p["visible"] and abs(u - (80 + k * x)) < 1e-6 and abs(v - (60 + k * z)) < 1e-6, p
+y = open(sys.argv[2]).read()
+for line in ("target_type: 'checkerboard'", "targetCols: 5", "targetRows: 3"):
+    assert line + "\n" in y, (line, y)
+assert "rowSpacingMeters: 0.25" in y and "colSpacingMeters: 0.25" in y, y
+EOF
+	bad "the corners are not where they should be"
+left=$(ls -A "$out" | tr '\n' ' ')
+[ "$left" = "corners.json img.png target.yaml " ] || bad "the folder holds $left"
+end
+
+begin corners_without_target
+run 1 "$THESIS" --width 32 --height 24 -o "$out/img.png" --corners "$out/c.json"
+one_error_line
+says "--corners: the scene has no calibration target"
+nothing_written
+end
+
+bad_usage corners_not_for_preview "not for the preview window" --preview --corners x.json
+
+# OpenCV's chessboard detector against the pixels --corners writes, through
+# a pinhole and the equidistant fisheye (tests/target_corners.py)
+begin target_corners_match_opencv
+mkdir "$out/work"
+/usr/bin/python3 "$ROOT/tests/target_corners.py" "$BIN" "$out/work" >"$stdout" 2>"$stderr" ||
+	bad "$(cat "$stdout")"
+sed -e 's/^/    /' "$stdout"
+end
