@@ -45,6 +45,22 @@ static int add_embedded(struct srt_scene *s, const char *path, struct srt_textur
 	return id;
 }
 
+/* Puts "MESH: material "NAME": texture "FILE": " before the scene's
+ * last warning. */
+static bool name_warning(struct srt_scene *s, const char *path, const char *material,
+			 const char *file, struct srt_error *err)
+{
+	char *old = s->warnings[s->nwarnings - 1];
+	size_t len = strlen(path) + strlen(material) + strlen(file) + strlen(old) + 40;
+	char *w = malloc(len);
+	if (!w)
+		return error_fail(err, SRT_ERR_NOMEM, "out of memory for a warning");
+	snprintf(w, len, "%s: material \"%s\": texture \"%s\": %s", path, material, file, old);
+	free(old);
+	s->warnings[s->nwarnings - 1] = w;
+	return true;
+}
+
 /* Makes the import's textures and sets each material's texture id. */
 static bool make_textures(struct srt_scene *s, const char *path, struct mesh_import *im,
 			  struct srt_error *err)
@@ -57,6 +73,7 @@ static bool make_textures(struct srt_scene *s, const char *path, struct mesh_imp
 		tex.wrap = (enum srt_wrap)ref->wrap;
 		tex.fallback = s->mesh_texture_fallback;
 		struct srt_error e = {0};
+		size_t warned = s->nwarnings;
 		int id;
 		if (ref->kind == MESH_TEXTURE_EMBEDDED) {
 			id = add_embedded(s, path, &tex, ref, &e);
@@ -72,6 +89,10 @@ static bool make_textures(struct srt_scene *s, const char *path, struct mesh_imp
 			return error_fail(err, e.code, "%s: material \"%s\": texture \"%s\": %s", path,
 					  ref->material, ref->file, srt_error_detail(&e));
 		im->materials[i].texture = id;
+		/* a stand-in's warning names the mesh and material too */
+		if (s->nwarnings == warned + 1 &&
+		    !name_warning(s, path, ref->material, ref->file, err))
+			return false;
 	}
 	return true;
 }
