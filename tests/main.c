@@ -36,7 +36,8 @@
 	X(exr)        \
 	X(export)     \
 	X(dataset)    \
-	X(texture)
+	X(texture)    \
+	X(scene_textures)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];
 SUITES(DECLARE)
