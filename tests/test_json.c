@@ -796,7 +796,7 @@ static void materials_and_lights(void)
 static void objects_and_pivots(void)
 {
 	expect_fail("{\"objects\": [{\"type\": \"cube\", \"size\": 1}]}", SRT_ERR_INVALID, 1, 23,
-		    "objects[0].type", "unknown object type \"cube\" (expected one of: sphere, board, mesh)");
+		    "objects[0].type", "unknown object type \"cube\" (expected one of: sphere, board, mesh, target)");
 	expect_fail("{\"objects\": [{\"type\": \"spere\"}]}", SRT_ERR_INVALID, 1, 23,
 		    "objects[0].type", "did you mean \"sphere\"?");
 	expect_fail("{\"objects\": [{\"type\": \"sphere\", \"radius\": 1,\n"
