@@ -181,3 +181,64 @@ mkdir "$out/work"
 	bad "$(cat "$stdout")"
 sed -e 's/^/    /' "$stdout"
 end
+
+# ---- textures that load ------------------------------------------------------
+
+# An OBJ quad whose map_Kd is small.png (8 x 8: left half red, right half
+# blue, top row green), seen from above with -z up the image: uv (0, 0) at
+# the image's bottom-left, so red on the left, blue on the right, green at
+# the top; and a board with the same image by a path relative to the
+# scene's folder, nearest texels, seen the same way.
+cp "$TEX/small.png" "$TMP/scenes/small.png"
+for what in mesh board; do
+	if [ $what = mesh ]; then
+		obj="{\"type\": \"mesh\", \"file\": \"$TEX/quad_uv.obj\"}"
+	else
+		obj='{"type": "board", "width": 1, "material": {"texture": {"image": "small.png", "filter": "nearest"}}}'
+	fi
+	f=$(scene "textured_$what.json" <<EOF
+{"render": {"width": 80, "height": 80, "ambient": [1, 1, 1]},
+ "camera": {"type": "pinhole", "center": [0, 2, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 30},
+ "objects": [$obj]}
+EOF
+)
+	begin "texture_on_${what}_oriented"
+	run 0 "$f" -o "$out/img.png" --quiet
+	/usr/bin/python3 - "$out/img.png" <<'EOF' >>"$stderr" 2>&1 || bad "the texture is not where it should be"
+import sys, cv2
+img = cv2.imread(sys.argv[1])  # BGR
+def colour(x, y):
+    b, g, r = (int(v) for v in img[y, x])
+    return "red" if r > 2 * max(g, b) else "blue" if b > 2 * max(r, g) else \
+        "green" if g > 2 * max(r, b) else "other (%d, %d, %d)" % (r, g, b)
+# the quad spans pixels 3 to 77 (the pinhole's 30 degrees across 80 pixels
+# frame 2 tan 15 deg = 0.536 units at 1 unit: 1.07 units 2 away), the green
+# row the top 9 of them
+for (x, y), want in (((20, 50), "red"), ((60, 50), "blue"), ((20, 7), "green"),
+                     ((60, 7), "green"), ((20, 70), "red")):
+    got = colour(x, y)
+    assert got == want, ((x, y), got, want)
+EOF
+	end
+done
+
+# a .glb's embedded image (the Cesium logo: blue sky, green hills)
+f=$(scene glb.json <<'EOF'
+{"render": {"width": 96, "height": 96},
+ "camera": {"type": "pinhole", "center": [0, 0, 2.2], "look_at": [0, 0, 0], "fov": 40},
+ "lights": [{"position": [0, 0, 5]}],
+ "objects": [{"type": "mesh", "file": "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"}]}
+EOF
+)
+begin texture_embedded_in_glb
+run 0 "$f" -o "$out/img.png" --quiet
+[ -s "$stderr" ] && bad "a warning: $(cat "$stderr")"
+/usr/bin/python3 - "$out/img.png" <<'EOF' >>"$stderr" 2>&1 || bad "no logo on the box"
+import sys, cv2, numpy as np
+img = cv2.imread(sys.argv[1]).astype(int)
+b, g, r = img[..., 0], img[..., 1], img[..., 2]
+blue = np.mean((b > r + 40) & (b > g))
+green = np.mean((g > r + 20) & (g > b + 20))
+assert blue > 0.05 and green > 0.05, (blue, green)
+EOF
+end
