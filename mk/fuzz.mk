@@ -38,9 +38,10 @@ $(FUZZ_OUT)/obj/%.o: %.c | deps
 	$(FUZZ_CC) $(CPPFLAGS) $(WARN) $(FUZZ_OPT) -fsanitize=fuzzer-no-link \
 		-DFUZZ_MESH_DIR='"$(abspath $(FUZZ_DIR)/meshes)"' -MMD -MP -c $< -o $@
 
-# The scene harnesses' mesh objects go through the stand-in of
-# fuzz_stand_in.c (fuzz_common.h says why); the mesh harness imports for real.
-FUZZ_WRAP := -Wl,--wrap=srt_scene_add_mesh_file
+# The scene harnesses' mesh objects and image textures go through the
+# stand-ins of fuzz_stand_in.c (fuzz_common.h says why); the mesh harness
+# imports for real.
+FUZZ_WRAP := -Wl,--wrap=srt_scene_add_mesh_file,--wrap=srt_scene_add_texture
 
 $(FUZZ_OUT)/fuzz_scene: $(FUZZ_OUT)/obj/$(FUZZ_DIR)/fuzz_scene.o $(FUZZ_COMMON) $(FUZZ_STAND_IN) \
 		$(FUZZ_LIB_OBJ)

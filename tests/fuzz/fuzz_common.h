@@ -39,4 +39,12 @@ void fuzz_mesh_stand_in_init(bool real_meshes);
 int __wrap_srt_scene_add_mesh_file(struct srt_scene *s, const char *path, int material,
 				   const struct srt_pivot *pivot, struct srt_error *err);
 
+/* The same for image textures (-Wl,--wrap=srt_scene_add_texture): an
+ * image whose file's last component names an image file of
+ * fuzz_mesh_dir() (at most 16 KB) is decoded for real, any other as a
+ * missing file would be; patterns pass unchanged. fuzz_mesh_stand_in_init
+ * checks that the loader's textures reach it. */
+int __wrap_srt_scene_add_texture(struct srt_scene *s, const struct srt_texture *tex,
+				 struct srt_error *err);
+
 #endif
