@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "dataset.h"
+#include "render.h"
 
 static volatile sig_atomic_t stop_asked;
 
@@ -176,6 +177,8 @@ int dataset_main(const struct options *o, struct cli_spread *sp)
 	bool told = false; /* the failure is said, not in err */
 	if (!scene)
 		goto ready;
+	if (!sp || sp->rank == 0)
+		cli_say_warnings(scene);
 	bool own_rig = srt_scene_has_rig(scene);
 	struct srt_camera_desc cam = srt_scene_camera(scene);
 	struct srt_render_settings st = srt_scene_settings(scene);

@@ -157,9 +157,7 @@ static int prepare(const struct options *o, struct cli_spread *sp, struct ready 
 	return 0;
 }
 
-/* The scene's warnings (a texture that fell back to its stand-in), said
- * once. */
-static void say_warnings(const struct srt_scene *scene)
+void cli_say_warnings(const struct srt_scene *scene)
 {
 	size_t n = scene ? srt_scene_warning_count(scene) : 0;
 	for (size_t i = 0; i < n; i++)
@@ -223,7 +221,7 @@ int render_main(const struct options *o, struct cli_spread *sp)
 	if (rc)
 		goto fail;
 	if (!sp || sp->rank == 0)
-		say_warnings(r.scene);
+		cli_say_warnings(r.scene);
 	if (sp && !o->preview && !sp->same(sp, image_print(&r), &err)) {
 		rc = 1;
 		said = sp->rank != 0;
