@@ -1,6 +1,6 @@
 /* --corners and --target-yaml: where the scene's calibration targets'
  * inner corners are, in the world and in the image, and each target as
- * Kalibr's target YAML (docs/rendering.md, "Calibration targets"). The
+ * Kalibr's target YAML (docs/scene-format.md, "Calibration targets"). The
  * texts are made before the render; written with the image, all or
  * nothing: each into a temporary beside its file, renamed once the
  * image's outputs are written. */

@@ -28,7 +28,7 @@ static const char usage_head[] =
 	"      --corners FILE       the inner corners of the scene's calibration targets:\n"
 	"                           world positions and pixels through the camera, JSON\n"
 	"      --target-yaml FILE   each target as Kalibr's checkerboard YAML (several:\n"
-	"                           FILE-0.yaml, FILE-1.yaml, ... in object order)\n"
+	"                           NAME-0.yaml, NAME-1.yaml, ... for FILE NAME.yaml)\n"
 	"      --force              replace read-only output files too\n"
 	"                           (a symbolic link is written through to its target;\n"
 	"                           devices and FIFOs are refused)\n"

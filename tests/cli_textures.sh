@@ -164,6 +164,36 @@ left=$(ls -A "$out" | tr '\n' ' ')
 [ "$left" = "corners.json img.png target.yaml " ] || bad "the folder holds $left"
 end
 
+# two targets, the second behind the camera: its corners are not seen;
+# one YAML for each, numbered in object order
+f=$(scene two_targets.json <<'EOF'
+{
+  "render": {"width": 64, "height": 48},
+  "camera": {"type": "pinhole", "center": [0, 2, 0], "look_at": [0, 0, 0], "up": [0, 0, -1]},
+  "objects": [{"type": "target", "rows": 3, "cols": 3, "square": 0.2},
+              {"type": "sphere", "radius": 0.1, "pivot": {"translate": [5, 0, 0]}},
+              {"type": "target", "rows": 5, "cols": 4, "square": 0.1, "pivot": {"translate": [0, 4, 0]}}]
+}
+EOF
+)
+begin target_corners_unseen_and_numbered
+run 0 "$f" -o "$out/img.png" --corners "$out/c.json" --target-yaml "$out/t.yaml"
+/usr/bin/python3 - "$out" <<'EOF' >>"$stderr" 2>&1 || bad "the corner files are wrong"
+import json, sys
+d = sys.argv[1]
+c = json.load(open(d + "/c.json"))
+a, b = c["targets"]
+assert (a["object"], a["inner_rows"], a["inner_cols"], a["visible"]) == (0, 2, 2, 4), a
+assert (b["object"], b["inner_rows"], b["inner_cols"], b["visible"]) == (2, 4, 3, 0), b
+assert all(p["pixel"] is None and p["visible"] is False for p in b["corners"]), b
+assert "targetCols: 2\ntargetRows: 2\n" in open(d + "/t-0.yaml").read()
+y = open(d + "/t-1.yaml").read()
+assert "targetCols: 3\ntargetRows: 4\n" in y and "rowSpacingMeters: 0.1" in y, y
+EOF
+left=$(ls -A "$out" | tr '\n' ' ')
+[ "$left" = "c.json img.png t-0.yaml t-1.yaml " ] || bad "the folder holds $left"
+end
+
 begin corners_without_target
 run 1 "$THESIS" --width 32 --height 24 -o "$out/img.png" --corners "$out/c.json"
 one_error_line
