@@ -259,12 +259,7 @@ bool loader_read_environment(struct loader *ld, const cJSON *node)
 	    !loader_get_range(ld, &m[INTENSITY], 0, false, INFINITY, false, &env.intensity))
 		return false;
 	struct srt_error e;
-	if (!srt_scene_set_environment(ld->scene, &env, &e)) {
-		if (!strcmp(e.field, "rotate_deg") && m[ROTATE].node) {
-			loader_push_member(ld, &m[ROTATE]);
-			return loader_fail(ld, false, e.code, "%s", srt_error_detail(&e));
-		}
+	if (!srt_scene_set_environment(ld->scene, &env, &e))
 		return loader_fail_at_field(ld, &e, m, NKEYS);
-	}
 	return true;
 }

@@ -214,7 +214,7 @@ static bool read_light(struct loader *ld, const cJSON *node)
 	if (!loader_get_number(ld, &m[RADIUS], &l.radius) ||
 	    !loader_get_vec3(ld, &m[EDGE_U], &l.edge_u) ||
 	    !loader_get_vec3(ld, &m[EDGE_V], &l.edge_v) ||
-	    !loader_get_int(ld, &m[SAMPLES], 1, SRT_MAX_SAMPLES, &l.samples))
+	    !loader_get_int(ld, &m[SAMPLES], 1, INT32_MAX, &l.samples))
 		return false;
 	struct srt_error e;
 	if (srt_scene_add_light(ld->scene, &l, &e) < 0)
