@@ -170,7 +170,7 @@ bool corners_prepare(const struct options *o, const struct srt_scene *scene,
 		size_t cols = corners_a_row(c, n), rows = n / cols;
 		double square = dist(c[0], c[1]);
 		put(&json, "%s\n    {\"object\": %zu, \"inner_rows\": %zu, \"inner_cols\": %zu, "
-			   "\"square\": %.17g, \"visible\": %zu,\n     \"corners\": [",
+			   "\"square\": %.12g, \"visible\": %zu,\n     \"corners\": [",
 		    t ? "," : "", i, rows, cols, square, nvisible);
 		for (size_t k = 0; k < n; k++) {
 			put(&json, "%s\n      {\"row\": %zu, \"col\": %zu, \"world\": [%.17g, %.17g, "
@@ -185,12 +185,14 @@ bool corners_prepare(const struct options *o, const struct srt_scene *scene,
 		put(&json, "]}");
 		if (o->target_yaml) {
 			/* Kalibr's checkerboard target: inner corners, spacing
-			 * in metres (a scene unit taken as a metre) */
+			 * in metres (a scene unit taken as a metre), measured
+			 * between corners, to 12 digits: their rounding shows
+			 * in the 16th */
 			struct text y = {0};
 			put(&y, "# sewerrt: calibration target, object %zu of the scene\n"
 				"target_type: 'checkerboard'\n"
 				"targetCols: %zu\ntargetRows: %zu\n"
-				"rowSpacingMeters: %.17g\ncolSpacingMeters: %.17g\n",
+				"rowSpacingMeters: %.12g\ncolSpacingMeters: %.12g\n",
 			    i, cols, rows, rows > 1 ? dist(c[0], c[cols]) : square, square);
 			if (!add_file(cf, numbered(o->target_yaml, t, ntargets), &y)) {
 				free(c), free(pts), free(px), free(valid), free(json.s);
