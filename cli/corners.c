@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "corners.h"
@@ -125,6 +126,35 @@ static bool add_file(struct corner_files *cf, char *path, struct text *t)
 	return true;
 }
 
+/* Can path be written (a regular file or none yet, in a folder we may
+ * write in; a read-only one only with --force)? Said when not, so that a
+ * long render does not end in "cannot write". */
+static bool writable(const char *path, bool force)
+{
+	struct stat st;
+	if (stat(path, &st) == 0) {
+		if (!S_ISREG(st.st_mode)) {
+			fprintf(stderr, "sewerrt: %s: cannot write: %s\n", path,
+				S_ISDIR(st.st_mode) ? "it is a folder" : "not a regular file");
+			return false;
+		}
+		if (!force && access(path, W_OK) != 0) {
+			fprintf(stderr, "sewerrt: %s: cannot write: the file is read-only (--force "
+					"replaces it)\n", path);
+			return false;
+		}
+	}
+	const char *slash = strrchr(path, '/');
+	char dir[4096];
+	snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - path) + (slash == path) : 1,
+		 slash ? path : ".");
+	if (access(dir, W_OK | X_OK) != 0) {
+		fprintf(stderr, "sewerrt: %s: cannot write in %s: %s\n", path, dir, strerror(errno));
+		return false;
+	}
+	return true;
+}
+
 bool corners_prepare(const struct options *o, const struct srt_scene *scene,
 		     const struct srt_camera *cam, struct corner_files *cf)
 {
@@ -215,6 +245,10 @@ bool corners_prepare(const struct options *o, const struct srt_scene *scene,
 	}
 	/* as the image's outputs: refuse now what could not be written later */
 	for (size_t k = 0; k < cf->n; k++) {
+		if (!writable(cf->files[k].path, o->force)) {
+			corners_discard(cf);
+			return false;
+		}
 		for (size_t j = 0; j < o->noutputs; j++) {
 			if (!strcmp(cf->files[k].path, o->outputs[j].path)) {
 				fprintf(stderr, "sewerrt: %s: named for two outputs\n",

@@ -194,6 +194,19 @@ left=$(ls -A "$out" | tr '\n' ' ')
 [ "$left" = "c.json img.png t-0.yaml t-1.yaml " ] || bad "the folder holds $left"
 end
 
+# a corner file that cannot be written is refused before the render
+begin corners_unwritable
+mkdir "$out/folder"
+run 1 "$f" -o "$out/img.png" --corners "$out/folder"
+one_error_line
+says "folder: cannot write: it is a folder"
+[ "$(ls -A "$out")" = folder ] || bad "left behind: $(ls -A "$out" | tr '\n' ' ')"
+run 1 "$f" -o "$out/img.png" --target-yaml "$out/no/t.yaml"
+one_error_line
+says "t.yaml: cannot write in "
+[ "$(ls -A "$out")" = folder ] || bad "left behind: $(ls -A "$out" | tr '\n' ' ')"
+end
+
 begin corners_without_target
 run 1 "$THESIS" --width 32 --height 24 -o "$out/img.png" --corners "$out/c.json"
 one_error_line
