@@ -203,7 +203,7 @@ says "folder: cannot write: it is a folder"
 [ "$(ls -A "$out")" = folder ] || bad "left behind: $(ls -A "$out" | tr '\n' ' ')"
 run 1 "$f" -o "$out/img.png" --target-yaml "$out/no/t.yaml"
 one_error_line
-says "t.yaml: cannot write in "
+says "t-0.yaml: cannot write in "
 [ "$(ls -A "$out")" = folder ] || bad "left behind: $(ls -A "$out" | tr '\n' ' ')"
 end
 
