@@ -5,7 +5,6 @@
  * nothing: each into a temporary beside its file, renamed once the
  * image's outputs are written. */
 #include <errno.h>
-#include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -67,31 +66,6 @@ static void put_string(struct text *t, const char *s)
 		else
 			put(t, "%c", c);
 	}
-}
-
-/* Corners a row: the row's corners step by one square along the board's
- * x; the first that leaves that line starts the next row. (A target of
- * 2 squares along one side has one line of corners: it reads as one row.) */
-static size_t corners_a_row(const struct srt_vec3 *c, size_t n)
-{
-	if (n < 3)
-		return n;
-	struct srt_vec3 d = {c[1].x - c[0].x, c[1].y - c[0].y, c[1].z - c[0].z};
-	double step = sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-	for (size_t k = 2; k < n; k++) {
-		struct srt_vec3 e = {c[0].x + (double)k * d.x - c[k].x,
-				     c[0].y + (double)k * d.y - c[k].y,
-				     c[0].z + (double)k * d.z - c[k].z};
-		if (sqrt(e.x * e.x + e.y * e.y + e.z * e.z) > 1e-6 * step * (double)k)
-			return k;
-	}
-	return n;
-}
-
-static double dist(struct srt_vec3 a, struct srt_vec3 b)
-{
-	return sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) +
-		    (a.z - b.z) * (a.z - b.z));
 }
 
 /* "dir/name.yaml" -> "dir/name-K.yaml" for target K of several. */
@@ -197,10 +171,12 @@ bool corners_prepare(const struct options *o, const struct srt_scene *scene,
 		for (size_t k = 0; k < n; k++)
 			pts[3 * k] = c[k].x, pts[3 * k + 1] = c[k].y, pts[3 * k + 2] = c[k].z;
 		size_t nvisible = srt_camera_project_points(cam, n, pts, px, valid);
-		size_t cols = corners_a_row(c, n), rows = n / cols;
-		double square = dist(c[0], c[1]);
+		struct srt_target tg;
+		srt_scene_target(scene, (int)i, &tg);
+		size_t cols = (size_t)tg.cols - 1, rows = (size_t)tg.rows - 1;
+		double square = tg.square;
 		put(&json, "%s\n    {\"object\": %zu, \"inner_rows\": %zu, \"inner_cols\": %zu, "
-			   "\"square\": %.12g, \"visible\": %zu,\n     \"corners\": [",
+			   "\"square\": %.17g, \"visible\": %zu,\n     \"corners\": [",
 		    t ? "," : "", i, rows, cols, square, nvisible);
 		for (size_t k = 0; k < n; k++) {
 			put(&json, "%s\n      {\"row\": %zu, \"col\": %zu, \"world\": [%.17g, %.17g, "
@@ -215,15 +191,13 @@ bool corners_prepare(const struct options *o, const struct srt_scene *scene,
 		put(&json, "]}");
 		if (o->target_yaml) {
 			/* Kalibr's checkerboard target: inner corners, spacing
-			 * in metres (a scene unit taken as a metre), measured
-			 * between corners, to 12 digits: their rounding shows
-			 * in the 16th */
+			 * in metres (a scene unit taken as a metre) */
 			struct text y = {0};
 			put(&y, "# sewerrt: calibration target, object %zu of the scene\n"
 				"target_type: 'checkerboard'\n"
 				"targetCols: %zu\ntargetRows: %zu\n"
-				"rowSpacingMeters: %.12g\ncolSpacingMeters: %.12g\n",
-			    i, cols, rows, rows > 1 ? dist(c[0], c[cols]) : square, square);
+				"rowSpacingMeters: %.17g\ncolSpacingMeters: %.17g\n",
+			    i, cols, rows, square, square);
 			if (!add_file(cf, numbered(o->target_yaml, t, ntargets), &y)) {
 				free(c), free(pts), free(px), free(valid), free(json.s);
 				corners_discard(cf);

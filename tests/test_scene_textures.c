@@ -117,6 +117,10 @@ static void environment_lights_targets_read_back(void)
 	CHECK_NEAR(c[0].z, 2.75, 1e-12);
 	CHECK_NEAR(c[14].x, 1.5, 1e-12);
 	CHECK_NEAR(c[14].z, 3.25, 1e-12);
+	struct srt_target t;
+	CHECK(srt_scene_target(s, 0, &t) && t.rows == 4 && t.cols == 6 && t.square == 0.25 &&
+	      t.margin == 0.1 && t.dark.g == 0.1 && t.light.r == 1 && t.material == -1);
+	CHECK(!srt_scene_target(s, 1, &t) && !srt_scene_target(s, -1, NULL));
 	srt_scene_destroy(s);
 }
 

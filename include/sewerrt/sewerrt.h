@@ -675,6 +675,10 @@ SRT_API int srt_scene_add_target(struct srt_scene *scene, const struct srt_targe
  * returns how many there are (0: object is no target). */
 SRT_API size_t srt_scene_target_corners(const struct srt_scene *scene, int object,
 					struct srt_vec3 *corners, size_t max);
+/* The target object was made from, into *target (may be NULL); false
+ * when object is no target. */
+SRT_API bool srt_scene_target(const struct srt_scene *scene, int object,
+			      struct srt_target *target);
 
 /* The scene's own camera and settings (from its file, or defaults): the
  * single image's camera. A scene file with a "rig" and no "camera" has
