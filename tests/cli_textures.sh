@@ -165,12 +165,13 @@ left=$(ls -A "$out" | tr '\n' ' ')
 end
 
 # two targets, the second behind the camera: its corners are not seen;
-# one YAML for each, numbered in object order
+# one YAML for each, numbered in object order; the first of 2 columns,
+# whose single line of corners is told apart from a row
 f=$(scene two_targets.json <<'EOF'
 {
   "render": {"width": 64, "height": 48},
   "camera": {"type": "pinhole", "center": [0, 2, 0], "look_at": [0, 0, 0], "up": [0, 0, -1]},
-  "objects": [{"type": "target", "rows": 3, "cols": 3, "square": 0.2},
+  "objects": [{"type": "target", "rows": 3, "cols": 2, "square": 0.2},
               {"type": "sphere", "radius": 0.1, "pivot": {"translate": [5, 0, 0]}},
               {"type": "target", "rows": 5, "cols": 4, "square": 0.1, "pivot": {"translate": [0, 4, 0]}}]
 }
@@ -183,10 +184,11 @@ import json, sys
 d = sys.argv[1]
 c = json.load(open(d + "/c.json"))
 a, b = c["targets"]
-assert (a["object"], a["inner_rows"], a["inner_cols"], a["visible"]) == (0, 2, 2, 4), a
+assert (a["object"], a["inner_rows"], a["inner_cols"], a["visible"]) == (0, 2, 1, 2), a
+assert [(p["row"], p["col"]) for p in a["corners"]] == [(0, 0), (1, 0)], a
 assert (b["object"], b["inner_rows"], b["inner_cols"], b["visible"]) == (2, 4, 3, 0), b
 assert all(p["pixel"] is None and p["visible"] is False for p in b["corners"]), b
-assert "targetCols: 2\ntargetRows: 2\n" in open(d + "/t-0.yaml").read()
+assert "targetCols: 1\ntargetRows: 2\n" in open(d + "/t-0.yaml").read()
 y = open(d + "/t-1.yaml").read()
 assert "targetCols: 3\ntargetRows: 4\n" in y and "rowSpacingMeters: 0.1" in y, y
 EOF
