@@ -38,6 +38,7 @@
 	X(export)     \
 	X(dataset)    \
 	X(texture)    \
+	X(scene_textures) \
 	X(footprint)
 
 #define DECLARE(name) extern const struct test_case tests_##name[];
