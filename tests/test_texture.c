@@ -11,7 +11,8 @@
 #include <unistd.h>
 
 #include "load/image_file.h"
-#include "load/texture_cache.h"
+#include "load/texture_file.h"
+#include "shade/texture_cache.h"
 #include "scene/scene_impl.h"
 #include "shade/texture.h"
 #include "shade/texture_impl.h"

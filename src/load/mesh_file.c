@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "load/mesh_file.h"
 #include "load/mesh_import.h"
+#include "load/texture_file.h"
 #include "scene/scene_impl.h"
 
 /* path's folder joined with file ('/'-separated), or file when it is

@@ -74,13 +74,23 @@ static inline const struct texture *scene_texture(const struct srt_scene *s, int
 	return id > 0 && (size_t)id <= s->ntextures ? s->textures[id - 1] : NULL;
 }
 
-/* An image texture decoded from bytes in memory (a glTF file's embedded
- * image): as srt_scene_add_texture with tex->path replaced by the bytes;
- * name labels messages and identifies the image in the texture cache
- * (the same name, the same pixels: "model.glb#image0"). */
-int scene_add_texture_memory(struct srt_scene *scene, const struct srt_texture *tex,
-			     const void *bytes, size_t n, const char *name,
-			     struct srt_error *err);
+/* The scene model's side of textures (scene/scene_texture.c); making
+ * them from files is the loader's (load/texture_file.c), and targets'
+ * boards scene/target.c's. */
+/* Grows *arr (of elements of size elem, *cap of them) to hold n + 1;
+ * false when out of memory or past INT32_MAX elements. */
+bool scene_room_for(void **arr, size_t *cap, size_t n, size_t elem);
+/* Finite and >= 0 in every channel. */
+bool scene_color_ok(struct srt_color c);
+/* Is desc a texture srt_scene_add_texture may make? Errors name the field. */
+bool scene_texture_desc_valid(const struct srt_texture *desc, struct srt_error *err);
+/* Appends tx (taking it; NULL or on failure destroyed) as the next id:
+ * the id, or -1. */
+int scene_append_texture(struct srt_scene *scene, struct texture *tx, struct srt_error *err);
+/* Keeps the warning that a fallback stands in for the image path, which
+ * could not be read for the reason why. */
+bool scene_add_image_warning(struct srt_scene *scene, const char *path,
+			     const struct srt_error *why, struct srt_error *err);
 
 /* Frees the textures, the cache, the warnings and the targets. */
 void scene_textures_free(struct srt_scene *scene);
