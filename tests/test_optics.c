@@ -193,7 +193,8 @@ static void refract_random_snell(void)
 /* colour deliberately odd: the surface argument, not m->color, must count */
 static struct srt_material mat(double ka, double kd, double ks, double h)
 {
-	struct srt_material m = {{9, 9, 9}, ka, kd, ks, h, 0, 0, 1};
+	struct srt_material m = {.color = {9, 9, 9}, .ambient = ka, .diffuse = kd, .specular = ks,
+		.shininess = h, .reflection = 0, .transparency = 0, .ior = 1};
 	return m;
 }
 

@@ -85,7 +85,8 @@ static void lit_board_exact_values(void)
 	 * + 100 and cos = 10 / d, so the value is 0.5 * 100 / d^2 * 10 / d
 	 * (eq. 2, 19). Centre: 0.5. */
 	struct srt_scene *s = srt_scene_create(NULL);
-	struct srt_material m = {{1, 1, 1}, 0, 0.5, 0, 1, 0, 0, 1};
+	struct srt_material m = {.color = {1, 1, 1}, .ambient = 0, .diffuse = 0.5, .specular = 0,
+		.shininess = 1, .reflection = 0, .transparency = 0, .ior = 1};
 	int mi = srt_scene_add_material(s, &m, NULL);
 	srt_scene_add_board(s, 40, 40, mi, NULL, NULL);
 	struct srt_light l = {.position = {0, 10, 0}, .color = {1, 1, 1}, .intensity = 100,
@@ -297,8 +298,10 @@ static void work_bound_by_hand(void)
 {
 	/* the bound of src/render/estimate.c, N = sum_d min(B^d, S^d / m)
 	 * over d <= D, worked by hand */
-	struct srt_material half = {{1, 1, 1}, 0.1, 0, 0, 1, 0.5, 0.5, 1.3};
-	struct srt_material mirror = {{1, 1, 1}, 0.1, 0, 0, 1, 0.9, 0, 1};
+	struct srt_material half = {.color = {1, 1, 1}, .ambient = 0.1, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0.5, .transparency = 0.5, .ior = 1.3};
+	struct srt_material mirror = {.color = {1, 1, 1}, .ambient = 0.1, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0.9, .transparency = 0, .ior = 1};
 	struct srt_scene *s = tree_scene(half, mirror);
 	struct srt_render_settings st = settings(10, 6);
 	st.max_depth = 64;
@@ -319,7 +322,8 @@ static void work_bound_by_hand(void)
 	/* a half mirror alone: B = 1, K = S = 1/2, 0.5^9 = 1/512 is the last
 	 * level traced: depth 9, 10 rays a tree */
 	struct srt_material none = srt_material_default();
-	struct srt_material m2 = {{1, 1, 1}, 0.1, 0, 0, 1, 0.5, 0, 1};
+	struct srt_material m2 = {.color = {1, 1, 1}, .ambient = 0.1, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0.5, .transparency = 0, .ior = 1};
 	s = tree_scene(none, m2);
 	st.min_weight = 1.0 / 512;
 	CHECK(srt_render_estimate(s, &st, &e, NULL));
@@ -344,8 +348,10 @@ static void work_bound_holds(void)
 {
 	/* the bound is an upper bound: the rays traced (counted by the
 	 * render) never exceed it, for cut-offs from none to coarse */
-	struct srt_material glass = {{1, 1, 1}, 0.1, 0.5, 0, 1, 0.3, 0.6, 1.5};
-	struct srt_material mirror = {{1, 1, 1}, 0.1, 0.5, 0, 1, 0.8, 0, 1};
+	struct srt_material glass = {.color = {1, 1, 1}, .ambient = 0.1, .diffuse = 0.5, .specular = 0,
+		.shininess = 1, .reflection = 0.3, .transparency = 0.6, .ior = 1.5};
+	struct srt_material mirror = {.color = {1, 1, 1}, .ambient = 0.1, .diffuse = 0.5, .specular = 0,
+		.shininess = 1, .reflection = 0.8, .transparency = 0, .ior = 1};
 	struct srt_scene *s = tree_scene(glass, mirror);
 	CHECK(srt_scene_commit(s, NULL));
 	/* the scene's own pinhole, inside the mirror, looking at the glass */

@@ -42,7 +42,8 @@ static struct srt_color one_ray(struct srt_scene *s, struct srt_vec3 pos,
 
 static struct srt_material ambient_only(double a, double refl, double transp)
 {
-	struct srt_material m = {{1, 1, 1}, a, 0, 0, 1, refl, transp, 1.5};
+	struct srt_material m = {.color = {1, 1, 1}, .ambient = a, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = refl, .transparency = transp, .ior = 1.5};
 	return m;
 }
 
@@ -100,8 +101,10 @@ static void refraction_enters_and_leaves(void)
 	 * each surface passes 0.8, the colour filters once (on the way in), so
 	 * a white board behind it (ambient 1) shows 0.8^2 * (1, 0.5, 0.25). */
 	struct srt_scene *s = srt_scene_create(NULL);
-	struct srt_material g = {{1, 0.5, 0.25}, 0, 0, 0, 1, 0, 0.8, 1.5};
-	struct srt_material w = {{1, 1, 1}, 1, 0, 0, 1, 0, 0, 1};
+	struct srt_material g = {.color = {1, 0.5, 0.25}, .ambient = 0, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0, .transparency = 0.8, .ior = 1.5};
+	struct srt_material w = {.color = {1, 1, 1}, .ambient = 1, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0, .transparency = 0, .ior = 1};
 	int gi = srt_scene_add_material(s, &g, NULL);
 	int wi = srt_scene_add_material(s, &w, NULL);
 	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1, gi, NULL, NULL);
@@ -123,8 +126,10 @@ static void board_glass_is_thin(void)
 	 * on. Behind it at z = -4 a small white board (ambient 1) at x = -4
 	 * is hit only by an unbent ray from (0,0,0) along (-1,0,-1). */
 	struct srt_scene *s = srt_scene_create(NULL);
-	struct srt_material g = {{1, 1, 1}, 0, 0, 0, 1, 0, 1.0, 1.5};
-	struct srt_material w = {{1, 1, 1}, 1, 0, 0, 1, 0, 0, 1};
+	struct srt_material g = {.color = {1, 1, 1}, .ambient = 0, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0, .transparency = 1.0, .ior = 1.5};
+	struct srt_material w = {.color = {1, 1, 1}, .ambient = 1, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0, .transparency = 0, .ior = 1};
 	int gi = srt_scene_add_material(s, &g, NULL);
 	int wi = srt_scene_add_material(s, &w, NULL);
 	struct srt_pivot sheet = {{0, 0, -1}, {90, 0, 0}, 1};
@@ -144,7 +149,8 @@ static void occluder_beyond_the_light_casts_no_shadow(void)
 	 * sphere above the light; one between them blocks it. */
 	for (int between = 0; between <= 1; between++) {
 		struct srt_scene *s = srt_scene_create(NULL);
-		struct srt_material m = {{1, 1, 1}, 0, 0.5, 0, 1, 0, 0, 1};
+		struct srt_material m = {.color = {1, 1, 1}, .ambient = 0, .diffuse = 0.5, .specular = 0,
+		.shininess = 1, .reflection = 0, .transparency = 0, .ior = 1};
 		int mi = srt_scene_add_material(s, &m, NULL);
 		srt_scene_add_board(s, 10, 10, mi, NULL, NULL);
 		double y = between ? 2.5 : 9.0;
@@ -172,9 +178,12 @@ static void geometric_normal_guards_bent_normals(void)
 	 * up to the white board above (ambient 1); the grey board below
 	 * (ambient 0.5) must not be what the mirror shows. */
 	struct srt_scene *s = srt_scene_create(NULL);
-	struct srt_material mirror = {{1, 1, 1}, 0, 0, 0, 1, 1.0, 0, 1};
-	struct srt_material white = {{1, 1, 1}, 1, 0, 0, 1, 0, 0, 1};
-	struct srt_material grey = {{1, 1, 1}, 0.5, 0, 0, 1, 0, 0, 1};
+	struct srt_material mirror = {.color = {1, 1, 1}, .ambient = 0, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 1.0, .transparency = 0, .ior = 1};
+	struct srt_material white = {.color = {1, 1, 1}, .ambient = 1, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0, .transparency = 0, .ior = 1};
+	struct srt_material grey = {.color = {1, 1, 1}, .ambient = 0.5, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0, .transparency = 0, .ior = 1};
 	int mi = srt_scene_add_material(s, &mirror, NULL);
 	int wi = srt_scene_add_material(s, &white, NULL);
 	int gi = srt_scene_add_material(s, &grey, NULL);
@@ -207,8 +216,10 @@ static void weight_cut_off_bounds_the_ray_tree(void)
 	 * ray weighing less than 1/512 is not traced, so at most about
 	 * 2^10 rays follow one pixel however deep the limit. */
 	struct srt_scene *s = srt_scene_create(NULL);
-	struct srt_material half = {{1, 1, 1}, 0.1, 0, 0, 1, 0.5, 0.5, 1.3};
-	struct srt_material mirror = {{1, 1, 1}, 0.1, 0, 0, 1, 0.9, 0, 1};
+	struct srt_material half = {.color = {1, 1, 1}, .ambient = 0.1, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0.5, .transparency = 0.5, .ior = 1.3};
+	struct srt_material mirror = {.color = {1, 1, 1}, .ambient = 0.1, .diffuse = 0, .specular = 0,
+		.shininess = 1, .reflection = 0.9, .transparency = 0, .ior = 1};
 	int hi = srt_scene_add_material(s, &half, NULL);
 	int mi = srt_scene_add_material(s, &mirror, NULL);
 	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1, hi, NULL, NULL);
