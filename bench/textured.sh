@@ -49,7 +49,7 @@ fi
 # The copies live in $OUT: the image's path becomes absolute.
 ROOT=$(cd "$HERE/.." && pwd)
 variant() { sed "s|\"\\.\\./scenes/|\"$ROOT/scenes/|" "$HERE/textured.json" | sed "$1" >"$2"; }
-variant 's/"shape": "rect", //' "$OUT/textured_point.json"
+variant 's/"shape": "rect", //; s/, "edge_u": \[[^]]*\]//; s/"edge_v": \[[^]]*\], "samples": 16,//' "$OUT/textured_point.json"
 # shellcheck disable=SC2086
 tpt=$(timed "$REPEAT" "$LOGS/tex_point.log" "$SRT" "$OUT/textured_point.json" --width "$TW" --height "$TH" \
 	--threads "$NT" -o "$OUT/tex_point.png") || {

@@ -10,6 +10,7 @@
 #   $(PKGCONFIGDIR)/sewerrt.pc               for pkg-config (mk/sewerrt.pc.in)
 #   $(MANDIR)/man1/sewerrt.1, man5/sewerrt-scene.5   (docs/man/)
 #   $(DATADIR)/scenes/...                    the example scenes, their meshes
+#                                            and textures
 #                                            and trajectory
 #   $(PYTHON_SITE)/sewerrt/*.py              the Python package, when
 #                                            python/sewerrt/ is there
@@ -48,6 +49,7 @@ PYTHON_FILES   := $(sort $(wildcard python/sewerrt/*.py))
 
 INSTALL_SCENES := $(sort $(wildcard scenes/*.json scenes/*.tum))
 INSTALL_MESHES := $(sort $(wildcard scenes/meshes/*))
+INSTALL_TEXTURES := $(sort $(wildcard scenes/textures/*))
 INSTALL_MAN1   := docs/man/sewerrt.1
 INSTALL_MAN5   := docs/man/sewerrt-scene.5
 
@@ -77,7 +79,7 @@ install: $(BUILD)/sewerrt $(BUILD)/libsewerrt.so $(BUILD)/libsewerrt.a $(BUILD)/
 		install-python
 	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(PKGCONFIGDIR) \
 		$(DESTDIR)$(INCLUDEDIR)/sewerrt $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 \
-		$(DESTDIR)$(DATADIR)/scenes/meshes
+		$(DESTDIR)$(DATADIR)/scenes/meshes $(DESTDIR)$(DATADIR)/scenes/textures
 	$(INSTALL) -m 755 $(BUILD)/sewerrt $(DESTDIR)$(BINDIR)/sewerrt
 	$(if $(INSTALL_MPI),$(INSTALL) -m 755 $(BUILD)/sewerrt-mpi $(DESTDIR)$(BINDIR)/sewerrt-mpi)
 	$(INSTALL) -m 644 $(BUILD)/libsewerrt.so.$(VERSION) $(BUILD)/libsewerrt.a $(DESTDIR)$(LIBDIR)
@@ -89,6 +91,7 @@ install: $(BUILD)/sewerrt $(BUILD)/libsewerrt.so $(BUILD)/libsewerrt.a $(BUILD)/
 	$(INSTALL) -m 644 $(INSTALL_MAN5) $(DESTDIR)$(MANDIR)/man5
 	$(INSTALL) -m 644 $(INSTALL_SCENES) $(DESTDIR)$(DATADIR)/scenes
 	$(INSTALL) -m 644 $(INSTALL_MESHES) $(DESTDIR)$(DATADIR)/scenes/meshes
+	$(INSTALL) -m 644 $(INSTALL_TEXTURES) $(DESTDIR)$(DATADIR)/scenes/textures
 	@if [ -z "$(DESTDIR)" ] && [ "$$(id -u)" = 0 ]; then $(LDCONFIG); fi
 
 # ---- the Python package (python/sewerrt/, when it is there) ----
@@ -124,8 +127,10 @@ uninstall: uninstall-python
 		$(DESTDIR)$(MANDIR)/man1/$(notdir $(INSTALL_MAN1)) \
 		$(DESTDIR)$(MANDIR)/man5/$(notdir $(INSTALL_MAN5)) \
 		$(addprefix $(DESTDIR)$(DATADIR)/scenes/,$(notdir $(INSTALL_SCENES))) \
-		$(addprefix $(DESTDIR)$(DATADIR)/scenes/meshes/,$(notdir $(INSTALL_MESHES)))
+		$(addprefix $(DESTDIR)$(DATADIR)/scenes/meshes/,$(notdir $(INSTALL_MESHES))) \
+		$(addprefix $(DESTDIR)$(DATADIR)/scenes/textures/,$(notdir $(INSTALL_TEXTURES)))
 	@for d in $(DESTDIR)$(INCLUDEDIR)/sewerrt $(DESTDIR)$(DATADIR)/scenes/meshes \
+		  $(DESTDIR)$(DATADIR)/scenes/textures \
 		  $(DESTDIR)$(DATADIR)/scenes $(DESTDIR)$(DATADIR); do \
 		if [ -d "$$d" ] && [ -z "$$(ls -A "$$d")" ]; then rmdir "$$d"; fi; \
 	done

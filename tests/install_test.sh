@@ -93,8 +93,9 @@ check "make install DESTDIR=... PREFIX=/usr/local succeeds"
 	echo "644 usr/local/lib/pkgconfig/sewerrt.pc"
 	echo "644 usr/local/share/man/man1/sewerrt.1"
 	echo "644 usr/local/share/man/man5/sewerrt-scene.5"
-	for f in adaptive-artefacts.json meshes.json orbit.tum rig.json thesis.json \
-		 meshes/icosahedron.obj meshes/icosphere.obj meshes/octahedron.ply; do
+	for f in adaptive-artefacts.json meshes.json orbit.tum rig.json textured.json thesis.json \
+		 meshes/icosahedron.obj meshes/icosphere.obj meshes/octahedron.ply \
+		 meshes/textured_cube.mtl meshes/textured_cube.obj textures/grid.png textures/sky.hdr; do
 		echo "644 usr/local/share/sewerrt/scenes/$f"
 	done
 	# the Python package's modules, where the source tree has them
@@ -315,6 +316,7 @@ left=$(listing "$D" | tr '\n' ' ')
 	bad "after make uninstall: $left"
 [ -d "$D$P/include/sewerrt" ] && bad "include/sewerrt is left"
 [ -d "$D$P/share/sewerrt/scenes/meshes" ] && bad "share/sewerrt/scenes/meshes is left"
+[ -d "$D$P/share/sewerrt/scenes/textures" ] && bad "share/sewerrt/scenes/textures is left"
 rm -f "$D$P/share/sewerrt/scenes/mine.json" "$L/libother.so"
 installs uninstall DESTDIR="$D" PREFIX=$P
 [ -d "$D$P/share/sewerrt" ] && bad "share/sewerrt is left once empty"

@@ -1,7 +1,9 @@
 /* `figures [FOLDER]`: renders the thesis's chapter 5 experiments on the
  * comparison scene and writes them as labelled contact sheets like its
  * figures 5.2-5.8, plus one sheet of the fisheye laws at 180 degrees, to
- * FOLDER (default docs/figures). `make figures` runs it. The experiments'
+ * FOLDER (default docs/figures), and the textured world of
+ * scenes/textured.json through three camera models (docs/textures.md).
+ * `make figures` runs it. The experiments'
  * cameras are in tools/chapter5.h; docs/cameras.md, "Chapter 5 reproduced" explains the sheets. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -134,6 +136,46 @@ static bool laws_differ(const struct srt_scene *scene)
 	return differ;
 }
 
+
+/* scenes/textured.json (run from the repository's top) from its camera's
+ * place, through the pinhole, an equidistant fisheye of 220 degrees and
+ * the equirectangular panorama: the same textures, environment and soft
+ * shadows, filtered by each model's own footprint. */
+static void textured_sheet(const char *folder)
+{
+	struct srt_error err;
+	struct srt_scene *scene = srt_scene_load_file("scenes/textured.json", &err);
+	if (!scene || !srt_scene_commit(scene, &err)) {
+		fprintf(stderr, "figures: scenes/textured.json: %s\n", err.message);
+		failures++;
+		srt_scene_destroy(scene);
+		return;
+	}
+	/* the pinhole from the scene's camera; the wide ones among the
+	 * objects, looking level at the target, so that they see around */
+	struct srt_camera_desc pin = srt_scene_camera(scene);
+	struct srt_camera_desc fish = pin, pano = pin;
+	srt_camera_desc_reset(&fish, SRT_CAMERA_FISHEYE);
+	fish.position = (struct srt_vec3){0, 2, 4.5};
+	fish.look_at = (struct srt_vec3){0, 1.2, -4};
+	fish.up = pin.up;
+	fish.fov_deg = 220;
+	fish.law = SRT_FISHEYE_EQUIDISTANT;
+	srt_camera_desc_reset(&pano, SRT_CAMERA_EQUIRECTANGULAR);
+	pano.position = fish.position;
+	pano.look_at = (struct srt_vec3){0, 2, -4};
+	pano.up = pin.up;
+	const struct tile tiles[] = {
+		{pin, "PINHOLE 60\xC2\xB0"},
+		{fish, "EQUIDISTANT FISHEYE 220\xC2\xB0"},
+		{pano, "EQUIRECTANGULAR 360\xC2\xB0 x 180\xC2\xB0"},
+	};
+	sheet_row(folder, "textured-world.png", "A TEXTURED WORLD, THREE CAMERAS",
+		  "IMAGE AND PATTERN TEXTURES, HDR SKY, AREA LIGHTS; scenes/textured.json",
+		  scene, tiles, 3);
+	srt_scene_destroy(scene);
+}
+
 int main(int argc, char **argv)
 {
 	const char *folder = argc > 1 ? argv[1] : "docs/figures";
@@ -248,5 +290,6 @@ int main(int argc, char **argv)
 		  scene, laws, 4);
 
 	srt_scene_destroy(scene);
+	textured_sheet(folder);
 	return failures ? 1 : 0;
 }

@@ -2,7 +2,7 @@
 """Draws the example scenes' textures (scenes/textures/), so that they are
 made here and can be made again: python3 tools/make_textures.py.
 
-- sky.hdr: a 512 x 256 equirectangular environment in linear radiance
+- sky.hdr: a 1024 x 512 equirectangular environment in linear radiance
   (Radiance RGBE): a sky darkening towards the zenith, a sun, a ground
   with a grid of lines, and the four directions marked on the horizon
   (red north = -z, the image's centre; green east = +x; blue south;
@@ -22,7 +22,7 @@ import numpy as np
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenes", "textures")
 
 
-def sky(w=512, h=256):
+def sky(w=1024, h=512):
     # the direction of each pixel centre, as sewerrt's environment maps it
     # (docs/scene-format.md): u = 0.5 + atan2(x, -z) / 2pi, v = 0.5 + lat / pi
     u = (np.arange(w) + 0.5) / w
@@ -48,7 +48,7 @@ def sky(w=512, h=256):
     marks = {0: [1, 0.1, 0.1], 90: [0.1, 1, 0.1], 180: [0.1, 0.2, 1], -90: [1, 0.9, 0.1]}
     for deg, col in marks.items():
         dl = (np.degrees(lon) - deg + 180) % 360 - 180
-        bar = (np.abs(dl) < 4) & (lat > 0) & (np.degrees(lat) < 6)
+        bar = (np.abs(dl) < 1.5) & (lat > 0) & (np.degrees(lat) < 3)
         img[bar] = col
     # the sun, 40 degrees up to the south-east, 2 degrees wide, bright
     s = np.array([math.cos(math.radians(40)) * math.sin(math.radians(135)),
