@@ -287,3 +287,42 @@ green = np.mean((g > r + 20) & (g > b + 20))
 assert blue > 0.05 and green > 0.05, (blue, green)
 EOF
 end
+
+# assimp's own test model with textures (Debian assimp-testmodels): the
+# spider's five JPEG textures (map_Kd with Windows paths, ".\SpiderTex.jpg")
+# come through. The same spider with one flat material is the control: the
+# textured render differs inside the object and has the textures' detail
+# (mean gradient well above the flat one's, which has shading alone).
+for kind in textured flat; do
+	material=""
+	[ "$kind" = flat ] && material=', "material": {"color": [0.5, 0.4, 0.3]}'
+	scene "spider_$kind.json" <<EOF >/dev/null
+{"render": {"width": 160, "height": 120, "ambient": [0.5, 0.5, 0.5], "background": [0, 0, 0]},
+ "camera": {"type": "pinhole", "position": [0, 60, 160], "look_at": [0, 0, 0], "fov": 50},
+ "lights": [{"position": [50, 200, 200], "intensity": 1}],
+ "objects": [{"type": "mesh", "file": "/usr/share/assimp/models/OBJ/spider.obj"$material}]}
+EOF
+done
+begin texture_assimp_spider_obj
+run 0 "$TMP/scenes/spider_textured.json" -o "$out/tex.png" --quiet
+[ -s "$stderr" ] && bad "a warning: $(cat "$stderr")"
+run 0 "$TMP/scenes/spider_flat.json" -o "$out/flat.png" --quiet
+/usr/bin/python3 - "$out/tex.png" "$out/flat.png" <<'PY' >>"$stderr" 2>&1 || bad "the spider's textures do not show"
+import sys, cv2, numpy as np
+tex, flat = (cv2.imread(p).astype(float) for p in sys.argv[1:3])
+inside = (tex.sum(2) > 0) & (flat.sum(2) > 0)
+assert inside.mean() > 0.2, inside.mean()
+differ = (np.abs(tex - flat).max(2) > 24)[inside].mean()
+def detail(img):
+    g = cv2.cvtColor(img.astype(np.uint8), cv2.COLOR_BGR2GRAY).astype(float)
+    gx, gy = np.abs(np.diff(g, axis=1))[:-1, :], np.abs(np.diff(g, axis=0))[:, :-1]
+    m = inside[:-1, :-1] & inside[1:, :-1] & inside[:-1, 1:]
+    return (gx + gy)[m].mean()
+def spread(img):
+    s = img.sum(2)[inside] + 1e-9
+    return np.hypot(np.std(img[..., 2][inside] / s), np.std(img[..., 1][inside] / s))
+dt, df = spread(tex), spread(flat)
+assert differ > 0.5 and dt > 3 * df, (differ, dt, df)
+print("differ", differ, "chromaticity spread", dt, df)
+PY
+end
