@@ -721,6 +721,32 @@ static void area_lights_are_validated(void)
 	srt_scene_destroy(s);
 }
 
+/* A rectangle's size does not change what it gives a point at a height
+ * in proportion (falloff none: the mean of cos_light cos_receiver): edges
+ * of 1e100 or 1e-100 (accepted: perpendicular, within SRT_MAX_COORD)
+ * give what edges of 1 give, where |u x v|^2 overflowing to infinity
+ * made the normal zero and the light dark, and underflowing to 0 refused
+ * the light as "parallel". */
+static void rect_of_any_size_lights(void)
+{
+	const double scales[3] = {1.0, 1e100, 1e-100};
+	double e[3];
+	for (int j = 0; j < 3; j++) {
+		double s = scales[j];
+		struct srt_light L = rect_light(v3(0, 2 * s, 0), v3(s, 0, 0), v3(0, 0, s), 3.0, 16);
+		L.falloff = SRT_FALLOFF_NONE;
+		struct srt_scene *sc = srt_scene_create(NULL);
+		struct srt_error err = {0};
+		CHECK(srt_scene_add_light(sc, &L, &err) == 0);
+		srt_scene_destroy(sc);
+		e[j] = estimate(&L, 0, v3(0, 0, 0), v3(0, 1, 0));
+	}
+	/* over the square, h^2 / d^2 lies in [4 / 4.5, 1]: so does the mean */
+	CHECK(e[0] >= 3.0 * 4 / 4.5 && e[0] <= 3.0);
+	CHECK_NEAR(e[1] / e[0], 1.0, 0.02);
+	CHECK_NEAR(e[2] / e[0], 1.0, 0.02);
+}
+
 /* samples 0 takes 16 shadow rays a hit; the work estimate counts them. */
 static void default_samples_are_sixteen_shadow_rays(void)
 {
@@ -762,6 +788,7 @@ const struct test_case tests_area_light[] = {
 	{"tiny_sphere_is_a_point_light", tiny_sphere_is_a_point_light},
 	{"adaptive_splits_at_a_penumbra", adaptive_splits_at_a_penumbra},
 	{"area_lights_are_validated", area_lights_are_validated},
+	{"rect_of_any_size_lights", rect_of_any_size_lights},
 	{"default_samples_are_sixteen_shadow_rays", default_samples_are_sixteen_shadow_rays},
 	{NULL, NULL},
 };

@@ -303,9 +303,12 @@ static bool area_light_valid(const struct srt_light *l, struct srt_error *err)
 	if (!coord_ok(v) || !(v3_maxabs(v) > 0))
 		return error_fail_field(err, SRT_ERR_INVALID, "edge_v",
 				"must be finite, non-zero, within +-%g", SRT_MAX_COORD);
-	/* |u x v| = |u| |v| sin(angle); lengths near 1e-160 underflow the
-	 * product, which then refuses them too (no area to emit from) */
-	if (!(v3_len(v3_cross(u, v)) > LIGHT_MIN_EDGE_SIN * v3_len(u) * v3_len(v)))
+	/* |u x v| = |u| |v| sin(angle), from the edges scaled to a largest
+	 * component of 1 (shade/light.h), so that no length overflows or
+	 * underflows the test */
+	double sin_uv;
+	light_rect_normal_sin(u, v, &sin_uv);
+	if (!(sin_uv > LIGHT_MIN_EDGE_SIN))
 		return error_fail_field(err, SRT_ERR_INVALID, "edge_v",
 				"must not be parallel to edge_u");
 	return true;

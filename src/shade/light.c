@@ -100,7 +100,7 @@ bool light_sampler_init(struct light_sampler *ls, const struct srt_light *L, siz
 	}
 	struct vec3 eu = v3(L->edge_u.x, L->edge_u.y, L->edge_u.z);
 	struct vec3 ev = v3(L->edge_v.x, L->edge_v.y, L->edge_v.z);
-	struct vec3 normal = v3_norm(v3_cross(eu, ev));
+	struct vec3 normal = light_rect_normal(eu, ev);
 	/* (p - q) . normal is the same for every point q of the plane */
 	ls->height = v3_dot(v3_sub(p, c), normal);
 	if (!(ls->height > 0.0))

@@ -44,6 +44,27 @@
  * 2^-52 / 1e-9 = 2e-7. */
 #define LIGHT_MIN_EDGE_SIN 1e-9
 
+/* The unit normal u x v / |u x v| of a rectangle with edges u and v
+ * (non-zero, finite) and the sine of the angle between them, |u x v| /
+ * (|u| |v|): both from the edges scaled to a largest component of 1,
+ * since for edges beyond 1e77 or below 1e-77 |u x v|^2 overflows or
+ * underflows. */
+static inline struct vec3 light_rect_normal_sin(struct vec3 u, struct vec3 v, double *sin_uv)
+{
+	double mu = v3_maxabs(u), mv = v3_maxabs(v);
+	struct vec3 a = v3(u.x / mu, u.y / mu, u.z / mu), b = v3(v.x / mv, v.y / mv, v.z / mv);
+	struct vec3 c = v3_cross(a, b);
+	double len = v3_len(c);
+	if (sin_uv)
+		*sin_uv = len / (v3_len(a) * v3_len(b));
+	return len > 0.0 ? v3_scale(c, 1.0 / len) : v3(0, 0, 0);
+}
+
+static inline struct vec3 light_rect_normal(struct vec3 u, struct vec3 v)
+{
+	return light_rect_normal_sin(u, v, NULL);
+}
+
 /* What one light gives one shading point, set up once for its samples. */
 struct light_sampler {
 	enum srt_light_shape shape;
