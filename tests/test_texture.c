@@ -799,6 +799,77 @@ static void bad_images_are_refused(void)
 	refused(path, "No such file");
 }
 
+/* Files stb_image 2.27 decodes from memory it never wrote (a binary PNM
+ * or a flat HDR cut short: a different image every run) or never
+ * finishes (an HDR run-length count of 0, which is also what it reads
+ * past the end: 30 s until the child is killed) are refused from their
+ * bytes; whole ones of the same kinds still decode, to the texels by
+ * hand. */
+static void files_stb_misreads_are_refused(void)
+{
+	char path[512];
+	unsigned char b[256];
+	const char hdr_head[] = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n";
+	size_t hn = strlen(hdr_head);
+	/* P6 of 2 x 2 with the texels of 1 */
+	const char pnm[] = "P6\n# a comment\n2 2\n255\n\x80\x80\x80";
+	tmp_path(path, sizeof path, "short.ppm");
+	CHECK(write_bytes(path, pnm, sizeof pnm - 1));
+	refused(path, "truncated");
+	/* a flat HDR (width 4 < 8) of 4 x 1 with 3 texels and a byte */
+	memcpy(b, hdr_head, hn);
+	size_t n = hn + (size_t)sprintf((char *)b + hn, "-Y 1 +X 4\n");
+	memset(b + n, 129, 13);
+	tmp_path(path, sizeof path, "short-flat.hdr");
+	CHECK(write_bytes(path, b, n + 13));
+	refused(path, "its texels end early");
+	/* run-length coded, 8 x 1: scanline head 2 2 0 8, then per channel
+	 * a run of 8 (136) of one value; channel r's count 0 instead */
+	n = hn + (size_t)sprintf((char *)b + hn, "-Y 1 +X 8\n");
+	const unsigned char zero[] = {2, 2, 0, 8, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+	memcpy(b + hn + 10, zero, sizeof zero);
+	tmp_path(path, sizeof path, "zero-run.hdr");
+	CHECK(write_bytes(path, b, n + sizeof zero));
+	refused(path, "a run-length count is 0");
+	/* the same cut after channel g: the rest reads as counts of 0 */
+	const unsigned char runs[] = {2, 2, 0, 8, 136, 100, 136, 50, 136, 25, 136, 129};
+	memcpy(b + n, runs, sizeof runs);
+	tmp_path(path, sizeof path, "short-runs.hdr");
+	CHECK(write_bytes(path, b, n + 8));
+	refused(path, "its texels end early");
+	/* whole: every texel (100, 50, 25) * 2^(129 - 136) */
+	tmp_path(path, sizeof path, "runs.hdr");
+	CHECK(write_bytes(path, b, n + sizeof runs));
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_texture t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	struct srt_error err = {0};
+	const struct texture *tx = scene_texture(s, srt_scene_add_texture(s, &t, &err));
+	CHECK(tx != NULL);
+	if (tx) {
+		struct uv_footprint p = point(0.9, 0.5);
+		struct rgb c = texture_eval(tx, &p);
+		CHECK_NEAR(c.r, 100.0 / 128, 0);
+		CHECK_NEAR(c.g, 50.0 / 128, 0);
+		CHECK_NEAR(c.b, 25.0 / 128, 0);
+	}
+	/* a whole P6 (maxval 255, linear): 2 x 1 texels */
+	const char ppm[] = "P6 2 1 255\n\xff\x00\x33\x00\xff\x66";
+	tmp_path(path, sizeof path, "whole.ppm");
+	CHECK(write_bytes(path, ppm, sizeof ppm - 1));
+	t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	t.srgb = 0;
+	tx = scene_texture(s, srt_scene_add_texture(s, &t, &err));
+	CHECK(tx != NULL);
+	if (tx) {
+		struct uv_footprint p = point(0.75, 0.5);
+		struct rgb c = texture_eval(tx, &p);
+		CHECK_NEAR(c.r, 0, 0);
+		CHECK_NEAR(c.g, 1, 0);
+		CHECK_NEAR(c.b, 0x66 / 255.0, 1e-7);
+	}
+	srt_scene_destroy(s);
+}
+
 /* ---- calibration targets -------------------------------------------- */
 
 static void target_corners_and_print(void)
@@ -967,6 +1038,7 @@ const struct test_case tests_texture[] = {
 	{"sixteen_bit_png", sixteen_bit_png},
 	{"radiance_hdr_is_linear", radiance_hdr_is_linear},
 	{"bad_images_are_refused", bad_images_are_refused},
+	{"files_stb_misreads_are_refused", files_stb_misreads_are_refused},
 	{"target_corners_and_print", target_corners_and_print},
 	{"target_box_is_exact", target_box_is_exact},
 	{"odd_lookups_stay_finite", odd_lookups_stay_finite},

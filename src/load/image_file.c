@@ -120,6 +120,138 @@ static void size_error(struct srt_error *err, const char *name, long long w, lon
 		   "in all", name, w, h, SRT_MAX_TEXTURE_SIDE, (long long)SRT_MAX_TEXTURE_PIXELS);
 }
 
+/* ---- files stb_image 2.27 mis-decodes --------------------------------
+ * stb_image reads a binary PNM's texels and a flat Radiance HDR's with a
+ * bulk read whose failure it ignores, so a truncated file decodes to
+ * whatever the heap or stack held (a different image every run); and its
+ * HDR run-length decoder loops for ever on a count of 0, which is also
+ * what it reads past the end. These walk such a file as stb_image does,
+ * over the same bytes, and refuse it before it is decoded. */
+
+/* A cursor reading as stb_image's memory reader does: 0 past the end. */
+struct cursor {
+	const unsigned char *b;
+	size_t n, pos;
+	bool past_end;
+};
+
+static int get8(struct cursor *c)
+{
+	if (c->pos < c->n)
+		return c->b[c->pos++];
+	c->past_end = true;
+	return 0;
+}
+
+static bool at_end(const struct cursor *c)
+{
+	return c->pos >= c->n;
+}
+
+static bool pnm_space(int ch)
+{
+	return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\v' || ch == '\f' || ch == '\r';
+}
+
+/* stb_image's PNM header walk (stbi__pnm_info): blanks and # comments,
+ * then an integer, with ch the character read ahead. */
+static long long pnm_integer(struct cursor *c, int *ch)
+{
+	for (;;) {
+		while (!at_end(c) && pnm_space(*ch))
+			*ch = get8(c);
+		if (at_end(c) || *ch != '#')
+			break;
+		while (!at_end(c) && *ch != '\n' && *ch != '\r')
+			*ch = get8(c);
+	}
+	long long v = 0;
+	while (!at_end(c) && *ch >= '0' && *ch <= '9') {
+		if (v < 1000000000)
+			v = v * 10 + (*ch - '0');
+		*ch = get8(c);
+	}
+	return v;
+}
+
+/* A binary PNM (P5, P6) shorter than its header says. */
+static bool pnm_truncated(const unsigned char *b, size_t n)
+{
+	if (n < 2 || b[0] != 'P' || (b[1] != '5' && b[1] != '6'))
+		return false;
+	struct cursor c = {.b = b, .n = n, .pos = 2};
+	int ch = get8(&c);
+	long long w = pnm_integer(&c, &ch), h = pnm_integer(&c, &ch);
+	long long maxv = pnm_integer(&c, &ch);
+	long long need = w * h * (b[1] == '6' ? 3 : 1) * (maxv > 255 ? 2 : 1);
+	return c.past_end || (long long)(n - c.pos) < need;
+}
+
+/* stb_image's HDR header line (stbi__hdr_gettoken): up to a newline,
+ * 1023 characters kept; true when it is empty. */
+static bool hdr_line_empty(struct cursor *c)
+{
+	int len = 0, ch = get8(c);
+	while (!at_end(c) && ch != '\n') {
+		if (++len == 1023) {
+			while (!at_end(c) && get8(c) != '\n')
+				;
+			break;
+		}
+		ch = get8(c);
+	}
+	return len == 0;
+}
+
+/* A Radiance HDR of w x h texels (stbi_info's) whose texels end early or
+ * whose run-length data has a count of 0; NULL when stb_image reads it
+ * whole (or refuses it itself), else what is wrong. */
+static const char *hdr_unreadable(const unsigned char *b, size_t n, int w, int h)
+{
+	struct cursor c = {.b = b, .n = n};
+	hdr_line_empty(&c); /* #?RADIANCE */
+	while (!hdr_line_empty(&c) && !c.past_end)
+		;
+	hdr_line_empty(&c); /* -Y h +X w */
+	size_t texels = (size_t)w * (size_t)h;
+	if (w < 8 || w >= 32768)
+		return n - c.pos < 4 * texels || c.past_end ? "its texels end early" : NULL;
+	for (int j = 0; j < h; j++) {
+		int c1 = get8(&c), c2 = get8(&c), len = get8(&c);
+		if (c1 != 2 || c2 != 2 || (len & 0x80)) {
+			/* not run-length encoded: stb_image reads the whole
+			 * image flat from its first texel (these four bytes
+			 * and one more) */
+			get8(&c);
+			if (c.past_end || n - c.pos < 4 * (texels - 1))
+				return "its texels end early";
+			return NULL;
+		}
+		if ((len << 8 | get8(&c)) != w)
+			return NULL; /* stb_image says "corrupt HDR" */
+		for (int k = 0; k < 4; k++)
+			for (int i = 0; i < w;) {
+				int count = get8(&c);
+				if (count > 128) {
+					get8(&c);
+					count -= 128;
+				} else if (count == 0) {
+					return c.past_end ? "its texels end early"
+							  : "a run-length count is 0";
+				} else {
+					c.pos += (size_t)count <= c.n - c.pos ? (size_t)count
+									   : c.n - c.pos + 1;
+				}
+				if (count > w - i)
+					return NULL; /* stb_image says "corrupt" */
+				if (c.pos > c.n || c.past_end)
+					return "its texels end early";
+				i += count;
+			}
+	}
+	return NULL;
+}
+
 /* In the child: decode, then send. Nothing is freed: the child's end
  * returns it all. */
 static void decode_child(int fd, void *argp)
@@ -134,6 +266,7 @@ static void decode_child(int fd, void *argp)
 		buf = read_all(a->path, &n, &err);
 	int w = 0, hh = 0, comp = 0;
 	long long pw, ph;
+	const char *why;
 	if (!buf) {
 		/* err says why */
 	} else if (n == 0) {
@@ -145,6 +278,13 @@ static void decode_child(int fd, void *argp)
 			   a->name, stbi_failure_reason() ? stbi_failure_reason() : "unknown");
 	} else if (!size_ok(w, hh)) {
 		size_error(&err, a->name, w, hh);
+	} else if (pnm_truncated(buf, n)) {
+		error_fail(&err, SRT_ERR_PARSE, "%s: the image file is truncated (its texels "
+			   "end early)", a->name);
+	} else if (stbi_is_hdr_from_memory(buf, (int)n) &&
+		   (why = hdr_unreadable(buf, n, w, hh)) != NULL) {
+		error_fail(&err, SRT_ERR_PARSE, "%s: a Radiance HDR image stb_image cannot read "
+			   "(%s)", a->name, why);
 	} else {
 		int dw, dh, dc;
 		if (stbi_is_hdr_from_memory(buf, (int)n)) {
