@@ -799,8 +799,8 @@ static void bad_images_are_refused(void)
 	refused(path, "No such file");
 }
 
-/* Files stb_image 2.27 decodes from memory it never wrote (a binary PNM
- * or a flat HDR cut short: a different image every run) or never
+/* Files stb_image 2.27 decodes from memory it never wrote (a binary PNM,
+ * an uncompressed TGA or a flat HDR cut short: a different image every run) or never
  * finishes (an HDR run-length count of 0, which is also what it reads
  * past the end: 30 s until the child is killed) are refused from their
  * bytes; whole ones of the same kinds still decode, to the texels by
@@ -815,6 +815,14 @@ static void files_stb_misreads_are_refused(void)
 	const char pnm[] = "P6\n# a comment\n2 2\n255\n\x80\x80\x80";
 	tmp_path(path, sizeof path, "short.ppm");
 	CHECK(write_bytes(path, pnm, sizeof pnm - 1));
+	refused(path, "truncated");
+	/* an uncompressed 24-bit TGA of 2 x 2 (its 18-byte header: no id,
+	 * no colour map, type 2, width and height little-endian) with the
+	 * texels of 1 */
+	const unsigned char tga[18 + 3] = {0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 2, 0, 24, 0,
+					   9, 9, 9};
+	tmp_path(path, sizeof path, "short.tga");
+	CHECK(write_bytes(path, tga, sizeof tga));
 	refused(path, "truncated");
 	/* a flat HDR (width 4 < 8) of 4 x 1 with 3 texels and a byte */
 	memcpy(b, hdr_head, hn);

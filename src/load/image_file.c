@@ -125,8 +125,9 @@ static void size_error(struct srt_error *err, const char *name, long long w, lon
  * bulk read whose failure it ignores, so a truncated file decodes to
  * whatever the heap or stack held (a different image every run); and its
  * HDR run-length decoder loops for ever on a count of 0, which is also
- * what it reads past the end. These walk such a file as stb_image does,
- * over the same bytes, and refuse it before it is decoded. */
+ * what it reads past the end. An uncompressed TGA's rows are read as the
+ * PNM's. These walk such a file as stb_image does, over the same bytes,
+ * and refuse it before it is decoded. */
 
 /* A cursor reading as stb_image's memory reader does: 0 past the end. */
 struct cursor {
@@ -185,6 +186,23 @@ static bool pnm_truncated(const unsigned char *b, size_t n)
 	long long maxv = pnm_integer(&c, &ch);
 	long long need = w * h * (b[1] == '6' ? 3 : 1) * (maxv > 255 ? 2 : 1);
 	return c.past_end || (long long)(n - c.pos) < need;
+}
+
+/* An uncompressed true-colour or grey TGA (colour-map type 0, image
+ * type 2 or 3, read by rows) of w x h texels shorter than its header
+ * says. Every other format stb_image reads has a signature whose second
+ * byte is not 0, so the test does not take one for a TGA; 15- and 16-bit
+ * colour and run-length coded TGAs are read a texel at a time (zeros past
+ * the end, as the cursor above), which is merely dark. */
+static bool tga_truncated(const unsigned char *b, size_t n, int w, int h)
+{
+	if (n < 18 || b[1] != 0 || (b[2] != 2 && b[2] != 3))
+		return false;
+	int bits = b[16];
+	if (!(bits == 8 || bits == 24 || bits == 32 || (bits == 16 && b[2] == 3)))
+		return false;
+	size_t start = 18 + (size_t)b[0];
+	return n < start || n - start < (size_t)w * (size_t)h * (size_t)(bits / 8);
 }
 
 /* stb_image's HDR header line (stbi__hdr_gettoken): up to a newline,
@@ -278,7 +296,7 @@ static void decode_child(int fd, void *argp)
 			   a->name, stbi_failure_reason() ? stbi_failure_reason() : "unknown");
 	} else if (!size_ok(w, hh)) {
 		size_error(&err, a->name, w, hh);
-	} else if (pnm_truncated(buf, n)) {
+	} else if (pnm_truncated(buf, n) || tga_truncated(buf, n, w, hh)) {
 		error_fail(&err, SRT_ERR_PARSE, "%s: the image file is truncated (its texels "
 			   "end early)", a->name);
 	} else if (stbi_is_hdr_from_memory(buf, (int)n) &&
