@@ -223,6 +223,15 @@ bool corners_prepare(const struct options *o, const struct srt_scene *scene,
 			corners_discard(cf);
 			return false;
 		}
+		/* --corners and a one-target --target-yaml may name one file */
+		for (size_t j = 0; j < k; j++) {
+			if (!strcmp(cf->files[k].path, cf->files[j].path)) {
+				fprintf(stderr, "sewerrt: %s: named for two outputs\n",
+					cf->files[k].path);
+				corners_discard(cf);
+				return false;
+			}
+		}
 		for (size_t j = 0; j < o->noutputs; j++) {
 			if (!strcmp(cf->files[k].path, o->outputs[j].path)) {
 				fprintf(stderr, "sewerrt: %s: named for two outputs\n",

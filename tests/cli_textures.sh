@@ -209,6 +209,20 @@ says "t-0.yaml: cannot write in "
 [ "$(ls -A "$out")" = folder ] || bad "left behind: $(ls -A "$out" | tr '\n' ' ')"
 end
 
+# --corners and a one-target --target-yaml naming one file: refused before
+# the render (it was found after it, as the second temporary's "File exists")
+f1=$(scene one_target.json <<'EOF'
+{"render": {"width": 32, "height": 24},
+ "objects": [{"type": "target", "rows": 3, "cols": 3, "square": 0.2}]}
+EOF
+)
+begin corners_and_yaml_one_file
+run 1 "$f1" -o "$out/img.png" --corners "$out/c.json" --target-yaml "$out/c.json"
+one_error_line
+says "c.json: named for two outputs"
+[ -z "$(ls -A "$out")" ] || bad "left behind: $(ls -A "$out" | tr '\n' ' ')"
+end
+
 begin corners_without_target
 run 1 "$THESIS" --width 32 --height 24 -o "$out/img.png" --corners "$out/c.json"
 one_error_line
