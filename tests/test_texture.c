@@ -878,6 +878,79 @@ static void files_stb_misreads_are_refused(void)
 	srt_scene_destroy(s);
 }
 
+/* A chunk of type (4 letters) and n bytes of data at b, CRC and all. */
+static size_t png_chunk(unsigned char *b, const char *type, const unsigned char *data, size_t n)
+{
+	for (int k = 0; k < 4; k++)
+		b[k] = (unsigned char)(n >> (24 - 8 * k));
+	memcpy(b + 4, type, 4);
+	memcpy(b + 8, data, n);
+	unsigned long crc = 0xffffffffUL;
+	for (size_t i = 4; i < 8 + n; i++) {
+		crc ^= b[i];
+		for (int k = 0; k < 8; k++)
+			crc = crc & 1 ? 0xedb88320UL ^ (crc >> 1) : crc >> 1;
+	}
+	crc ^= 0xffffffffUL;
+	for (int k = 0; k < 4; k++)
+		b[8 + n + k] = (unsigned char)(crc >> (24 - 8 * k));
+	return 12 + n;
+}
+
+/* A palette PNG of 256 x 1 texels, indices 0 to 255, whose PLTE holds
+ * one colour (red): stb_image 2.27 gives indices beyond the palette the
+ * uninitialised rest of a stack array (a different image every run); the
+ * palette is now padded with black, so texel 0 is red, every other black.
+ * (The image data is a stored, uncompressed zlib stream: RFC 1950, 1951.) */
+static void palette_index_beyond_plte_is_black(void)
+{
+	static unsigned char file[1024];
+	static const unsigned char sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+	memcpy(file, sig, 8);
+	size_t n = 8;
+	const unsigned char ihdr[13] = {0, 0, 1, 0, 0, 0, 0, 1, 8, 3, 0, 0, 0};
+	n += png_chunk(file + n, "IHDR", ihdr, sizeof ihdr);
+	const unsigned char red[3] = {255, 0, 0};
+	n += png_chunk(file + n, "PLTE", red, 3);
+	unsigned char z[2 + 5 + 257 + 4];
+	unsigned char *raw = z + 7;
+	raw[0] = 0; /* filter: none */
+	for (int i = 0; i < 256; i++)
+		raw[1 + i] = (unsigned char)i;
+	const unsigned char head[7] = {0x78, 0x01, 0x01, 257 & 0xff, 257 >> 8,
+				       (unsigned char)~(257 & 0xff), (unsigned char)~(257 >> 8)};
+	memcpy(z, head, 7);
+	unsigned long a = 1, bsum = 0;
+	for (int i = 0; i < 257; i++) {
+		a = (a + raw[i]) % 65521;
+		bsum = (bsum + a) % 65521;
+	}
+	unsigned long adler = bsum << 16 | a;
+	for (int k = 0; k < 4; k++)
+		z[7 + 257 + k] = (unsigned char)(adler >> (24 - 8 * k));
+	n += png_chunk(file + n, "IDAT", z, sizeof z);
+	n += png_chunk(file + n, "IEND", NULL, 0);
+	char path[512];
+	tmp_path(path, sizeof path, "short-palette.png");
+	CHECK(write_bytes(path, file, n));
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_texture t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	struct srt_error err = {0};
+	const struct texture *tx = scene_texture(s, srt_scene_add_texture(s, &t, &err));
+	CHECK(tx != NULL);
+	if (!tx)
+		fprintf(stderr, "  message: %s\n", err.message);
+	int wrong = 0;
+	for (int i = 0; tx && i < 256; i++) {
+		struct uv_footprint p = point((i + 0.5) / 256, 0.5);
+		struct rgb c = texture_eval(tx, &p);
+		wrong += i == 0 ? !(c.r == 1 && c.g == 0 && c.b == 0)
+				: !(c.r == 0 && c.g == 0 && c.b == 0);
+	}
+	CHECK(wrong == 0);
+	srt_scene_destroy(s);
+}
+
 /* ---- calibration targets -------------------------------------------- */
 
 static void target_corners_and_print(void)
@@ -1047,6 +1120,7 @@ const struct test_case tests_texture[] = {
 	{"radiance_hdr_is_linear", radiance_hdr_is_linear},
 	{"bad_images_are_refused", bad_images_are_refused},
 	{"files_stb_misreads_are_refused", files_stb_misreads_are_refused},
+	{"palette_index_beyond_plte_is_black", palette_index_beyond_plte_is_black},
 	{"target_corners_and_print", target_corners_and_print},
 	{"target_box_is_exact", target_box_is_exact},
 	{"odd_lookups_stay_finite", odd_lookups_stay_finite},

@@ -205,6 +205,69 @@ static bool tga_truncated(const unsigned char *b, size_t n, int w, int h)
 	return n < start || n - start < (size_t)w * (size_t)h * (size_t)(bits / 8);
 }
 
+static uint32_t be32(const unsigned char *b)
+{
+	return (uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | b[3];
+}
+
+static void put_be32(unsigned char *b, uint32_t v)
+{
+	for (int k = 0; k < 4; k++)
+		b[k] = (unsigned char)(v >> (24 - 8 * k));
+}
+
+/* The CRC-32 of a PNG chunk's type and data (PNG spec, annex D). */
+static uint32_t png_crc(const unsigned char *b, size_t n)
+{
+	uint32_t crc = 0xffffffffu;
+	for (size_t i = 0; i < n; i++) {
+		crc ^= b[i];
+		for (int k = 0; k < 8; k++)
+			crc = crc & 1 ? 0xedb88320u ^ (crc >> 1) : crc >> 1;
+	}
+	return crc ^ 0xffffffffu;
+}
+
+/* stb_image expands a palette PNG's index beyond its PLTE from the
+ * uninitialised rest of a stack array (a different image every run). A
+ * copy of such a file (colour type 3) whose PLTE has fewer than 2^depth
+ * entries, the PLTE padded with black to 2^depth, so that every index
+ * reads a colour the file or the padding gave (the PNG spec calls such an
+ * index an error; black is what it shows); NULL when the file needs none
+ * (or is not one stb_image reads). */
+static unsigned char *png_padded_palette(const unsigned char *b, size_t n, size_t *out_n)
+{
+	static const unsigned char sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+	if (n < 33 || memcmp(b, sig, 8) != 0 || memcmp(b + 12, "IHDR", 4) != 0 || b[25] != 3)
+		return NULL;
+	int depth = b[24];
+	if (depth != 1 && depth != 2 && depth != 4 && depth != 8)
+		return NULL;
+	size_t want = (size_t)3 << depth;
+	for (size_t pos = 8; n - pos >= 12;) {
+		size_t len = be32(b + pos);
+		if (len > n - pos - 12 || !memcmp(b + pos + 4, "IDAT", 4))
+			return NULL;
+		if (memcmp(b + pos + 4, "PLTE", 4) != 0) {
+			pos += 12 + len;
+			continue;
+		}
+		if (len % 3 != 0 || len >= want)
+			return NULL;
+		unsigned char *c = malloc(n + want - len);
+		if (!c)
+			return NULL;
+		memcpy(c, b, pos + 8 + len);
+		memset(c + pos + 8 + len, 0, want - len);
+		put_be32(c + pos, (uint32_t)want);
+		put_be32(c + pos + 8 + want, png_crc(c + pos + 4, 4 + want));
+		memcpy(c + pos + 12 + want, b + pos + 12 + len, n - pos - 12 - len);
+		*out_n = n + want - len;
+		return c;
+	}
+	return NULL;
+}
+
 /* stb_image's HDR header line (stbi__hdr_gettoken): up to a newline,
  * 1023 characters kept; true when it is empty. */
 static bool hdr_line_empty(struct cursor *c)
@@ -305,6 +368,12 @@ static void decode_child(int fd, void *argp)
 			   "(%s)", a->name, why);
 	} else {
 		int dw, dh, dc;
+		size_t padded_n;
+		unsigned char *padded = png_padded_palette(buf, n, &padded_n);
+		if (padded) {
+			buf = padded;
+			n = padded_n;
+		}
 		if (stbi_is_hdr_from_memory(buf, (int)n)) {
 			h.kind = SAMPLES_FLOAT;
 			pixels = stbi_loadf_from_memory(buf, (int)n, &dw, &dh, &dc, 3);
