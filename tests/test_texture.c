@@ -929,7 +929,7 @@ static void palette_index_beyond_plte_is_black(void)
 	for (int k = 0; k < 4; k++)
 		z[7 + 257 + k] = (unsigned char)(adler >> (24 - 8 * k));
 	n += png_chunk(file + n, "IDAT", z, sizeof z);
-	n += png_chunk(file + n, "IEND", NULL, 0);
+	n += png_chunk(file + n, "IEND", (const unsigned char *)"", 0);
 	char path[512];
 	tmp_path(path, sizeof path, "short-palette.png");
 	CHECK(write_bytes(path, file, n));
