@@ -800,6 +800,158 @@ static void bad_images_are_refused(void)
 	refused(path, "No such file");
 }
 
+/* Files stb_image 2.27 decodes from memory it never wrote (a binary PNM,
+ * an uncompressed TGA or a flat HDR cut short: a different image every run) or never
+ * finishes (an HDR run-length count of 0, which is also what it reads
+ * past the end: 30 s until the child is killed) are refused from their
+ * bytes; whole ones of the same kinds still decode, to the texels by
+ * hand. */
+static void files_stb_misreads_are_refused(void)
+{
+	char path[512];
+	unsigned char b[256];
+	const char hdr_head[] = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n";
+	size_t hn = strlen(hdr_head);
+	/* P6 of 2 x 2 with the texels of 1 */
+	const char pnm[] = "P6\n# a comment\n2 2\n255\n\x80\x80\x80";
+	tmp_path(path, sizeof path, "short.ppm");
+	CHECK(write_bytes(path, pnm, sizeof pnm - 1));
+	refused(path, "truncated");
+	/* an uncompressed 24-bit TGA of 2 x 2 (its 18-byte header: no id,
+	 * no colour map, type 2, width and height little-endian) with the
+	 * texels of 1 */
+	const unsigned char tga[18 + 3] = {0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 2, 0, 24, 0,
+					   9, 9, 9};
+	tmp_path(path, sizeof path, "short.tga");
+	CHECK(write_bytes(path, tga, sizeof tga));
+	refused(path, "truncated");
+	/* a flat HDR (width 4 < 8) of 4 x 1 with 3 texels and a byte */
+	memcpy(b, hdr_head, hn);
+	size_t n = hn + (size_t)sprintf((char *)b + hn, "-Y 1 +X 4\n");
+	memset(b + n, 129, 13);
+	tmp_path(path, sizeof path, "short-flat.hdr");
+	CHECK(write_bytes(path, b, n + 13));
+	refused(path, "its texels end early");
+	/* run-length coded, 8 x 1: scanline head 2 2 0 8, then per channel
+	 * a run of 8 (136) of one value; channel r's count 0 instead */
+	n = hn + (size_t)sprintf((char *)b + hn, "-Y 1 +X 8\n");
+	const unsigned char zero[] = {2, 2, 0, 8, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+	memcpy(b + hn + 10, zero, sizeof zero);
+	tmp_path(path, sizeof path, "zero-run.hdr");
+	CHECK(write_bytes(path, b, n + sizeof zero));
+	refused(path, "a run-length count is 0");
+	/* the same cut after channel g: the rest reads as counts of 0 */
+	const unsigned char runs[] = {2, 2, 0, 8, 136, 100, 136, 50, 136, 25, 136, 129};
+	memcpy(b + n, runs, sizeof runs);
+	tmp_path(path, sizeof path, "short-runs.hdr");
+	CHECK(write_bytes(path, b, n + 8));
+	refused(path, "its texels end early");
+	/* whole: every texel (100, 50, 25) * 2^(129 - 136) */
+	tmp_path(path, sizeof path, "runs.hdr");
+	CHECK(write_bytes(path, b, n + sizeof runs));
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_texture t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	struct srt_error err = {0};
+	const struct texture *tx = scene_texture(s, srt_scene_add_texture(s, &t, &err));
+	CHECK(tx != NULL);
+	if (tx) {
+		struct uv_footprint p = point(0.9, 0.5);
+		struct rgb c = texture_eval(tx, &p);
+		CHECK_NEAR(c.r, 100.0 / 128, 0);
+		CHECK_NEAR(c.g, 50.0 / 128, 0);
+		CHECK_NEAR(c.b, 25.0 / 128, 0);
+	}
+	/* a whole P6 (maxval 255, linear): 2 x 1 texels */
+	const char ppm[] = "P6 2 1 255\n\xff\x00\x33\x00\xff\x66";
+	tmp_path(path, sizeof path, "whole.ppm");
+	CHECK(write_bytes(path, ppm, sizeof ppm - 1));
+	t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	t.srgb = 0;
+	tx = scene_texture(s, srt_scene_add_texture(s, &t, &err));
+	CHECK(tx != NULL);
+	if (tx) {
+		struct uv_footprint p = point(0.75, 0.5);
+		struct rgb c = texture_eval(tx, &p);
+		CHECK_NEAR(c.r, 0, 0);
+		CHECK_NEAR(c.g, 1, 0);
+		CHECK_NEAR(c.b, 0x66 / 255.0, 1e-7);
+	}
+	srt_scene_destroy(s);
+}
+
+/* A chunk of type (4 letters) and n bytes of data at b, CRC and all. */
+static size_t png_chunk(unsigned char *b, const char *type, const unsigned char *data, size_t n)
+{
+	for (int k = 0; k < 4; k++)
+		b[k] = (unsigned char)(n >> (24 - 8 * k));
+	memcpy(b + 4, type, 4);
+	memcpy(b + 8, data, n);
+	unsigned long crc = 0xffffffffUL;
+	for (size_t i = 4; i < 8 + n; i++) {
+		crc ^= b[i];
+		for (int k = 0; k < 8; k++)
+			crc = crc & 1 ? 0xedb88320UL ^ (crc >> 1) : crc >> 1;
+	}
+	crc ^= 0xffffffffUL;
+	for (int k = 0; k < 4; k++)
+		b[8 + n + k] = (unsigned char)(crc >> (24 - 8 * k));
+	return 12 + n;
+}
+
+/* A palette PNG of 256 x 1 texels, indices 0 to 255, whose PLTE holds
+ * one colour (red): stb_image 2.27 gives indices beyond the palette the
+ * uninitialised rest of a stack array (a different image every run); the
+ * palette is now padded with black, so texel 0 is red, every other black.
+ * (The image data is a stored, uncompressed zlib stream: RFC 1950, 1951.) */
+static void palette_index_beyond_plte_is_black(void)
+{
+	static unsigned char file[1024];
+	static const unsigned char sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+	memcpy(file, sig, 8);
+	size_t n = 8;
+	const unsigned char ihdr[13] = {0, 0, 1, 0, 0, 0, 0, 1, 8, 3, 0, 0, 0};
+	n += png_chunk(file + n, "IHDR", ihdr, sizeof ihdr);
+	const unsigned char red[3] = {255, 0, 0};
+	n += png_chunk(file + n, "PLTE", red, 3);
+	unsigned char z[2 + 5 + 257 + 4];
+	unsigned char *raw = z + 7;
+	raw[0] = 0; /* filter: none */
+	for (int i = 0; i < 256; i++)
+		raw[1 + i] = (unsigned char)i;
+	const unsigned char head[7] = {0x78, 0x01, 0x01, 257 & 0xff, 257 >> 8,
+				       (unsigned char)~(257 & 0xff), (unsigned char)~(257 >> 8)};
+	memcpy(z, head, 7);
+	unsigned long a = 1, bsum = 0;
+	for (int i = 0; i < 257; i++) {
+		a = (a + raw[i]) % 65521;
+		bsum = (bsum + a) % 65521;
+	}
+	unsigned long adler = bsum << 16 | a;
+	for (int k = 0; k < 4; k++)
+		z[7 + 257 + k] = (unsigned char)(adler >> (24 - 8 * k));
+	n += png_chunk(file + n, "IDAT", z, sizeof z);
+	n += png_chunk(file + n, "IEND", (const unsigned char *)"", 0);
+	char path[512];
+	tmp_path(path, sizeof path, "short-palette.png");
+	CHECK(write_bytes(path, file, n));
+	struct srt_scene *s = srt_scene_create(NULL);
+	struct srt_texture t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+	struct srt_error err = {0};
+	const struct texture *tx = scene_texture(s, srt_scene_add_texture(s, &t, &err));
+	CHECK(tx != NULL);
+	if (!tx)
+		fprintf(stderr, "  message: %s\n", err.message);
+	int wrong = 0;
+	for (int i = 0; tx && i < 256; i++) {
+		struct uv_footprint p = point((i + 0.5) / 256, 0.5);
+		struct rgb c = texture_eval(tx, &p);
+		wrong += i == 0 ? !(c.r == 1 && c.g == 0 && c.b == 0)
+				: !(c.r == 0 && c.g == 0 && c.b == 0);
+	}
+	CHECK(wrong == 0);
+	srt_scene_destroy(s);
+}
+
 /* ---- calibration targets -------------------------------------------- */
 
 static void target_corners_and_print(void)
@@ -968,6 +1120,8 @@ const struct test_case tests_texture[] = {
 	{"sixteen_bit_png", sixteen_bit_png},
 	{"radiance_hdr_is_linear", radiance_hdr_is_linear},
 	{"bad_images_are_refused", bad_images_are_refused},
+	{"files_stb_misreads_are_refused", files_stb_misreads_are_refused},
+	{"palette_index_beyond_plte_is_black", palette_index_beyond_plte_is_black},
 	{"target_corners_and_print", target_corners_and_print},
 	{"target_box_is_exact", target_box_is_exact},
 	{"odd_lookups_stay_finite", odd_lookups_stay_finite},

@@ -120,6 +120,219 @@ static void size_error(struct srt_error *err, const char *name, long long w, lon
 		   "in all", name, w, h, SRT_MAX_TEXTURE_SIDE, (long long)SRT_MAX_TEXTURE_PIXELS);
 }
 
+/* ---- files stb_image 2.27 mis-decodes --------------------------------
+ * stb_image reads a binary PNM's texels and a flat Radiance HDR's with a
+ * bulk read whose failure it ignores, so a truncated file decodes to
+ * whatever the heap or stack held (a different image every run); and its
+ * HDR run-length decoder loops for ever on a count of 0, which is also
+ * what it reads past the end. An uncompressed TGA's rows are read as the
+ * PNM's. These walk such a file as stb_image does, over the same bytes,
+ * and refuse it before it is decoded. */
+
+/* A cursor reading as stb_image's memory reader does: 0 past the end. */
+struct cursor {
+	const unsigned char *b;
+	size_t n, pos;
+	bool past_end;
+};
+
+static int get8(struct cursor *c)
+{
+	if (c->pos < c->n)
+		return c->b[c->pos++];
+	c->past_end = true;
+	return 0;
+}
+
+static bool at_end(const struct cursor *c)
+{
+	return c->pos >= c->n;
+}
+
+static bool pnm_space(int ch)
+{
+	return ch == ' ' || ch == '\t' || ch == '\n' || ch == '\v' || ch == '\f' || ch == '\r';
+}
+
+/* stb_image's PNM header walk (stbi__pnm_info): blanks and # comments,
+ * then an integer, with ch the character read ahead. */
+static long long pnm_integer(struct cursor *c, int *ch)
+{
+	for (;;) {
+		while (!at_end(c) && pnm_space(*ch))
+			*ch = get8(c);
+		if (at_end(c) || *ch != '#')
+			break;
+		while (!at_end(c) && *ch != '\n' && *ch != '\r')
+			*ch = get8(c);
+	}
+	long long v = 0;
+	while (!at_end(c) && *ch >= '0' && *ch <= '9') {
+		if (v < 1000000000)
+			v = v * 10 + (*ch - '0');
+		*ch = get8(c);
+	}
+	return v;
+}
+
+/* A binary PNM (P5, P6) shorter than its header says. */
+static bool pnm_truncated(const unsigned char *b, size_t n)
+{
+	if (n < 2 || b[0] != 'P' || (b[1] != '5' && b[1] != '6'))
+		return false;
+	struct cursor c = {.b = b, .n = n, .pos = 2};
+	int ch = get8(&c);
+	long long w = pnm_integer(&c, &ch), h = pnm_integer(&c, &ch);
+	long long maxv = pnm_integer(&c, &ch);
+	long long need = w * h * (b[1] == '6' ? 3 : 1) * (maxv > 255 ? 2 : 1);
+	return c.past_end || (long long)(n - c.pos) < need;
+}
+
+/* An uncompressed true-colour or grey TGA (colour-map type 0, image
+ * type 2 or 3, read by rows) of w x h texels shorter than its header
+ * says. Every other format stb_image reads has a signature whose second
+ * byte is not 0, so the test does not take one for a TGA; 15- and 16-bit
+ * colour and run-length coded TGAs are read a texel at a time (zeros past
+ * the end, as the cursor above), which is merely dark. */
+static bool tga_truncated(const unsigned char *b, size_t n, int w, int h)
+{
+	if (n < 18 || b[1] != 0 || (b[2] != 2 && b[2] != 3))
+		return false;
+	int bits = b[16];
+	if (!(bits == 8 || bits == 24 || bits == 32 || (bits == 16 && b[2] == 3)))
+		return false;
+	size_t start = 18 + (size_t)b[0];
+	return n < start || n - start < (size_t)w * (size_t)h * (size_t)(bits / 8);
+}
+
+static uint32_t be32(const unsigned char *b)
+{
+	return (uint32_t)b[0] << 24 | (uint32_t)b[1] << 16 | (uint32_t)b[2] << 8 | b[3];
+}
+
+static void put_be32(unsigned char *b, uint32_t v)
+{
+	for (int k = 0; k < 4; k++)
+		b[k] = (unsigned char)(v >> (24 - 8 * k));
+}
+
+/* The CRC-32 of a PNG chunk's type and data (PNG spec, annex D). */
+static uint32_t png_crc(const unsigned char *b, size_t n)
+{
+	uint32_t crc = 0xffffffffu;
+	for (size_t i = 0; i < n; i++) {
+		crc ^= b[i];
+		for (int k = 0; k < 8; k++)
+			crc = crc & 1 ? 0xedb88320u ^ (crc >> 1) : crc >> 1;
+	}
+	return crc ^ 0xffffffffu;
+}
+
+/* stb_image expands a palette PNG's index beyond its PLTE from the
+ * uninitialised rest of a stack array (a different image every run). A
+ * copy of such a file (colour type 3) whose PLTE has fewer than 2^depth
+ * entries, the PLTE padded with black to 2^depth, so that every index
+ * reads a colour the file or the padding gave (the PNG spec calls such an
+ * index an error; black is what it shows); NULL when the file needs none
+ * (or is not one stb_image reads). */
+static unsigned char *png_padded_palette(const unsigned char *b, size_t n, size_t *out_n)
+{
+	static const unsigned char sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+	if (n < 33 || memcmp(b, sig, 8) != 0 || memcmp(b + 12, "IHDR", 4) != 0 || b[25] != 3)
+		return NULL;
+	int depth = b[24];
+	if (depth != 1 && depth != 2 && depth != 4 && depth != 8)
+		return NULL;
+	size_t want = (size_t)3 << depth;
+	for (size_t pos = 8; n - pos >= 12;) {
+		size_t len = be32(b + pos);
+		if (len > n - pos - 12 || !memcmp(b + pos + 4, "IDAT", 4))
+			return NULL;
+		if (memcmp(b + pos + 4, "PLTE", 4) != 0) {
+			pos += 12 + len;
+			continue;
+		}
+		if (len % 3 != 0 || len >= want)
+			return NULL;
+		unsigned char *c = malloc(n + want - len);
+		if (!c)
+			return NULL;
+		memcpy(c, b, pos + 8 + len);
+		memset(c + pos + 8 + len, 0, want - len);
+		put_be32(c + pos, (uint32_t)want);
+		put_be32(c + pos + 8 + want, png_crc(c + pos + 4, 4 + want));
+		memcpy(c + pos + 12 + want, b + pos + 12 + len, n - pos - 12 - len);
+		*out_n = n + want - len;
+		return c;
+	}
+	return NULL;
+}
+
+/* stb_image's HDR header line (stbi__hdr_gettoken): up to a newline,
+ * 1023 characters kept; true when it is empty. */
+static bool hdr_line_empty(struct cursor *c)
+{
+	int len = 0, ch = get8(c);
+	while (!at_end(c) && ch != '\n') {
+		if (++len == 1023) {
+			while (!at_end(c) && get8(c) != '\n')
+				;
+			break;
+		}
+		ch = get8(c);
+	}
+	return len == 0;
+}
+
+/* A Radiance HDR of w x h texels (stbi_info's) whose texels end early or
+ * whose run-length data has a count of 0; NULL when stb_image reads it
+ * whole (or refuses it itself), else what is wrong. */
+static const char *hdr_unreadable(const unsigned char *b, size_t n, int w, int h)
+{
+	struct cursor c = {.b = b, .n = n};
+	hdr_line_empty(&c); /* #?RADIANCE */
+	while (!hdr_line_empty(&c) && !c.past_end)
+		;
+	hdr_line_empty(&c); /* -Y h +X w */
+	size_t texels = (size_t)w * (size_t)h;
+	if (w < 8 || w >= 32768)
+		return n - c.pos < 4 * texels || c.past_end ? "its texels end early" : NULL;
+	for (int j = 0; j < h; j++) {
+		int c1 = get8(&c), c2 = get8(&c), len = get8(&c);
+		if (c1 != 2 || c2 != 2 || (len & 0x80)) {
+			/* not run-length encoded: stb_image reads the whole
+			 * image flat from its first texel (these four bytes
+			 * and one more) */
+			get8(&c);
+			if (c.past_end || n - c.pos < 4 * (texels - 1))
+				return "its texels end early";
+			return NULL;
+		}
+		if ((len << 8 | get8(&c)) != w)
+			return NULL; /* stb_image says "corrupt HDR" */
+		for (int k = 0; k < 4; k++)
+			for (int i = 0; i < w;) {
+				int count = get8(&c);
+				if (count > 128) {
+					get8(&c);
+					count -= 128;
+				} else if (count == 0) {
+					return c.past_end ? "its texels end early"
+							  : "a run-length count is 0";
+				} else {
+					c.pos += (size_t)count <= c.n - c.pos ? (size_t)count
+									   : c.n - c.pos + 1;
+				}
+				if (count > w - i)
+					return NULL; /* stb_image says "corrupt" */
+				if (c.pos > c.n || c.past_end)
+					return "its texels end early";
+				i += count;
+			}
+	}
+	return NULL;
+}
+
 /* In the child: decode, then send. Nothing is freed: the child's end
  * returns it all. */
 static void decode_child(int fd, void *argp)
@@ -134,6 +347,7 @@ static void decode_child(int fd, void *argp)
 		buf = read_all(a->path, &n, &err);
 	int w = 0, hh = 0, comp = 0;
 	long long pw, ph;
+	const char *why;
 	if (!buf) {
 		/* err says why */
 	} else if (n == 0) {
@@ -145,8 +359,21 @@ static void decode_child(int fd, void *argp)
 			   a->name, stbi_failure_reason() ? stbi_failure_reason() : "unknown");
 	} else if (!size_ok(w, hh)) {
 		size_error(&err, a->name, w, hh);
+	} else if (pnm_truncated(buf, n) || tga_truncated(buf, n, w, hh)) {
+		error_fail(&err, SRT_ERR_PARSE, "%s: the image file is truncated (its texels "
+			   "end early)", a->name);
+	} else if (stbi_is_hdr_from_memory(buf, (int)n) &&
+		   (why = hdr_unreadable(buf, n, w, hh)) != NULL) {
+		error_fail(&err, SRT_ERR_PARSE, "%s: a Radiance HDR image stb_image cannot read "
+			   "(%s)", a->name, why);
 	} else {
 		int dw, dh, dc;
+		size_t padded_n;
+		unsigned char *padded = png_padded_palette(buf, n, &padded_n);
+		if (padded) {
+			buf = padded;
+			n = padded_n;
+		}
 		if (stbi_is_hdr_from_memory(buf, (int)n)) {
 			h.kind = SAMPLES_FLOAT;
 			pixels = stbi_loadf_from_memory(buf, (int)n, &dw, &dh, &dc, 3);
