@@ -122,7 +122,7 @@ f=$(scene target_rows.json <<'EOF'
 EOF
 )
 bad_input target_one_row "$f" \
-	'target_rows.json:1:41: objects[0].rows: must be an integer from 2 to 10000, got 1'
+	'target_rows.json:1:41: objects[0].rows: must be an integer from 2 to 1000, got 1'
 
 # ---- the corners of a calibration target -----------------------------------
 

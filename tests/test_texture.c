@@ -771,6 +771,24 @@ static void bad_images_are_refused(void)
 	tmp_path(path, sizeof path, "truncated.png");
 	CHECK(write_bytes(path, buf, n / 2));
 	refused(path, "cannot decode the image (stb_image: ");
+	/* a JPEG cut short (assimp's spider texture, 15750 bytes, at 7875 and
+	 * 3000): the message gives the JPEG decoder's own reason, not one
+	 * the sniffing for HDR and 16-bit PNG files left in stb's global */
+	f = fopen("/usr/share/assimp/models/OBJ/SpiderTex.jpg", "rb");
+	n = f ? fread(buf, 1, sizeof buf, f) : 0;
+	if (f)
+		fclose(f);
+	CHECK(n == 15750);
+	for (size_t cut = 0; cut < 2; cut++) {
+		tmp_path(path, sizeof path, "cut.jpg");
+		CHECK(write_bytes(path, buf, cut ? 3000 : n / 2));
+		refused(path, "cannot decode the image (");
+		struct srt_error err = {0};
+		struct srt_scene *s = srt_scene_create(NULL);
+		struct srt_texture t = image_desc(path, SRT_TEXTURE_NEAREST, SRT_WRAP_REPEAT);
+		CHECK(srt_scene_add_texture(s, &t, &err) == -1 && !strstr(err.message, "png"));
+		srt_scene_destroy(s);
+	}
 	/* random bytes named .png */
 	for (size_t i = 0; i < 3000; i++)
 		buf[i] = (char)(test_rand(&g) * 256);
@@ -1020,7 +1038,12 @@ static void target_corners_and_print(void)
 	t.rows = 1;
 	CHECK(srt_scene_add_target(s, &t, NULL, &err) == -1);
 	CHECK(!strcmp(err.field, "rows"));
+	/* and at most SRT_TARGET_MAX_SQUARES (1000) */
 	t.rows = 3;
+	t.cols = 1001;
+	CHECK(srt_scene_add_target(s, &t, NULL, &err) == -1);
+	CHECK(!strcmp(err.field, "cols") && strstr(err.message, "[2, 1000]"));
+	t.cols = 4;
 	t.square = 0;
 	CHECK(srt_scene_add_target(s, &t, NULL, &err) == -1);
 	CHECK(!strcmp(err.field, "square"));

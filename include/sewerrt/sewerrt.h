@@ -662,8 +662,11 @@ SRT_API struct srt_environment srt_scene_environment(const struct srt_scene *sce
  * cols squares of side square (scene units), dark at the corner of
  * local (-x, -z), in a light margin margin wide. Its inner corners, where
  * four squares meet, are known exactly: (rows - 1) x (cols - 1) of them. */
+/* At most 1000 squares a side: a million inner corners, whose corner
+ * file (the program's --corners) is some 150 MB. */
+#define SRT_TARGET_MAX_SQUARES 1000
 struct srt_target {
-	int rows, cols;
+	int rows, cols; /* 2 to SRT_TARGET_MAX_SQUARES */
 	double square, margin;
 	struct srt_color dark, light;
 	int material; /* Phong weights to print on (colour and texture replaced); -1: matte */

@@ -1,6 +1,7 @@
 """Scenes, their render settings, and renders to NumPy arrays."""
 import collections
 import os
+import signal
 import threading
 
 import numpy as np
@@ -302,8 +303,12 @@ def _dataset_progress(ctx, p):
 def _run(call, state):
     """Runs call() (a C call reporting to state) so that Ctrl-C stops it:
     on the main thread the call runs on a helper thread while the main
-    thread waits where Python can take the interrupt, then asks the
-    render to stop at its next tile and waits for it."""
+    thread waits, and SIGINT only asks the render to stop at its next
+    tile. The helper is always waited for: a KeyboardInterrupt raised
+    while it still ran would let the render's Python objects (its progress
+    handle) be collected under it. The interrupt is passed on once the
+    call has returned: as KeyboardInterrupt (state.exception) under
+    Python's own handler, else to the handler there was."""
     if threading.current_thread() is not threading.main_thread():
         return call()
     box, done = [], threading.Event()
@@ -314,18 +319,32 @@ def _run(call, state):
         finally:
             done.set()
 
-    # an Event, not Thread.join: after a join interrupted by Ctrl-C,
-    # CPython 3.11 reports the still-running thread as finished
-    threading.Thread(target=work, daemon=True, name="sewerrt render").start()
-    interrupted = None
-    while not done.is_set():
-        try:
-            done.wait()
-        except KeyboardInterrupt as e:
-            interrupted = interrupted or e
-            state.stop = True
-    if interrupted is not None:
-        state.exception = interrupted
+    interrupts = []
+
+    def on_sigint(signum, frame):
+        interrupts.append((signum, frame))
+        state.stop = True
+
+    # SIGINT ignored, or handled outside Python: left as it is
+    previous = signal.getsignal(signal.SIGINT)
+    ours = previous not in (None, signal.SIG_IGN)
+    if ours:
+        signal.signal(signal.SIGINT, on_sigint)
+    try:
+        # an Event, not Thread.join: after a join interrupted by Ctrl-C,
+        # CPython 3.11 reports the still-running thread as finished
+        threading.Thread(target=work, daemon=True, name="sewerrt render").start()
+        done.wait()
+    finally:
+        if ours:
+            signal.signal(signal.SIGINT, previous)
+    if interrupts:
+        if previous is signal.default_int_handler:
+            state.exception = KeyboardInterrupt()
+        elif callable(previous):
+            previous(*interrupts[0])
+        elif previous == signal.SIG_DFL:
+            os.kill(os.getpid(), signal.SIGINT)
     return box[0]
 
 

@@ -374,20 +374,32 @@ static void decode_child(int fd, void *argp)
 			buf = padded;
 			n = padded_n;
 		}
+		/* stb keeps its last failure in one global, and the sniffing
+		 * calls below set it for files of other formats ("bad png sig"
+		 * for any file that is no PNG): a reason counts only when the
+		 * decoding call itself set a new one */
+		const char *before;
 		if (stbi_is_hdr_from_memory(buf, (int)n)) {
 			h.kind = SAMPLES_FLOAT;
+			before = stbi_failure_reason();
 			pixels = stbi_loadf_from_memory(buf, (int)n, &dw, &dh, &dc, 3);
 		} else if (stbi_is_16_bit_from_memory(buf, (int)n)) {
 			h.kind = SAMPLES_16;
+			before = stbi_failure_reason();
 			pixels = stbi_load_16_from_memory(buf, (int)n, &dw, &dh, &dc, 3);
 		} else {
 			h.kind = SAMPLES_8;
+			before = stbi_failure_reason();
 			pixels = stbi_load_from_memory(buf, (int)n, &dw, &dh, &dc, 3);
 		}
-		if (!pixels)
+		const char *reason = stbi_failure_reason();
+		if (!pixels && reason && reason != before && reason[0])
 			error_fail(&err, SRT_ERR_PARSE, "%s: cannot decode the image (stb_image: %s)",
-				   a->name,
-				   stbi_failure_reason() ? stbi_failure_reason() : "unknown");
+				   a->name, reason);
+		else if (!pixels)
+			error_fail(&err, SRT_ERR_PARSE,
+				   "%s: cannot decode the image (its data is truncated or corrupt)",
+				   a->name);
 		else if (dw != w || dh != hh) {
 			pixels = NULL;
 			error_fail(&err, SRT_ERR_PARSE, "%s: the image's size changed while "

@@ -342,8 +342,8 @@ static bool read_object(struct loader *ld, const cJSON *node)
 		};
 		if (!loader_require(ld, &m[K_A], what) || !loader_require(ld, &m[K_B], what) ||
 		    !loader_require(ld, &m[K_C], what) ||
-		    !loader_get_int(ld, &m[K_A], 2, 10000, &t.rows) ||
-		    !loader_get_int(ld, &m[K_B], 2, 10000, &t.cols) ||
+		    !loader_get_int(ld, &m[K_A], 2, SRT_TARGET_MAX_SQUARES, &t.rows) ||
+		    !loader_get_int(ld, &m[K_B], 2, SRT_TARGET_MAX_SQUARES, &t.cols) ||
 		    !loader_get_range(ld, &m[K_C], 0, true, SRT_MAX_COORD, false, &t.square))
 			return false;
 		t.margin = t.square;

@@ -24,12 +24,12 @@ static double target_depth(const struct srt_target *t)
 static bool target_valid(const struct srt_scene *s, const struct srt_target *t,
 			 struct srt_error *err)
 {
-	if (t->rows < 2 || t->rows > 100000)
+	if (t->rows < 2 || t->rows > SRT_TARGET_MAX_SQUARES)
 		return error_fail_field(err, SRT_ERR_INVALID, "rows",
-					"must be in [2, 100000], got %d", t->rows);
-	if (t->cols < 2 || t->cols > 100000)
+					"must be in [2, %d], got %d", SRT_TARGET_MAX_SQUARES, t->rows);
+	if (t->cols < 2 || t->cols > SRT_TARGET_MAX_SQUARES)
 		return error_fail_field(err, SRT_ERR_INVALID, "cols",
-					"must be in [2, 100000], got %d", t->cols);
+					"must be in [2, %d], got %d", SRT_TARGET_MAX_SQUARES, t->cols);
 	if (!isfinite(t->square) || t->square <= 0 || t->square > SRT_MAX_COORD / 1e6)
 		return error_fail_field(err, SRT_ERR_INVALID, "square",
 					"must be a finite number > 0, got %g", t->square);

@@ -197,6 +197,35 @@ def test_ctrl_c_stops_a_render_at_its_next_tile(thesis):
     assert thesis.render().mask.all()
 
 
+def test_ctrl_c_early_still_waits_for_the_render(thesis, monkeypatch):
+    # SIGINT while the main thread is still starting the render's thread
+    # (made certain by a start that lingers): the render stops at its next
+    # tile and is waited for, never left running with its progress handle
+    # collected under it (which aborted the interpreter)
+    import threading
+    import time
+    start = threading.Thread.start
+
+    def lingering_start(self):
+        start(self)
+        time.sleep(0.3)
+
+    monkeypatch.setattr(threading.Thread, "start", lingering_start)
+    calls = []
+
+    def interrupt(share, rays, seconds):
+        calls.append(share)
+        if len(calls) == 1:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(KeyboardInterrupt):
+        thesis.render(thesis.camera(512, 256), threads=1, progress=interrupt)
+    assert not [t for t in threading.enumerate() if t.name == "sewerrt render"]
+    assert 1 <= len(calls) < 32
+    monkeypatch.undo()
+    assert thesis.render().mask.all()
+
+
 def test_a_render_beyond_the_work_bound_is_refused_unless_allowed(thesis):
     cam = thesis.camera(16384, 16384)
     with pytest.raises(sewerrt.Error, match="allow_long"):
