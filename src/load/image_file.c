@@ -425,28 +425,6 @@ static bool bad(struct isolate *iso, struct srt_error *err, const char *what)
 			  iso->path, what);
 }
 
-/* The child's error, made safe to use: terminated strings, a known code,
- * a detail offset inside the message. */
-static void take_error(const struct srt_error *in, const char *name, struct srt_error *err)
-{
-	if (!err)
-		return;
-	*err = *in;
-	err->message[sizeof err->message - 1] = '\0';
-	err->file[sizeof err->file - 1] = '\0';
-	err->path[sizeof err->path - 1] = '\0';
-	err->field[sizeof err->field - 1] = '\0';
-	if (err->code != SRT_ERR_IO && err->code != SRT_ERR_PARSE &&
-	    err->code != SRT_ERR_INVALID && err->code != SRT_ERR_NOMEM)
-		err->code = SRT_ERR_PARSE;
-	if (err->detail < 0 || (size_t)err->detail > strlen(err->message))
-		err->detail = 0;
-	if (err->line < 0 || err->column < 0)
-		err->line = err->column = 0;
-	if (!err->message[0])
-		error_fail(err, SRT_ERR_PARSE, "%s: the image decoder failed", name);
-}
-
 /* The samples as linear RGB floats (srgb as image_decode_file says);
  * NULL when a float sample is not finite and >= 0. */
 static float *to_linear(const void *samples, size_t count, int kind, int srgb)
@@ -499,7 +477,7 @@ static bool receive(struct isolate *iso, int srgb, struct image_rgb *out, struct
 			return bad(iso, err, "no end");
 		if (!isolate_finish(iso, err))
 			return false;
-		take_error(&e, iso->path, err);
+		isolate_take_error(&e, iso->path, "the image decoder", err);
 		return false;
 	}
 	if (h.w < 1 || h.h < 1 || h.w > SRT_MAX_TEXTURE_SIDE || h.h > SRT_MAX_TEXTURE_SIDE ||

@@ -402,3 +402,28 @@ void isolate_abandon(struct isolate *iso)
 	}
 	iso->pid = 0;
 }
+
+void isolate_take_error(const struct srt_error *in, const char *path, const char *who,
+			struct srt_error *err)
+{
+	if (!err)
+		return;
+	*err = *in;
+	err->message[sizeof err->message - 1] = '\0';
+	err->file[sizeof err->file - 1] = '\0';
+	err->path[sizeof err->path - 1] = '\0';
+	err->field[sizeof err->field - 1] = '\0';
+	switch (err->code) {
+	case SRT_ERR_IO: case SRT_ERR_PARSE: case SRT_ERR_INVALID: case SRT_ERR_NOMEM:
+	case SRT_ERR_STATE:
+		break;
+	default:
+		err->code = SRT_ERR_PARSE;
+	}
+	if (err->detail < 0 || (size_t)err->detail > strlen(err->message))
+		err->detail = 0;
+	if (err->line < 0 || err->column < 0)
+		err->line = err->column = 0;
+	if (!err->message[0])
+		error_fail(err, SRT_ERR_PARSE, "%s: %s failed", path, who);
+}

@@ -68,6 +68,14 @@ bool isolate_read(struct isolate *iso, void *buf, size_t n, struct srt_error *er
  * exited with status 0 (else err says why). */
 bool isolate_finish(struct isolate *iso, struct srt_error *err);
 
+/* The error a child sent, made safe to use in *err: its strings
+ * terminated, its code one the loaders give (else SRT_ERR_PARSE), its
+ * detail offset inside the message, its place not negative; an empty
+ * message becomes "PATH: WHO failed" ("the importer", "the image
+ * decoder"). err may be NULL. */
+void isolate_take_error(const struct srt_error *in, const char *path, const char *who,
+			struct srt_error *err);
+
 /* Kills and reaps the child, when the parent stops reading early (a
  * result that failed validation). */
 void isolate_abandon(struct isolate *iso);

@@ -93,32 +93,6 @@ static bool bad(struct isolate *iso, struct srt_error *err, const char *what)
 			iso->path, what);
 }
 
-/* The child's error, made safe to use: terminated strings, a known code,
- * a detail offset inside the message. */
-static void take_error(const struct srt_error *in, const char *path, struct srt_error *err)
-{
-	if (!err)
-		return;
-	*err = *in;
-	err->message[sizeof err->message - 1] = '\0';
-	err->file[sizeof err->file - 1] = '\0';
-	err->path[sizeof err->path - 1] = '\0';
-	err->field[sizeof err->field - 1] = '\0';
-	switch (err->code) {
-	case SRT_ERR_IO: case SRT_ERR_PARSE: case SRT_ERR_INVALID: case SRT_ERR_NOMEM:
-	case SRT_ERR_STATE:
-		break;
-	default:
-		err->code = SRT_ERR_PARSE;
-	}
-	if (err->detail < 0 || (size_t)err->detail > strlen(err->message))
-		err->detail = 0;
-	if (err->line < 0 || err->column < 0)
-		err->line = err->column = 0;
-	if (!err->message[0])
-		error_fail(err, SRT_ERR_PARSE, "%s: the importer failed", path);
-}
-
 static bool finite3(struct vec3 v)
 {
 	return isfinite(v.x) && isfinite(v.y) && isfinite(v.z);
@@ -200,7 +174,7 @@ bool mesh_import_receive(struct isolate *iso, bool use_file_materials, struct me
 			return bad(iso, err, "no end");
 		if (!isolate_finish(iso, err))
 			return false;
-		take_error(&e, iso->path, err);
+		isolate_take_error(&e, iso->path, "the importer", err);
 		return false;
 	}
 	bool tri_mat = h.flags & HAS_TRI_MATERIAL;
