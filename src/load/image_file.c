@@ -468,18 +468,8 @@ static bool receive(struct isolate *iso, int srgb, struct image_rgb *out, struct
 		return false;
 	if (h.magic != IMAGE_MAGIC || (h.ok != 0 && h.ok != 1))
 		return bad(iso, err, "no header");
-	if (!h.ok) {
-		struct srt_error e;
-		if (!isolate_read(iso, &e, sizeof e, err) ||
-		    !isolate_read(iso, &tail, sizeof tail, err))
-			return false;
-		if (tail != IMAGE_TAIL)
-			return bad(iso, err, "no end");
-		if (!isolate_finish(iso, err))
-			return false;
-		isolate_take_error(&e, iso->path, "the image decoder", err);
-		return false;
-	}
+	if (!h.ok)
+		return isolate_receive_failure(iso, IMAGE_TAIL, "the image decoder", err);
 	if (h.w < 1 || h.h < 1 || h.w > SRT_MAX_TEXTURE_SIDE || h.h > SRT_MAX_TEXTURE_SIDE ||
 	    (long long)h.w * h.h > SRT_MAX_TEXTURE_PIXELS ||
 	    (h.kind != SAMPLES_8 && h.kind != SAMPLES_16 && h.kind != SAMPLES_FLOAT))

@@ -427,3 +427,21 @@ void isolate_take_error(const struct srt_error *in, const char *path, const char
 	if (!err->message[0])
 		error_fail(err, SRT_ERR_PARSE, "%s: %s failed", path, who);
 }
+
+bool isolate_receive_failure(struct isolate *iso, uint32_t tail_magic, const char *who,
+			     struct srt_error *err)
+{
+	struct srt_error e;
+	uint32_t tail;
+	if (!isolate_read(iso, &e, sizeof e, err) || !isolate_read(iso, &tail, sizeof tail, err))
+		return false;
+	if (tail != tail_magic) {
+		isolate_abandon(iso);
+		return error_fail(err, SRT_ERR_PARSE, "%s: %s's result is invalid: no end",
+				  iso->path, who);
+	}
+	if (!isolate_finish(iso, err))
+		return false;
+	isolate_take_error(&e, iso->path, who, err);
+	return false;
+}

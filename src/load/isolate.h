@@ -9,6 +9,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <sys/types.h>
 
 #include "sewerrt/sewerrt.h"
@@ -75,6 +76,12 @@ bool isolate_finish(struct isolate *iso, struct srt_error *err);
  * decoder"). err may be NULL. */
 void isolate_take_error(const struct srt_error *in, const char *path, const char *who,
 			struct srt_error *err);
+
+/* After a head that says the child failed: reads the error it sent and
+ * the tail that must follow (tail_magic), ends the child and gives the
+ * error (isolate_take_error). Returns false, always. */
+bool isolate_receive_failure(struct isolate *iso, uint32_t tail_magic, const char *who,
+			     struct srt_error *err);
 
 /* Kills and reaps the child, when the parent stops reading early (a
  * result that failed validation). */

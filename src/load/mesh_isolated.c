@@ -165,18 +165,8 @@ bool mesh_import_receive(struct isolate *iso, bool use_file_materials, struct me
 		return false;
 	if (h.magic != WIRE_MAGIC || (h.ok != 0 && h.ok != 1))
 		return bad(iso, err, "no header");
-	if (!h.ok) {
-		struct srt_error e;
-		if (!isolate_read(iso, &e, sizeof e, err) ||
-		    !isolate_read(iso, &tail, sizeof tail, err))
-			return false;
-		if (tail != WIRE_TAIL)
-			return bad(iso, err, "no end");
-		if (!isolate_finish(iso, err))
-			return false;
-		isolate_take_error(&e, iso->path, "the importer", err);
-		return false;
-	}
+	if (!h.ok)
+		return isolate_receive_failure(iso, WIRE_TAIL, "the importer", err);
 	bool tri_mat = h.flags & HAS_TRI_MATERIAL;
 	if (h.flags & ~(unsigned)(HAS_NORMAL | HAS_COLOR | HAS_UV | HAS_TRI_MATERIAL) ||
 	    h.nvert == 0 || h.nvert > UINT32_MAX || h.ntri == 0 ||
