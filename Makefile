@@ -128,11 +128,14 @@ test-fast: all $(BUILD)/header-check.o test-python
 # The Python package (python/sewerrt) against this build's library. A
 # sanitizer build's library needs the ASan runtime loaded first; leak
 # reports are off, as they would list the interpreter's own allocations
-# (tests/python/test_render.py checks the package's memory instead). No
-# bytecode or pytest cache is left in the source tree.
+# (tests/python/test_render.py checks the package's memory instead, by
+# its RSS: hence a quarantine of freed memory of 32 MB, which its warm-up
+# renders fill, rather than ASan's 256 MB, whose filling looked like a
+# leak or not by the tests that ran before). No bytecode or pytest cache
+# is left in the source tree.
 .PHONY: test-python
 test-python: $(BUILD)/libsewerrt.so $(BUILD)/sewerrt
-	$(if $(filter 1,$(SAN)),LD_PRELOAD=$$($(CC) -print-file-name=libasan.so) ASAN_OPTIONS=detect_leaks=0) \
+	$(if $(filter 1,$(SAN)),LD_PRELOAD=$$($(CC) -print-file-name=libasan.so) ASAN_OPTIONS=detect_leaks=0:quarantine_size_mb=32) \
 	SEWERRT_LIBRARY=$(abspath $(BUILD))/libsewerrt.so.0 SEWERRT_BIN=$(BUILD)/sewerrt \
 	SEWERRT_BUILD=$(BUILD) PYTHONDONTWRITEBYTECODE=1 \
 		/usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python
