@@ -287,6 +287,10 @@ floor "adaptive: PSNR vs full sampling (dB)" "$apsnr" ">=" 38
 
 . "$HERE/textured.sh"
 
+# ---- how the cost grows with objects and lights ------------------------------
+
+. "$HERE/growth.sh"
+
 # ---- ray throughput and builds on meshes, against Embree -------------------
 
 EMBREE=$OUT/embree_rays
