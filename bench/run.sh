@@ -211,6 +211,49 @@ floor "default scene: POV-Ray / sewerrt, 1 thread" \
 	"$([ -n "$pov1" ] && [ -n "$ours1" ] && ratio "$pov1" "$ours1")" ">=" 4 &&
 	profile "default scene, 1 thread" "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/profile.png"
 
+# ---- the whole process, phase by phase ----------------------------------------
+
+# What the user waits for beyond the render: the process's start-up (an
+# empty run, `sewerrt --version`), then bench/breakdown's phases of the
+# default scene through the library as the program calls it, one thread.
+if [ -x "$OUT/breakdown" ]; then
+	startup=$(timed "$REPEAT" "$LOGS/startup.log" "$SRT" --version) || startup=""
+	k=0
+	: >"$LOGS/breakdown.log"
+	while [ "$k" -lt "$REPEAT" ] &&
+		"$OUT/breakdown" "$W" "$H" "$DEPTH" 1 "$OUT" >"$LOGS/breakdown_$k.log" 2>&1; do
+		cat "$LOGS/breakdown_$k.log" >>"$LOGS/breakdown.log"
+		k=$((k + 1))
+	done
+	if [ "$k" -eq "$REPEAT" ]; then
+		# b PHASE: the median of the runs' values
+		b() {
+			# shellcheck disable=SC2046
+			median $(sed -n "s/^$1=//p" "$LOGS/breakdown.log")
+		}
+		total=$(awk -v a="${startup:-0}" -v s="$(b scene)" -v c="$(b camera)" -v r="$(b render)" \
+			-v g="$(b png)" 'BEGIN { printf "%.4f", a + s + c + r + g }')
+		share() { awk -v x="$1" -v t="$total" 'BEGIN { if (t > 0) printf "%.1f%%", 100 * x / t }'; }
+		for ph in scene render_tiles render_rest srgb png; do
+			case $ph in
+			scene) what="scene set-up (default scene, commit)" ;;
+			render_tiles) what="render: the tiles" ;;
+			render_rest) what="render: image allocation, first touch, threads ($(b faults | cut -d. -f1) minor faults)" ;;
+			srgb) what="sRGB encoding of the colour alone" ;;
+			png) what="PNG: its sRGB, the encoder, the file" ;;
+			esac
+			row "breakdown ${W}x$H, 1 thread: $what (s)" "$(b "$ph")" "" "$(share "$(b "$ph")")" \
+				"share of the sum $total s; bench/breakdown, median of $REPEAT processes"
+		done
+		row "breakdown ${W}x$H: process start-up, \`sewerrt --version\` (s)" "${startup:-?}" "" \
+			"$(share "${startup:-0}")" "whole process, median"
+	else
+		fail "breakdown" "$(last_err "$LOGS/breakdown_$k.log")"
+	fi
+else
+	skip "breakdown" "$OUT/breakdown is not built (make bench builds it)"
+fi
+
 # ---- scaling ---------------------------------------------------------------
 
 scale=""

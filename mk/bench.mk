@@ -18,7 +18,7 @@ endif
 
 .PHONY: bench bench-tools
 
-bench-tools: $(BENCH_OUT)/rays $(BENCH_OUT)/imgcmp
+bench-tools: $(BENCH_OUT)/rays $(BENCH_OUT)/imgcmp $(BENCH_OUT)/breakdown
 
 # The allocation functions are wrapped, so that the harness can count the
 # heap the commit keeps (bench/alloc_count.c).
@@ -27,6 +27,11 @@ BENCH_WRAP := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=
 $(BENCH_OUT)/rays: $(BUILD)/obj/bench/rays.o $(BUILD)/obj/bench/alloc_count.o $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) $(OPT) $(BENCH_WRAP) $^ -o $@ $(LDLIBS_ALL)
+
+# the phases of a whole run through the public library (bench/breakdown.c)
+$(BENCH_OUT)/breakdown: $(BUILD)/obj/bench/breakdown.o $(BUILD)/libsewerrt.a
+	@mkdir -p $(dir $@)
+	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
 
 $(BENCH_OUT)/imgcmp: $(BUILD)/obj/bench/imgcmp.o
 	@mkdir -p $(dir $@)
@@ -44,4 +49,5 @@ bench: all bench-tools
 		rm -f $(BENCH_OUT)/embree_rays
 	BUILD=$(BUILD) sh bench/run.sh
 
--include $(BUILD)/obj/bench/rays.d $(BUILD)/obj/bench/imgcmp.d $(BUILD)/obj/bench/alloc_count.d
+-include $(BUILD)/obj/bench/rays.d $(BUILD)/obj/bench/imgcmp.d $(BUILD)/obj/bench/alloc_count.d \
+	$(BUILD)/obj/bench/breakdown.d
