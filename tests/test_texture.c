@@ -251,7 +251,7 @@ static const unsigned char srgb_4x2[2][4][3] = {
 	{{60, 90, 128}, {200, 10, 1}, {3, 2, 1}, {128, 128, 128}},
 };
 
-/* srgb_to_linear(k / 255) by the IEC 61966-2-1 curve, worked out apart
+/* srgb_decode(k / 255) by the IEC 61966-2-1 curve, worked out apart
  * (c / 12.92 up to 0.04045, ((c + 0.055) / 1.055)^2.4 above) */
 #define L0 0.0
 #define L1 0.0003035269835488375

@@ -7,6 +7,7 @@
 #include "core/big_alloc.h"
 #include "core/error.h"
 #include "image/image_impl.h"
+#include "math/srgb.h"
 
 void *image_buffer(size_t bytes)
 {
@@ -106,10 +107,6 @@ static struct {
 } srgb_bucket[SRGB_BUCKETS];
 static pthread_once_t srgb_once = PTHREAD_ONCE_INIT;
 
-static double srgb_encode(double c)
-{
-	return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
-}
 
 /* The level of c by the thresholds: the last k with threshold[k] <= c. */
 static int srgb_search(double c)

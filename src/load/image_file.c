@@ -23,6 +23,7 @@
 #include "core/error.h"
 #include "load/file_check.h"
 #include "load/image_file.h"
+#include "math/srgb.h"
 
 #define IMAGE_MAGIC 0x474d4953u /* "SIMG" */
 #define IMAGE_TAIL 0x21474d49u
@@ -42,11 +43,6 @@ static size_t sample_bytes(int kind)
 	return kind == SAMPLES_8 ? 1 : kind == SAMPLES_16 ? 2 : 4;
 }
 
-double srgb_to_linear(double c)
-{
-	/* IEC 61966-2-1:1999, section 5.2 (the inverse of the encoding) */
-	return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
-}
 
 struct child_arg {
 	const char *name;
@@ -437,7 +433,7 @@ static float *to_linear(const void *samples, size_t count, int kind, int srgb)
 		/* 256 values: a table, made here (no shared state to guard) */
 		float table[256];
 		for (int i = 0; i < 256; i++)
-			table[i] = (float)(encoded ? srgb_to_linear(i / 255.0) : i / 255.0);
+			table[i] = (float)(encoded ? srgb_decode(i / 255.0) : i / 255.0);
 		const unsigned char *s = samples;
 		for (size_t i = 0; i < count; i++)
 			out[i] = table[s[i]];
@@ -445,7 +441,7 @@ static float *to_linear(const void *samples, size_t count, int kind, int srgb)
 		const uint16_t *s = samples;
 		for (size_t i = 0; i < count; i++) {
 			double c = s[i] / 65535.0;
-			out[i] = (float)(encoded ? srgb_to_linear(c) : c);
+			out[i] = (float)(encoded ? srgb_decode(c) : c);
 		}
 	} else {
 		const float *s = samples;
@@ -454,7 +450,7 @@ static float *to_linear(const void *samples, size_t count, int kind, int srgb)
 				free(out);
 				return NULL;
 			}
-			out[i] = encoded ? (float)srgb_to_linear(s[i]) : s[i];
+			out[i] = encoded ? (float)srgb_decode(s[i]) : s[i];
 		}
 	}
 	return out;

@@ -40,7 +40,5 @@ bool image_decode_limited(const char *path, const void *bytes, size_t n, int srg
 			  const struct isolate_limits *lim, struct image_rgb *out,
 			  struct srt_error *err);
 
-/* The IEC 61966-2-1 sRGB decoding of an encoded value c in [0, 1]. */
-double srgb_to_linear(double c);
 
 #endif
