@@ -11,12 +11,8 @@
  *   shape_surface() replaces by the flat face normal, colour white, uv 0.
  *   Normals are never generated: no normals means flat shading.
  * - lines and points are skipped.
- * - materials, when asked (see material_from_ai()). assimp invents a
- *   material when the file has none: OBJ, STL and assimp's own
- *   preprocessor call it AI_DEFAULT_MATERIAL_NAME, PLY leaves it unnamed.
- *   Those stand-ins map to srt_material_default(), like a mesh whose
- *   material is not given; when every triangle has a stand-in,
- *   tri_material stays NULL and the object's material decides.
+ * - materials and their colour textures, when asked (load/mesh_material.c
+ *   says what of them is read).
  * - triangles of zero area and repeats of a triangle are dropped
  *   (load/mesh_clean.c), counted in struct mesh_import.
  *
@@ -45,6 +41,7 @@
 #include "load/file_check.h"
 #include "load/mesh_clean.h"
 #include "load/mesh_import.h"
+#include "load/mesh_material.h"
 
 /* No aiProcess_GenNormals (see above), no aiProcess_FindDegenerates (its
  * absolute area threshold drops the small triangles of small models). */
@@ -141,16 +138,6 @@ static void normal_matrix(const struct affine *a, double det, double n[3][3])
 	}
 }
 
-static size_t mesh_triangles(const struct aiMesh *am)
-{
-	size_t n = 0;
-	if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE))
-		return 0;
-	for (unsigned f = 0; f < am->mNumFaces; f++)
-		n += am->mFaces[f].mNumIndices == 3;
-	return n;
-}
-
 static bool fail_vertex(struct import *im, unsigned mi, unsigned v, const char *what)
 {
 	const struct aiMesh *am = im->ai->mMeshes[mi];
@@ -163,7 +150,7 @@ static bool fail_vertex(struct import *im, unsigned mi, unsigned v, const char *
 static bool place_mesh(struct import *im, unsigned mi, const struct affine *xf)
 {
 	const struct aiMesh *am = im->ai->mMeshes[mi];
-	size_t ntri = mesh_triangles(am);
+	size_t ntri = mesh_ai_triangles(am);
 	if (ntri == 0)
 		return true;
 	if (!im->out) {
@@ -271,325 +258,6 @@ static bool walk(struct import *im, const struct aiNode *node, const struct affi
 		if (!walk(im, node->mChildren[i], &xf))
 			return false;
 	return true;
-}
-
-static bool get_color(const struct aiMaterial *am, const char *key, unsigned type,
-		      unsigned index, struct srt_color *out)
-{
-	struct aiColor4D c;
-	if (aiGetMaterialColor(am, key, type, index, &c) != AI_SUCCESS ||
-	    !isfinite(c.r) || !isfinite(c.g) || !isfinite(c.b))
-		return false;
-	*out = (struct srt_color){fmax(c.r, 0.0), fmax(c.g, 0.0), fmax(c.b, 0.0)};
-	return true;
-}
-
-static bool get_float(const struct aiMaterial *am, const char *key, unsigned type,
-		      unsigned index, double *out)
-{
-	ai_real v;
-	unsigned int n = 1;
-	if (aiGetMaterialFloatArray(am, key, type, index, &v, &n) != AI_SUCCESS ||
-	    n < 1 || !isfinite(v))
-		return false;
-	*out = v;
-	return true;
-}
-
-static double clamp01(double x)
-{
-	return fmin(fmax(x, 0.0), 1.0);
-}
-
-static bool is_stand_in(const struct aiMaterial *am)
-{
-	struct aiString name;
-	if (aiGetMaterialString(am, AI_MATKEY_NAME, &name) != AI_SUCCESS ||
-	    name.length == 0)
-		return true;
-	return strcmp(name.data, AI_DEFAULT_MATERIAL_NAME) == 0;
-}
-
-/* A file's (Phong-style) material in ours. Starts from the default, so
- * ambient 0.1 + diffuse 0.9 keep a lit surface at its colour; then
- * diffuse colour -> color (PBR base colour if there is no diffuse),
- * mean of the specular colour (times shininess strength) -> specular,
- * shininess -> h (0 means no highlight, as assimp documents it),
- * 1 - opacity -> transparency, refracti -> ior, reflectivity ->
- * reflection. The file's ambient colour and emission are not used, its
- * colour texture is read by texture_from_ai(). Values are clamped into
- * the ranges material_valid() accepts. */
-static struct srt_material material_from_ai(const struct aiMaterial *am)
-{
-	struct srt_material m = srt_material_default();
-	struct srt_color c;
-	double f;
-
-	if (get_color(am, AI_MATKEY_COLOR_DIFFUSE, &c) ||
-	    get_color(am, AI_MATKEY_BASE_COLOR, &c))
-		m.color = c;
-	if (get_color(am, AI_MATKEY_COLOR_SPECULAR, &c)) {
-		m.specular = (c.r + c.g + c.b) / 3.0;
-		if (get_float(am, AI_MATKEY_SHININESS_STRENGTH, &f))
-			m.specular *= fmax(f, 0.0);
-	}
-	if (get_float(am, AI_MATKEY_SHININESS, &f)) {
-		if (f > 0.0)
-			m.shininess = f;
-		else
-			m.specular = 0.0;
-	}
-	if (get_float(am, AI_MATKEY_OPACITY, &f))
-		m.transparency = clamp01(1.0 - f);
-	if (get_float(am, AI_MATKEY_REFRACTI, &f) && f > 0.0)
-		m.ior = f;
-	if (get_float(am, AI_MATKEY_REFLECTIVITY, &f))
-		m.reflection = clamp01(f);
-	return m;
-}
-
-/* The texture types a colour texture comes as: glTF's baseColorTexture
- * is BASE_COLOR (assimp 5.2 gives it as DIFFUSE too), OBJ/MTL's map_Kd
- * DIFFUSE. */
-static const enum aiTextureType colour_types[] = {aiTextureType_BASE_COLOR,
-						  aiTextureType_DIFFUSE};
-
-static bool has_texture(const struct aiMaterial *am)
-{
-	for (size_t k = 0; k < sizeof colour_types / sizeof colour_types[0]; k++)
-		if (aiGetMaterialTextureCount(am, colour_types[k]) > 0)
-			return true;
-	return false;
-}
-
-/* assimp's mapping mode in ours: wrap, clamp, mirror; a decal (nothing
- * outside [0, 1]) is clamped, the nearest we have. */
-static uint32_t wrap_of_ai(int mode)
-{
-	switch (mode) {
-	case aiTextureMapMode_Clamp: case aiTextureMapMode_Decal: return SRT_WRAP_CLAMP;
-	case aiTextureMapMode_Mirror: return SRT_WRAP_MIRROR;
-	default: return SRT_WRAP_REPEAT;
-	}
-}
-
-/* An embedded image as an image file's bytes: a compressed one (PNG,
- * JPEG, ...) as the file holds it; assimp's raw texels (BGRA, 8 bits)
- * as a binary PPM, which the texture decoder reads too. */
-static bool embedded_bytes(const struct aiTexture *t, struct mesh_texture_ref *ref)
-{
-	if (t->mHeight == 0) {
-		if (t->mWidth == 0 || t->mWidth > MESH_EMBEDDED_MAX || !t->pcData)
-			return false;
-		ref->size = t->mWidth;
-		ref->data = malloc(t->mWidth);
-		if (!ref->data)
-			return false;
-		memcpy(ref->data, t->pcData, t->mWidth);
-		snprintf(ref->hint, sizeof ref->hint, "%.15s", t->achFormatHint);
-		return true;
-	}
-	uint64_t n = (uint64_t)t->mWidth * t->mHeight;
-	if (n == 0 || n * 3 + 64 > MESH_EMBEDDED_MAX || !t->pcData)
-		return false;
-	char head[64];
-	int nh = snprintf(head, sizeof head, "P6\n%u %u\n255\n", t->mWidth, t->mHeight);
-	ref->size = (uint64_t)nh + 3 * n;
-	ref->data = malloc((size_t)ref->size);
-	if (!ref->data)
-		return false;
-	memcpy(ref->data, head, (size_t)nh);
-	unsigned char *o = ref->data + nh;
-	for (uint64_t i = 0; i < n; i++) {
-		const struct aiTexel *x = &t->pcData[i];
-		*o++ = x->r;
-		*o++ = x->g;
-		*o++ = x->b;
-	}
-	snprintf(ref->hint, sizeof ref->hint, "ppm");
-	return true;
-}
-
-/* The material's colour texture into *ref (kind NONE when it has none).
- * False (err naming the material and the texture) for a reference to an
- * embedded image the file does not hold. */
-static bool texture_from_ai(const struct aiScene *ai, const struct aiMaterial *am,
-			    const char *path, struct mesh_texture_ref *ref,
-			    struct srt_error *err)
-{
-	struct aiString name;
-	*ref = (struct mesh_texture_ref){.kind = MESH_TEXTURE_NONE, .wrap = SRT_WRAP_REPEAT};
-	if (aiGetMaterialString(am, AI_MATKEY_NAME, &name) == AI_SUCCESS)
-		snprintf(ref->material, sizeof ref->material, "%.127s", name.data);
-	for (size_t k = 0; k < sizeof colour_types / sizeof colour_types[0]; k++) {
-		enum aiTextureType type = colour_types[k];
-		struct aiString file;
-		if (aiGetMaterialTextureCount(am, type) == 0 ||
-		    aiGetMaterialTexture(am, type, 0, &file, NULL, NULL, NULL, NULL, NULL, NULL) !=
-			    AI_SUCCESS ||
-		    file.length == 0)
-			continue;
-		snprintf(ref->file, sizeof ref->file, "%s", file.data);
-		/* one wrap mode a texture: the file's u mode (glTF may give
-		 * v another; docs/scene-format.md) */
-		int mode;
-		unsigned one = 1;
-		if (aiGetMaterialIntegerArray(am, _AI_MATKEY_MAPPINGMODE_U_BASE, type, 0, &mode,
-					      &one) == AI_SUCCESS)
-			ref->wrap = wrap_of_ai(mode);
-		/* "*N": the file's N-th embedded image; a glTF image may go
-		 * by its own name too (assimp's GetEmbeddedTexture) */
-		long index = -1;
-		if (file.data[0] == '*') {
-			char *end;
-			index = strtol(file.data + 1, &end, 10);
-			if (end == file.data + 1 || *end || index < 0 ||
-			    (unsigned long)index >= ai->mNumTextures)
-				return error_fail(err, SRT_ERR_PARSE,
-						  "%s: material \"%s\": texture \"%s\": the file holds "
-						  "no such embedded image (it has %u)",
-						  path, ref->material, ref->file, ai->mNumTextures);
-		} else {
-			for (unsigned i = 0; i < ai->mNumTextures && index < 0; i++)
-				if (ai->mTextures[i]->mFilename.length &&
-				    !strcmp(ai->mTextures[i]->mFilename.data, file.data))
-					index = (long)i;
-		}
-		if (index >= 0) {
-			ref->kind = MESH_TEXTURE_EMBEDDED;
-			if (!embedded_bytes(ai->mTextures[index], ref))
-				return error_fail(err, SRT_ERR_PARSE,
-						  "%s: material \"%s\": texture \"%s\": the embedded "
-						  "image is empty, too large or out of memory",
-						  path, ref->material, ref->file);
-			return true;
-		}
-		/* MTL files written on Windows separate folders with '\\' */
-		for (char *c = ref->file; *c; c++)
-			if (*c == '\\')
-				*c = '/';
-		ref->kind = MESH_TEXTURE_FILE;
-		return true;
-	}
-	return true;
-}
-
-/* Appends m and its texture to the import's material list; its index
- * there, or -1. The list owns ref's data then (also on failure). */
-static int add_material(struct mesh_import *out, const struct srt_material *m,
-			struct mesh_texture_ref *ref, struct srt_error *err)
-{
-	if (out->nmaterials >= INT32_MAX) {
-		free(ref->data);
-		error_fail(err, SRT_ERR_NOMEM, "out of memory adding a material");
-		return -1;
-	}
-	void *p = realloc(out->materials, (out->nmaterials + 1) * sizeof *out->materials);
-	if (p)
-		out->materials = p;
-	void *q = p ? realloc(out->textures, (out->nmaterials + 1) * sizeof *out->textures)
-		    : NULL;
-	if (q)
-		out->textures = q;
-	if (!p || !q) {
-		free(ref->data);
-		error_fail(err, SRT_ERR_NOMEM, "out of memory adding a material");
-		return -1;
-	}
-	out->materials[out->nmaterials] = *m;
-	out->textures[out->nmaterials] = *ref;
-	return (int)out->nmaterials++;
-}
-
-/* A mesh whose material has a texture needs texture coordinates: none
- * would map the whole texture to one texel. */
-static bool uvs_for_textures(const struct aiScene *ai, const char *path,
-			     struct srt_error *err)
-{
-	for (unsigned mi = 0; mi < ai->mNumMeshes; mi++) {
-		const struct aiMesh *am = ai->mMeshes[mi];
-		if (am->mTextureCoords[0] || !mesh_triangles(am) ||
-		    am->mMaterialIndex >= ai->mNumMaterials)
-			continue;
-		const struct aiMaterial *mat = ai->mMaterials[am->mMaterialIndex];
-		if (is_stand_in(mat) || !has_texture(mat))
-			continue;
-		struct aiString name;
-		if (aiGetMaterialString(mat, AI_MATKEY_NAME, &name) != AI_SUCCESS)
-			name.data[0] = '\0';
-		return error_fail(err, SRT_ERR_INVALID,
-				  "%s: mesh %u '%s': material \"%.127s\" has a texture, but the "
-				  "mesh has no texture coordinates", path, mi, am->mName.data,
-				  name.data);
-	}
-	return true;
-}
-
-/* Turns the file material indices in m->tri_material into indices of the
- * list out->materials, which gets each used file material once, in the
- * order of first use (the scene appends the list as it is, so that the
- * indices only shift by where it starts). */
-static bool map_materials(struct mesh_import *out, const struct aiScene *ai,
-			  struct mesh *m, const char *path, struct srt_error *err)
-{
-	enum { UNSEEN = -2, STAND_IN = -1 };
-	int fallback = -1;
-	bool any_real = false;
-	int *map = malloc((ai->mNumMaterials ? ai->mNumMaterials : 1) * sizeof *map);
-	if (!map)
-		return error_fail(err, SRT_ERR_NOMEM, "%s: out of memory", path);
-	for (unsigned i = 0; i < ai->mNumMaterials; i++)
-		map[i] = UNSEEN;
-
-	for (size_t t = 0; t < m->ntri; t++) {
-		unsigned fm = (unsigned)m->tri_material[t];
-		if (fm >= ai->mNumMaterials) {
-			m->tri_material[t] = STAND_IN; /* no such material */
-			continue;
-		}
-		if (map[fm] == UNSEEN) {
-			const struct aiMaterial *am = ai->mMaterials[fm];
-			if (is_stand_in(am)) {
-				map[fm] = STAND_IN;
-			} else {
-				struct srt_material sm = material_from_ai(am);
-				struct mesh_texture_ref ref;
-				if (!texture_from_ai(ai, am, path, &ref, err)) {
-					free(map);
-					return false;
-				}
-				map[fm] = add_material(out, &sm, &ref, err);
-				if (map[fm] < 0)
-					goto fail;
-			}
-		}
-		m->tri_material[t] = map[fm];
-		any_real |= map[fm] >= 0;
-	}
-
-	if (!any_real) {
-		free(m->tri_material);
-		m->tri_material = NULL;
-	} else {
-		for (size_t t = 0; t < m->ntri; t++) {
-			if (m->tri_material[t] != STAND_IN)
-				continue;
-			if (fallback < 0) {
-				struct srt_material def = srt_material_default();
-				struct mesh_texture_ref none = {.kind = MESH_TEXTURE_NONE};
-				fallback = add_material(out, &def, &none, err);
-				if (fallback < 0)
-					goto fail;
-			}
-			m->tri_material[t] = fallback;
-		}
-	}
-	free(map);
-	return true;
-fail:
-	error_prefix(err, "%s: material: ", path);
-	free(map);
-	return false;
 }
 
 /* assimp's messages sometimes end in blanks or a newline. */
@@ -724,9 +392,16 @@ static struct mesh *import_assimp(const char *path, bool use_file_materials, boo
 			   out->duplicates);
 		goto fail;
 	}
-	if (use_file_materials &&
-	    (!uvs_for_textures(ai, path, err) || !map_materials(out, ai, m, path, err)))
-		goto fail;
+	if (use_file_materials) {
+		struct mesh_materials list = {0};
+		bool ok = mesh_material_uvs_present(ai, path, err) &&
+			  mesh_material_map(&list, ai, m, path, err);
+		out->materials = list.materials;
+		out->textures = list.textures;
+		out->nmaterials = list.nmaterials;
+		if (!ok)
+			goto fail;
+	}
 	aiReleaseImport(ai);
 	return m;
 fail:
