@@ -135,6 +135,25 @@ render_time() {
 	median $times
 }
 
+# versus_pov WHAT OURS POV DIFF: compares two images (bench/imgcmp) and
+# prints their row, "images agree" or "IMAGES DISAGREE" (below 30 dB or
+# 98 % of pixels within 8 levels: the times then compare different
+# pictures); sets psnr. A failed comparison is a "failed" row.
+versus_pov() {
+	psnr=""
+	if cmp=$("$OUT/imgcmp" "$2" "$3" "$4" 2>&1); then
+		psnr=$(printf '%s' "$cmp" | sed -n 's/.*psnr=\([^ ]*\).*/\1/p')
+		within=$(printf '%s' "$cmp" | sed -n 's/.*within8=\([^ ]*\).*/\1/p')
+		agree="images agree"
+		awk -v p="$psnr" -v w="$within" 'BEGIN { exit !(p >= 30 && w >= 0.98) }' ||
+			agree="IMAGES DISAGREE: the times compare different pictures"
+		row "$1: sewerrt vs POV-Ray image" "PSNR $psnr dB" "" "" \
+			"$agree; $within of pixels within 8 levels; diff: $4"
+	else
+		fail "$1: image comparison" "$cmp"
+	fi
+}
+
 # supports OPTION...: does this sewerrt build take these options?
 supports() {
 	"$SRT" "$@" --width 16 --height 16 --threads 1 -o "$OUT/probe.png" >"$LOGS/probe.log" 2>&1
@@ -188,17 +207,7 @@ else
 	povn=$(timed "$POV_REPEAT" "$LOGS/povn.log" "$POV" "$@" +WT"$NT" +O"$OUT/pov_n.png") || {
 		fail "default scene, POV-Ray, $NT threads" "$(grep -i error "$LOGS/povn.log" | head -n 1)"; povn=""; }
 	if [ -n "$pov1" ] && [ -n "$ours1" ]; then
-		if cmp=$("$OUT/imgcmp" "$OUT/ours.png" "$OUT/pov.png" "$OUT/diff_pov.png" 2>&1); then
-			psnr=$(printf '%s' "$cmp" | sed -n 's/.*psnr=\([^ ]*\).*/\1/p')
-			within=$(printf '%s' "$cmp" | sed -n 's/.*within8=\([^ ]*\).*/\1/p')
-			agree="images agree"
-			awk -v p="$psnr" -v w="$within" 'BEGIN { exit !(p >= 30 && w >= 0.98) }' ||
-				agree="IMAGES DISAGREE: the times compare different pictures"
-			row "default scene: sewerrt vs POV-Ray image" "PSNR $psnr dB" "" "" \
-				"$agree; $within of pixels within 8 levels; diff: $OUT/diff_pov.png"
-		else
-			fail "default scene: image comparison" "$cmp"
-		fi
+		versus_pov "default scene" "$OUT/ours.png" "$OUT/pov.png" "$OUT/diff_pov.png"
 	fi
 	[ -n "$ours1" ] && [ -n "$pov1" ] &&
 		row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "$pov1" "$(ratio "$pov1" "$ours1")x" "$povver, whole process, median; ratio = POV / sewerrt"

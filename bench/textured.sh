@@ -21,20 +21,8 @@ if [ -n "$POV" ]; then
 		fail "textured scene, POV-Ray, 1 thread" "$(grep -i error "$LOGS/tpov1.log" | head -n 1)"; tpov1=""; }
 	tpovn=$(timed "$POV_REPEAT" "$LOGS/tpovn.log" "$POV" "$@" +WT"$NT" +O"$OUT/tex_pov_n.png") || {
 		fail "textured scene, POV-Ray, $NT threads" "$(grep -i error "$LOGS/tpovn.log" | head -n 1)"; tpovn=""; }
-	tagree=""
-	if [ -n "$tpov1" ] && [ -n "$tex1" ]; then
-		if cmp=$("$OUT/imgcmp" "$OUT/tex.png" "$OUT/tex_pov.png" "$OUT/diff_tex_pov.png" 2>&1); then
-			tpsnr=$(printf '%s' "$cmp" | sed -n 's/.*psnr=\([^ ]*\).*/\1/p')
-			within=$(printf '%s' "$cmp" | sed -n 's/.*within8=\([^ ]*\).*/\1/p')
-			tagree="images agree"
-			awk -v p="$tpsnr" -v w="$within" 'BEGIN { exit !(p >= 30 && w >= 0.98) }' ||
-				tagree="IMAGES DISAGREE: the times compare different pictures"
-			row "textured scene: sewerrt vs POV-Ray image" "PSNR $tpsnr dB" "" "" \
-				"$tagree; $within of pixels within 8 levels; diff: $OUT/diff_tex_pov.png"
-		else
-			fail "textured scene: image comparison" "$cmp"
-		fi
-	fi
+	[ -n "$tpov1" ] && [ -n "$tex1" ] &&
+		versus_pov "textured scene" "$OUT/tex.png" "$OUT/tex_pov.png" "$OUT/diff_tex_pov.png"
 	[ -n "$tex1" ] && [ -n "$tpov1" ] &&
 		row "textured scene ${TW}x$TH, 1 thread (s)" "$tex1" "$tpov1" "$(ratio "$tpov1" "$tex1")x" \
 			"image_map + 4x4 area_light; whole process, median; ratio = POV / sewerrt"
