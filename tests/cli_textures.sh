@@ -158,6 +158,11 @@ y = open(sys.argv[2]).read()
 for line in ("target_type: 'checkerboard'", "targetCols: 5", "targetRows: 3"):
     assert line + "\n" in y, (line, y)
 assert "rowSpacingMeters: 0.25" in y and "colSpacingMeters: 0.25" in y, y
+# read as Kalibr reads its target file: PyYAML
+import yaml
+k = yaml.safe_load(y)
+assert k == {"target_type": "checkerboard", "targetCols": 5, "targetRows": 3,
+             "rowSpacingMeters": 0.25, "colSpacingMeters": 0.25}, k
 EOF
 	bad "the corners are not where they should be"
 left=$(ls -A "$out" | tr '\n' ' ')
