@@ -141,11 +141,15 @@ int main(int argc, char **argv)
 		load_s[b] = t1 - t0;
 		build_s[b] = t2 - t1;
 	}
+	/* the import drops zero-area and repeated triangles (no ray sees
+	 * them): the rest must be the PLY's */
+	size_t dropped = srt_scene_dropped_triangles(scene, NULL, NULL);
 	if (scene->nobjects != 1 || !scene->shapes[0].w.mesh ||
-	    scene->shapes[0].w.mesh->ntri != mesh.ntri) {
-		fprintf(stderr, "rays: %s: sewerrt loaded %zu triangles, the PLY has %u\n",
+	    scene->shapes[0].w.mesh->ntri + dropped != mesh.ntri) {
+		fprintf(stderr, "rays: %s: sewerrt loaded %zu triangles and dropped %zu, "
+			"the PLY has %u\n",
 			o.mesh, scene->nobjects == 1 && scene->shapes[0].w.mesh
-				? scene->shapes[0].w.mesh->ntri : 0, mesh.ntri);
+				? scene->shapes[0].w.mesh->ntri : 0, dropped, mesh.ntri);
 		goto done;
 	}
 	world_bytes = world_mesh_bytes(scene->shapes[0].w.mesh);
