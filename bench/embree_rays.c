@@ -7,7 +7,10 @@
  * hit-or-miss answers and its shadow rays. The same primary rays
  * (bench/rays_common.h) go through rtcIntersect1, the same shadow rays
  * through rtcOccluded1, on 1 thread and on --threads; the answers are
- * compared with sewerrt's. The build is rtcCommitScene at
+ * compared with sewerrt's. The primary rays go again as packets of 16,
+ * through rtcIntersect16 (the 4 x 4 pixel blocks of bench_block_ray, with
+ * the coherent-rays flag of the intersect context that Embree's manual
+ * gives for camera rays), their hits checked against rtcIntersect1's. The build is rtcCommitScene at
  * RTC_BUILD_QUALITY_MEDIUM (Embree's default), timed on a device with one
  * build thread and on one with --threads; its memory is what Embree's
  * memory monitor reports the commit to keep. Prints key=value lines. */
@@ -145,6 +148,45 @@ static void trace_primary(void *ctx, size_t b, size_t e)
 	}
 }
 
+/* The same primary rays, a tile's 64 as four packets of 16 (4 x 4 pixel
+ * blocks); the chunks of bench_parallel are whole tiles. */
+static void trace_packets(void *ctx, size_t b, size_t e)
+{
+	struct trace_job *j = ctx;
+	struct RTCIntersectContext ic;
+	rtcInitIntersectContext(&ic);
+	ic.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+	_Alignas(64) int valid[16];
+	for (int i = 0; i < 16; i++)
+		valid[i] = -1;
+	for (size_t tile = b; tile < e; tile += 64)
+		for (int blk = 0; blk < 4; blk++) {
+			_Alignas(64) struct RTCRayHit16 rh;
+			for (int i = 0; i < 16; i++) {
+				const struct bench_ray *r =
+					&j->rays[bench_block_ray(tile, blk, i, 4)];
+				rh.ray.org_x[i] = (float)r->o[0];
+				rh.ray.org_y[i] = (float)r->o[1];
+				rh.ray.org_z[i] = (float)r->o[2];
+				rh.ray.dir_x[i] = (float)r->d[0];
+				rh.ray.dir_y[i] = (float)r->d[1];
+				rh.ray.dir_z[i] = (float)r->d[2];
+				rh.ray.tnear[i] = (float)r->tmin;
+				rh.ray.tfar[i] = (float)r->tmax;
+				rh.ray.time[i] = 0.0f;
+				rh.ray.mask[i] = 0xffffffffu;
+				rh.ray.id[i] = 0;
+				rh.ray.flags[i] = 0;
+				rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+				rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+			}
+			rtcIntersect16(valid, j->scene, &ic, &rh);
+			for (int i = 0; i < 16; i++)
+				j->answer[bench_block_ray(tile, blk, i, 4)] =
+					rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+		}
+}
+
 static void trace_shadow(void *ctx, size_t b, size_t e)
 {
 	struct trace_job *j = ctx;
@@ -221,7 +263,7 @@ int main(int argc, char **argv)
 	}
 	int status = 1;
 	struct bench_ray *primary = NULL;
-	uint8_t *answer = NULL;
+	uint8_t *answer = NULL, *single = NULL;
 	RTCDevice d1 = NULL, dn = NULL;
 	RTCScene scene = NULL;
 	if (rf.nprimary != np) {
@@ -264,7 +306,18 @@ int main(int argc, char **argv)
 	printf("primary_rays=%zu\nprimary_mrays_1=%.4g\nprimary_mrays_n=%.4g\n", np, p1, pn);
 	if (!alone)
 		agreement("primary", rf.primary_hit, answer, np);
-	else if (make_shadow(scene, &view, primary, np, &rf) != 0)
+	/* the packets, checked against rtcIntersect1's answers just made */
+	single = malloc(np);
+	if (!single) {
+		fprintf(stderr, "embree_rays: out of memory for %zu rays\n", np);
+		goto done;
+	}
+	memcpy(single, answer, np);
+	double q1 = bench_throughput(1, o.repeat, np, trace_packets, &job);
+	double qn = bench_throughput(o.threads, o.repeat, np, trace_packets, &job);
+	printf("packet16_mrays_1=%.4g\npacket16_mrays_n=%.4g\n", q1, qn);
+	agreement("packet16", single, answer, np);
+	if (alone && make_shadow(scene, &view, primary, np, &rf) != 0)
 		goto done;
 
 	job.rays = rf.shadow;
@@ -284,6 +337,7 @@ done:
 		rtcReleaseDevice(dn);
 	free(primary);
 	free(answer);
+	free(single);
 	bench_rayfile_free(&rf);
 	bench_mesh_free(&mesh);
 	return status;

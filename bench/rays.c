@@ -46,6 +46,8 @@ struct trace_job {
 	uint8_t *answer;            /* per ray: 1 hit / occluded, 0 not */
 	const struct bench_view *view;
 	struct bench_ray *shadow;   /* make_shadow: one slot a primary ray */
+	struct hit *hits;           /* when set, the primary hits (t_check) */
+	int block_h;                /* trace_packets: 4 x block_h pixel blocks */
 };
 
 static void trace_primary(void *ctx, size_t b, size_t e)
@@ -55,7 +57,43 @@ static void trace_primary(void *ctx, size_t b, size_t e)
 		struct ray r = to_ray(&j->rays[k]);
 		struct hit h;
 		j->answer[k] = scene_intersect(j->scene, &r, &h, QUERY_BVH);
+		if (j->hits)
+			j->hits[k] = j->answer[k] ? h : (struct hit){.t = -1.0};
 	}
+}
+
+/* The same primary rays as packets, a tile's rays in 4 x block_h blocks
+ * (bench_block_ray): the chunks of bench_parallel are whole tiles. */
+static void trace_packets(void *ctx, size_t b, size_t e)
+{
+	struct trace_job *j = ctx;
+	int h = j->block_h, nblk = 8 / h * 2, n = 4 * h;
+	for (size_t tile = b; tile < e; tile += 64)
+		for (int blk = 0; blk < nblk; blk++) {
+			struct ray r[ACCEL_PACKET_MAX];
+			struct hit hit[ACCEL_PACKET_MAX];
+			for (int i = 0; i < n; i++)
+				r[i] = to_ray(&j->rays[bench_block_ray(tile, blk, i, h)]);
+			unsigned m = scene_intersect_packet(j->scene, r, hit, n, QUERY_BVH);
+			for (int i = 0; i < n; i++) {
+				size_t k = bench_block_ray(tile, blk, i, h);
+				j->answer[k] = m >> i & 1u;
+				if (j->hits)
+					j->hits[k] = j->answer[k] ? hit[i] : (struct hit){.t = -1.0};
+			}
+		}
+}
+
+/* Rays whose packet answer is not the single-ray one, bit for bit. */
+static size_t packet_mismatches(const struct hit *a, const struct hit *b, size_t n)
+{
+	size_t bad = 0;
+	for (size_t k = 0; k < n; k++)
+		bad += a[k].t != b[k].t || (a[k].t >= 0.0 && (a[k].object != b[k].object ||
+							      a[k].prim != b[k].prim ||
+							      a[k].alpha != b[k].alpha ||
+							      a[k].beta != b[k].beta));
+	return bad;
 }
 
 static void trace_shadow(void *ctx, size_t b, size_t e)
@@ -179,7 +217,7 @@ int main(int argc, char **argv)
 		bench_primary_ray(&view, k, &primary[k]);
 	rf.nprimary = np;
 
-	struct trace_job job = {scene, primary, rf.primary_hit, &view, slots};
+	struct trace_job job = {scene, primary, rf.primary_hit, &view, slots, NULL, 4};
 	/* A sample of the rays first (a warm-up too): a build without an
 	 * acceleration structure can take hours over a big mesh, so when the
 	 * whole run would exceed the budget (BENCH_RAY_BUDGET seconds, default
@@ -210,6 +248,37 @@ int main(int argc, char **argv)
 	double pn = bench_throughput(o.threads, o.repeat, np, trace_primary, &job);
 	printf("primary_rays=%zu\nprimary_hits=%zu\nprimary_mrays_1=%.4g\nprimary_mrays_n=%.4g\n",
 	       np, count_set(rf.primary_hit, np), p1, pn);
+
+	/* Packets: 4 x 4 blocks (as rtcIntersect16 in bench/embree_rays.c)
+	 * and 4 x 2, each checked against the single rays bit for bit. */
+	{
+		uint8_t *answer = malloc(np);
+		struct hit *single = malloc(np * sizeof *single), *packet = malloc(np * sizeof *packet);
+		if (!answer || !single || !packet) {
+			fprintf(stderr, "rays: out of memory for %zu rays\n", np);
+			free(answer);
+			free(single);
+			free(packet);
+			goto free_rays;
+		}
+		struct trace_job pj = job;
+		pj.answer = answer;
+		pj.hits = single;
+		trace_primary(&pj, 0, np);
+		for (int h = 4; h >= 2; h -= 2) {
+			pj.block_h = h;
+			pj.hits = NULL;
+			double q1 = bench_throughput(1, o.repeat, np, trace_packets, &pj);
+			double qn = bench_throughput(o.threads, o.repeat, np, trace_packets, &pj);
+			pj.hits = packet;
+			trace_packets(&pj, 0, np);
+			printf("packet%d_mrays_1=%.4g\npacket%d_mrays_n=%.4g\npacket%d_mismatch=%zu\n",
+			       4 * h, q1, 4 * h, qn, 4 * h, packet_mismatches(single, packet, np));
+		}
+		free(answer);
+		free(single);
+		free(packet);
+	}
 
 	bench_parallel(o.threads, np, make_shadow, &job);
 	for (size_t k = 0; k < np; k++)

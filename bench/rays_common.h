@@ -212,6 +212,18 @@ static inline size_t bench_primary_count(const struct bench_view *v)
 	return (size_t)v->side * (size_t)v->side;
 }
 
+/* The packets of the packet rows: a tile's 64 rays as 4 x BENCH_BLOCK_H
+ * pixel blocks (4 x 4: 16 rays, the width of rtcIntersect16), block by
+ * block in rows of two. The index of ray j (row-major in the block) of
+ * block blk of the tile whose first ray is tile_first. */
+#define BENCH_BLOCK_H 4
+#define BENCH_BLOCK_RAYS (4 * BENCH_BLOCK_H)
+static inline size_t bench_block_ray(size_t tile_first, int blk, int j, int h)
+{
+	int bx = blk % 2, by = blk / 2;
+	return tile_first + (size_t)((by * h + j / 4) * 8 + bx * 4 + j % 4);
+}
+
 /* Primary ray k: pixels in 8 x 8 tiles, the tiles in rows, so that
  * neighbouring rays (and the chunks the threads take) are coherent. */
 static inline void bench_primary_ray(const struct bench_view *v, size_t k,

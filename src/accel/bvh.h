@@ -85,6 +85,14 @@ bool bvh_simd_available(void);
 /* The queries of accel/query.h through the hierarchy. */
 bool bvh_intersect(const struct bvh *b, const struct shape *shapes, struct ray *r,
 		   struct hit *h);
+/* The closest hits of n <= BVH_PACKET_MAX coherent rays (a block of
+ * pixels' primary rays), the tree walked once for all of them
+ * (accel/bvh_packet.c): ray by ray the very answer of bvh_intersect (t,
+ * object, prim, alpha, beta bit for bit; r[i].tmax shrinks on a hit).
+ * Returns the bit mask of the rays that hit. */
+#define BVH_PACKET_MAX 16
+unsigned bvh_intersect_packet(const struct bvh *b, const struct shape *shapes,
+			      struct ray *r, struct hit *h, int n);
 /* blocker (may be NULL): the shape whose crossing filter accepted. */
 bool bvh_occluded(const struct bvh *b, const struct shape *shapes, const struct ray *r,
 		  hit_filter filter, void *ctx, int *blocker);

@@ -34,6 +34,24 @@ struct bvh_ray {
 /* Depth bound of bvh_build.c (68 levels), three pushes a node, and slack. */
 #define BVH_STACK 256
 
+/* The per-ray set-up of accel/bvh_query.c: false when no primitive can be
+ * hit (a non-finite or zero direction, a non-finite origin, an empty or
+ * NaN range). */
+bool bvh_ray_setup(const struct bvh *b, const struct ray *r, struct bvh_ray *br);
+
+/* What the packet traversal (accel/bvh_packet_traverse.h) keeps a ray:
+ * tmax[i], the bound its leaf tests take (strict: a hit counts for t <
+ * tmax[i]), is the ray's own tmax until a hit, then the next double above
+ * the best t, so that a second primitive at exactly that t is seen: the
+ * ray is then marked in tie and left to the single-ray query
+ * (accel/bvh_packet.c), whose visiting order decides ties. */
+struct bvh_packet_state {
+	double tmax[BVH_PACKET_MAX];
+	double t[BVH_PACKET_MAX], alpha[BVH_PACKET_MAX], beta[BVH_PACKET_MAX];
+	uint32_t object[BVH_PACKET_MAX], prim[BVH_PACKET_MAX];
+	unsigned found, tie; /* bit masks over the rays */
+};
+
 /* The closest hit of a generic leaf's primitive over (tmin, tmax)
  * (accel/bvh_leaf.c). */
 bool bvh_prim_intersect(const struct shape *shapes, const struct bvh_prim *p,
@@ -44,6 +62,9 @@ bool bvh_closest_scalar(const struct bvh *b, const struct shape *shapes,
 bool bvh_anyhit_scalar(const struct bvh *b, const struct shape *shapes,
 		       const struct bvh_ray *br, hit_filter filter, void *ctx,
 		       uint32_t *blocker);
+void bvh_closest_packet_scalar(const struct bvh *b, const struct shape *shapes,
+			       const struct bvh_ray *br, unsigned active,
+			       struct bvh_packet_state *ps);
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
 #define BVH_HAVE_AVX2 1
 bool bvh_closest_avx2(const struct bvh *b, const struct shape *shapes,
@@ -51,6 +72,9 @@ bool bvh_closest_avx2(const struct bvh *b, const struct shape *shapes,
 bool bvh_anyhit_avx2(const struct bvh *b, const struct shape *shapes,
 		     const struct bvh_ray *br, hit_filter filter, void *ctx,
 		     uint32_t *blocker);
+void bvh_closest_packet_avx2(const struct bvh *b, const struct shape *shapes,
+			     const struct bvh_ray *br, unsigned active,
+			     struct bvh_packet_state *ps);
 #endif
 
 #endif

@@ -98,6 +98,7 @@ BVH_TARGET static inline unsigned tri4_hits(const struct bvh_tri4 *q,
 
 #define BVH_FN(name) name##_avx2
 #include "accel/bvh_traverse.h"
+#include "accel/bvh_packet_traverse.h"
 
 #else
 /* ISO C wants something in a translation unit */

@@ -62,3 +62,4 @@ static inline unsigned tri4_hits(const struct bvh_tri4 *q, const struct bvh_ray 
 #define BVH_FN(name) name##_scalar
 #define BVH_TARGET
 #include "accel/bvh_traverse.h"
+#include "accel/bvh_packet_traverse.h"

@@ -9,7 +9,7 @@
  * too, primitive by primitive). */
 /* The watertight test's shear is set up only when the scene has
  * triangles: its divisions were a tenth of a sphere scene's time. */
-static bool ray_setup(const struct bvh *b, const struct ray *r, struct bvh_ray *br)
+bool bvh_ray_setup(const struct bvh *b, const struct ray *r, struct bvh_ray *br)
 {
 	const double o[3] = {r->origin.x, r->origin.y, r->origin.z};
 	const double d[3] = {r->dir.x, r->dir.y, r->dir.z};
@@ -42,7 +42,7 @@ bool bvh_intersect(const struct bvh *b, const struct shape *shapes, struct ray *
 		   struct hit *h)
 {
 	struct bvh_ray br;
-	if (b->nnodes == 0 || !ray_setup(b, r, &br))
+	if (b->nnodes == 0 || !bvh_ray_setup(b, r, &br))
 		return false;
 #ifdef BVH_HAVE_AVX2
 	if (b->simd)
@@ -56,7 +56,7 @@ bool bvh_occluded(const struct bvh *b, const struct shape *shapes, const struct 
 {
 	uint32_t who = UINT32_MAX;
 	struct bvh_ray br;
-	if (b->nnodes == 0 || !ray_setup(b, r, &br))
+	if (b->nnodes == 0 || !bvh_ray_setup(b, r, &br))
 		return false;
 	bool stopped;
 #ifdef BVH_HAVE_AVX2

@@ -23,6 +23,14 @@ static inline enum query_mode query_mode_of(const struct srt_render_settings *st
 bool accel_intersect(const struct accel_view *v, struct ray *r, struct hit *h,
 		     enum query_mode mode);
 
+/* The closest hits of n <= ACCEL_PACKET_MAX rays at once, ray by ray the
+ * answers of accel_intersect (bit for bit); the BVH walks its tree once
+ * for them (accel/bvh.h), the linear walk takes them one by one. Returns
+ * the bit mask of the rays that hit. */
+#define ACCEL_PACKET_MAX 16
+unsigned accel_intersect_packet(const struct accel_view *v, struct ray *r, struct hit *h,
+				int n, enum query_mode mode);
+
 /* Any hit over [r->tmin, r->tmax] that filter accepts: true when one
  * stopped the ray; then *blocker (may be NULL) names its shape when the
  * BVH found it (-1 otherwise, and when nothing stopped the ray). */

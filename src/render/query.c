@@ -12,6 +12,13 @@ bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
 	return accel_intersect(&v, r, h, mode);
 }
 
+unsigned scene_intersect_packet(const struct srt_scene *s, struct ray *r, struct hit *h,
+				int n, enum query_mode mode)
+{
+	struct accel_view v = scene_view(s);
+	return accel_intersect_packet(&v, r, h, n, mode);
+}
+
 static struct rgb filter_of(const struct srt_material *m)
 {
 	return rgb_scale(rgb(m->color.r, m->color.g, m->color.b), m->transparency);

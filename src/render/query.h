@@ -11,6 +11,11 @@
 bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
 		     enum query_mode mode);
 
+/* The closest hits of n <= ACCEL_PACKET_MAX rays (a block of primary
+ * rays), each as scene_intersect gives it; the bit mask of those hit. */
+unsigned scene_intersect_packet(const struct srt_scene *s, struct ray *r, struct hit *h,
+				int n, enum query_mode mode);
+
 /* What a shadow ray from its origin over [tmin, tmax] lets through:
  * 0 behind an opaque object; a transparent object filters by its
  * transparency times its colour (no refraction of the shadow ray). */

@@ -1,0 +1,138 @@
+/* The packet traversal of the BVH4, written once for both kernel sets as
+ * accel/bvh_traverse.h is (and included after it, with the same
+ * node_hits, tri4_hits, BVH_FN and BVH_TARGET): up to BVH_PACKET_MAX
+ * coherent rays walk the tree together, in the manner of Wald et al.,
+ * "Interactive Rendering with Coherent Ray Tracing", Eurographics 2001,
+ * over a four-wide tree. A node is entered with the mask of the rays that
+ * hit its box; each of them tests the four children by the single-ray
+ * box test (the same operations, so the same boxes pass for the same
+ * bound), and a child is visited with the mask of the rays that hit it.
+ * Children go near first by the entry distances of the packet's first
+ * ray. At a leaf, each ray of the mask runs the single-ray leaf test.
+ *
+ * Why the answers are the single-ray ones: the box test is conservative
+ * (bvh_kernels.h), so whatever the order, every ray tests every primitive
+ * it could hit before its best t; the closest hit is the minimum over
+ * them, which does not depend on order, and within a triangle block the
+ * lowest lane among equal t wins, as in bvh_closest. Only a tie between
+ * leaves depends on the order: a ray's bound is the next double above
+ * its best t (struct bvh_packet_state), so a second hit at that very t is
+ * seen; the ray is then marked in tie, leaves the packet, and
+ * accel/bvh_packet.c traces it alone. */
+
+/* One ray's candidate hit t of a leaf: better, a tie, or (never: the bound
+ * admits no more than the best) worse. */
+static inline bool BVH_FN(packet_take)(struct bvh_packet_state *ps, int i, double t)
+{
+	unsigned bit = 1u << i;
+	if ((ps->found & bit) && t == ps->t[i]) {
+		ps->tie |= bit;
+		return false;
+	}
+	ps->found |= bit;
+	ps->t[i] = t;
+	ps->tmax[i] = nextafter(t, INFINITY);
+	return true;
+}
+
+BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct shape *shapes,
+					   const struct bvh_ray *br, unsigned active,
+					   struct bvh_packet_state *ps)
+{
+	struct {
+		uint32_t ref;
+		unsigned mask;
+	} stack[BVH_STACK];
+	int sp = 0;
+	uint32_t cur = 0; /* the root node */
+	unsigned m = active;
+	for (;;) {
+		if (!(cur & BVH_LEAF)) {
+			const struct bvh_node *n = &b->nodes[cur];
+			unsigned cm[BVH_WIDTH] = {0, 0, 0, 0};
+			double order[BVH_WIDTH] = {0, 0, 0, 0};
+			bool first = true;
+			for (unsigned mm = m; mm; mm &= mm - 1) {
+				int i = __builtin_ctz(mm);
+				double tn[BVH_WIDTH];
+				unsigned hits = node_hits(n, &br[i], ps->tmax[i], tn);
+				if (first) {
+					for (int k = 0; k < BVH_WIDTH; k++)
+						order[k] = tn[k];
+					first = false;
+				}
+				for (; hits; hits &= hits - 1)
+					cm[__builtin_ctz(hits)] |= 1u << i;
+			}
+			int lane[BVH_WIDTH], nl = 0;
+			for (int k = 0; k < BVH_WIDTH; k++)
+				if (cm[k])
+					lane[nl++] = k;
+			if (nl > 0) {
+				/* insertion sort by entry distance; ties keep lane order */
+				for (int i = 1; i < nl; i++)
+					for (int j = i; j > 0 && order[lane[j]] < order[lane[j - 1]];
+					     j--) {
+						int t = lane[j];
+						lane[j] = lane[j - 1];
+						lane[j - 1] = t;
+					}
+				for (int i = nl - 1; i > 0; i--) {
+					stack[sp].ref = n->child[lane[i]];
+					stack[sp].mask = cm[lane[i]];
+					sp++;
+				}
+				cur = n->child[lane[0]];
+				m = cm[lane[0]];
+				continue;
+			}
+		} else if (cur & BVH_GENERIC) {
+			uint32_t first = (cur & ~(BVH_LEAF | BVH_GENERIC)) >> 2;
+			uint32_t cnt = (cur & 3u) + 1;
+			for (unsigned mm = m; mm; mm &= mm - 1) {
+				int i = __builtin_ctz(mm);
+				for (uint32_t p = first; p < first + cnt; p++) {
+					struct tri_hit th;
+					if (!bvh_prim_intersect(shapes, &b->prims[p], &br[i],
+								ps->tmax[i], &th) ||
+					    !BVH_FN(packet_take)(ps, i, th.t))
+						continue;
+					ps->object[i] = b->prims[p].object;
+					ps->prim[i] = b->prims[p].prim;
+					ps->alpha[i] = th.alpha;
+					ps->beta[i] = th.beta;
+				}
+			}
+		} else {
+			const struct bvh_tri4 *q = &b->tris[cur & ~BVH_LEAF];
+			for (unsigned mm = m; mm; mm &= mm - 1) {
+				int i = __builtin_ctz(mm);
+				double t[BVH_WIDTH], al[BVH_WIDTH], be[BVH_WIDTH];
+				unsigned hits = tri4_hits(q, &br[i], ps->tmax[i], t, al, be);
+				if (!hits)
+					continue;
+				int k = -1;
+				for (int l = 0; l < BVH_WIDTH; l++)
+					if ((hits >> l & 1u) && (k < 0 || t[l] < t[k]))
+						k = l;
+				if (!BVH_FN(packet_take)(ps, i, t[k]))
+					continue;
+				ps->object[i] = q->object[k];
+				ps->prim[i] = q->prim[k];
+				ps->alpha[i] = al[k];
+				ps->beta[i] = be[k];
+			}
+		}
+		/* pop the next subtree some ray not yet in a tie still enters */
+		for (;;) {
+			if (sp == 0)
+				return;
+			sp--;
+			m = stack[sp].mask & ~ps->tie;
+			if (m) {
+				cur = stack[sp].ref;
+				break;
+			}
+		}
+	}
+}
