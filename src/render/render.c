@@ -15,6 +15,7 @@
 #include "image/image_impl.h"
 #include "render/adaptive.h"
 #include "render/ground_truth.h"
+#include "render/query.h"
 #include "render/sampler.h"
 #include "render/tracer.h"
 
@@ -34,6 +35,7 @@ struct job {
 	double t0;
 	atomic_bool cancelled;
 	bool cones; /* rays carry cones (tracer_needs_cones) */
+	bool packets; /* primary rays in blocks (render_block; packets_pay) */
 };
 
 /* Each worker on cache lines of its own: its counters change on every
@@ -54,6 +56,19 @@ static struct rgb background(const struct job *job)
 {
 	struct srt_color b = job->settings->background;
 	return rgb(b.r, b.g, b.b);
+}
+
+/* Whether the primary rays go as packets (render_block): one sample a
+ * pixel without adaptive subsampling (the default), through the BVH, and
+ * SEWERRT_NO_PACKETS unset (the switch the image tests compare against:
+ * the images are the same bit for bit either way). */
+static bool packets_pay(const struct srt_scene *scene, const struct srt_render_settings *st)
+{
+	if (st->samples > 1 || st->adaptive > 0.0 || query_mode_of(st) != QUERY_BVH ||
+	    !scene->bvh)
+		return false;
+	const char *off = getenv("SEWERRT_NO_PACKETS");
+	return !(off && *off);
 }
 
 /* A tent sample may fall up to a pixel beyond the image's edge, where
@@ -123,6 +138,59 @@ static void render_pixel(struct worker *w, int x, int y)
 	w->with_ray += centre_valid;
 }
 
+/* One sample a pixel and no adaptive subsampling: the primary rays of a
+ * block of pixels (PACKET_W x PACKET_H, clipped to the tile) traced as one
+ * packet (scene_intersect_packet, whose hits are scene_intersect's), each
+ * then shaded from its hit as render_pixel shades it. A pixel the camera
+ * gives no ray stays out of the packet. The one sample is the pixel's
+ * centre through the lens's centre (sampler_pixel), with no seed. */
+#define PACKET_W 4
+#define PACKET_H 4
+static void render_block(struct worker *w, int bx, int by, int x1, int y1)
+{
+	const struct job *job = w->job;
+	const struct camera *cam = job->cam;
+	struct ray r[PACKET_W * PACKET_H];
+	struct hit h[PACKET_W * PACKET_H];
+	struct ray_cone cone[PACKET_W * PACKET_H];
+	const struct ray_cone *cp[PACKET_W * PACKET_H];
+	int slot[PACKET_W * PACKET_H]; /* pixel -> its ray, -1: none */
+	int n = 0, np = 0;
+	for (int y = by; y < by + PACKET_H && y < y1; y++)
+		for (int x = bx; x < bx + PACKET_W && x < x1; x++, np++) {
+			slot[np] = -1;
+			if (!camera_generate(cam, reflect(x + 0.5 + 0.0, cam->width),
+					     reflect(y + 0.5 + 0.0, cam->height), 0.5, 0.5, &r[n]))
+				continue;
+			cp[n] = job->cones ? pixel_cone(cam, x, y, &cone[n]) : NULL;
+			slot[np] = n++;
+		}
+	unsigned hits = scene_intersect_packet(job->scene, r, h, n, w->tracer.mode);
+	np = 0;
+	for (int y = by; y < by + PACKET_H && y < y1; y++)
+		for (int x = bx; x < bx + PACKET_W && x < x1; x++, np++) {
+			int i = slot[np];
+			struct rgb sum = rgb(0, 0, 0);
+			if (i < 0) {
+				sum = rgb_add(sum, background(job));
+			} else {
+				w->primary++;
+				sum = rgb_add(sum, trace_ray_from_hit(&w->tracer, &r[i],
+								      hits >> i & 1u ? &h[i] : NULL,
+								      cp[i], 0, 1.0));
+			}
+			struct rgb c = rgb_scale(sum, 1.0 / 1);
+			size_t k = (size_t)y * cam->width + x;
+			float *px = job->img->rgb + 3 * k;
+			px[0] = (float)c.r;
+			px[1] = (float)c.g;
+			px[2] = (float)c.b;
+			job->img->mask[k] = i >= 0;
+			w->traced += i >= 0;
+			w->with_ray += i >= 0;
+		}
+}
+
 static struct adaptive_sample adaptive_trace(void *ctx, int x, int y)
 {
 	struct worker *w = ctx;
@@ -173,6 +241,10 @@ static void render_tile(struct worker *w, int tile)
 		for (int y = y0; y < y1; y++)
 			for (int x = x0; x < x1; x++)
 				w->with_ray += job->img->mask[(size_t)y * cam->width + x];
+	} else if (job->packets) {
+		for (int y = y0; y < y1; y += PACKET_H)
+			for (int x = x0; x < x1; x += PACKET_W)
+				render_block(w, x, y, x1, y1);
 	} else {
 		for (int y = y0; y < y1; y++)
 			for (int x = x0; x < x1; x++)
@@ -358,7 +430,8 @@ struct srt_image *srt_render(const struct srt_scene *scene, const struct srt_cam
 
 	double t0 = clock_seconds();
 	struct job job = {.scene = scene, .settings = st, .cam = &cam, .img = img, .t0 = t0,
-			  .cones = tracer_needs_cones(scene)};
+			  .cones = tracer_needs_cones(scene),
+			  .packets = packets_pay(scene, st)};
 	pthread_mutex_init(&job.lock, NULL);
 	job.tiles_x = (st->width + TILE - 1) / TILE;
 	job.tiles = job.tiles_x * ((st->height + TILE - 1) / TILE);

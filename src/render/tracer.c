@@ -119,30 +119,37 @@ static struct rgb texture_at(const struct srt_scene *s, const struct texture *tx
 struct rgb trace_ray(struct tracer *t, struct ray *r, const struct ray_cone *cone, int depth,
 		     double weight)
 {
-	const struct srt_scene *s = t->scene;
 	struct hit h;
+	bool hit = scene_intersect(t->scene, r, &h, t->mode);
+	return trace_ray_from_hit(t, r, hit ? &h : NULL, cone, depth, weight);
+}
+
+struct rgb trace_ray_from_hit(struct tracer *t, struct ray *r, const struct hit *hit,
+			      const struct ray_cone *cone, int depth, double weight)
+{
+	const struct srt_scene *s = t->scene;
 	if (depth == 0) {
 		t->first_object = -1;
 		t->first_lights = 0;
 		t->first_partial = 0;
 	}
-	if (!scene_intersect(s, r, &h, t->mode))
+	if (!hit)
 		return miss(t, r, cone);
 	if (depth == 0)
-		t->first_object = h.object;
+		t->first_object = hit->object;
 
 	struct surface sf;
-	scene_surface(s, r, &h, &sf);
+	scene_surface(s, r, hit, &sf);
 	const struct srt_material *m = &s->materials[sf.material];
 	struct rgb surface = rgb_mul(to_rgb(m->color), sf.vcolor);
 	double eps = ray_offset_eps(sf.point, r->origin);
 	/* the cone's cross-section on the surface's plane at the hit */
 	struct vec3 dpx = v3(0, 0, 0), dpy = dpx;
 	if (cone)
-		cone_at_hit(cone, r, h.t, sf.ng, &dpx, &dpy);
+		cone_at_hit(cone, r, hit->t, sf.ng, &dpx, &dpy);
 	const struct texture *tx = m->texture ? scene_texture(s, m->texture) : NULL;
 	if (tx)
-		surface = rgb_mul(surface, texture_at(s, tx, &h, &sf, cone, dpx, dpy));
+		surface = rgb_mul(surface, texture_at(s, tx, hit, &sf, cone, dpx, dpy));
 
 	/* Shade with normals on the viewer's side; the side the ray came from
 	 * tells entering from leaving. */
@@ -154,7 +161,7 @@ struct rgb trace_ray(struct tracer *t, struct ray *r, const struct ray_cone *con
 	 * n is the modelled normal or its opposite */
 	double curv = 0.0;
 	if (cone) {
-		curv = shape_curvature(&s->shapes[h.object]);
+		curv = shape_curvature(&s->shapes[hit->object]);
 		curv = v3_dot(n, sf.ns) >= 0.0 ? curv : -curv;
 	}
 

@@ -48,4 +48,10 @@ bool tracer_needs_cones(const struct srt_scene *s);
 struct rgb trace_ray(struct tracer *t, struct ray *r, const struct ray_cone *cone, int depth,
 		     double weight);
 
+/* trace_ray once r's closest hit is known: hit is the hit of
+ * scene_intersect (or of scene_intersect_packet, which is the same) with
+ * r->tmax shrunk to it, NULL when r missed. */
+struct rgb trace_ray_from_hit(struct tracer *t, struct ray *r, const struct hit *hit,
+			      const struct ray_cone *cone, int depth, double weight);
+
 #endif
