@@ -7,6 +7,9 @@
 #ifndef SRT_ACCEL_BVH_KERNELS_H
 #define SRT_ACCEL_BVH_KERNELS_H
 
+#include <float.h>
+#include <string.h>
+
 #include "accel/bvh.h"
 #include "geometry/triangle_wt.h"
 
@@ -46,11 +49,31 @@ bool bvh_ray_setup(const struct bvh *b, const struct ray *r, struct bvh_ray *br)
  * ray is then marked in tie and left to the single-ray query
  * (accel/bvh_packet.c), whose visiting order decides ties. */
 struct bvh_packet_state {
-	double tmax[BVH_PACKET_MAX];
+	/* the rays' bvh_ray fields structure-of-arrays, for box tests of
+	 * four rays at once (zero in the lanes of inactive rays) */
+	_Alignas(32) double org[3][BVH_PACKET_MAX];
+	_Alignas(32) double inv[3][BVH_PACKET_MAX];
+	_Alignas(32) double tmin[BVH_PACKET_MAX];
+	_Alignas(32) double tmax[BVH_PACKET_MAX];
+	bool same_signs; /* every active ray's direction has the first's signs,
+			    so the near and far planes are the same for all */
 	double t[BVH_PACKET_MAX], alpha[BVH_PACKET_MAX], beta[BVH_PACKET_MAX];
 	uint32_t object[BVH_PACKET_MAX], prim[BVH_PACKET_MAX];
 	unsigned found, tie; /* bit masks over the rays */
 };
+
+/* The next double above a finite t, by its bit pattern (nextafter(t,
+ * INFINITY) without the library call, a third of a packet's leaf cost). */
+static inline double bvh_next_up(double t)
+{
+	if (t == 0.0)
+		return DBL_TRUE_MIN;
+	uint64_t u;
+	memcpy(&u, &t, sizeof u);
+	u = t > 0.0 ? u + 1 : u - 1;
+	memcpy(&t, &u, sizeof t);
+	return t;
+}
 
 /* The closest hit of a generic leaf's primitive over (tmin, tmax)
  * (accel/bvh_leaf.c). */

@@ -11,11 +11,26 @@ unsigned bvh_intersect_packet(const struct bvh *b, const struct shape *shapes,
 	unsigned active = 0;
 	if (b->nnodes == 0)
 		return 0;
-	for (int i = 0; i < n && i < BVH_PACKET_MAX; i++)
-		if (bvh_ray_setup(b, &r[i], &br[i])) {
-			active |= 1u << i;
-			ps.tmax[i] = r[i].tmax;
+	int first = -1;
+	ps.same_signs = true;
+	for (int i = 0; i < BVH_PACKET_MAX; i++) {
+		for (int a = 0; a < 3; a++)
+			ps.org[a][i] = ps.inv[a][i] = 0.0;
+		ps.tmin[i] = ps.tmax[i] = 0.0;
+		if (i >= n || !bvh_ray_setup(b, &r[i], &br[i]))
+			continue;
+		active |= 1u << i;
+		for (int a = 0; a < 3; a++) {
+			ps.org[a][i] = br[i].org[a];
+			ps.inv[a][i] = br[i].inv[a];
+			if (first >= 0 && br[i].near_off[a] != br[first].near_off[a])
+				ps.same_signs = false;
 		}
+		ps.tmin[i] = br[i].tmin;
+		ps.tmax[i] = r[i].tmax;
+		if (first < 0)
+			first = i;
+	}
 	if (!active)
 		return 0;
 	ps.found = 0;

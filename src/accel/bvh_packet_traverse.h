@@ -31,8 +31,36 @@ static inline bool BVH_FN(packet_take)(struct bvh_packet_state *ps, int i, doubl
 	}
 	ps->found |= bit;
 	ps->t[i] = t;
-	ps->tmax[i] = nextafter(t, INFINITY);
+	ps->tmax[i] = bvh_next_up(t);
 	return true;
+}
+
+/* The mask of the rays of m that hit each child of n (cm[k]) by each
+ * ray's own single-ray box test, and the first ray's entry distances
+ * (order). Returns the union of the masks. */
+static inline unsigned BVH_FN(packet_node_by_ray)(const struct bvh_node *n,
+						  const struct bvh_ray *br,
+						  const struct bvh_packet_state *ps, unsigned m,
+						  unsigned cm[BVH_WIDTH], double order[BVH_WIDTH])
+{
+	unsigned any = 0;
+	bool first = true;
+	for (int k = 0; k < BVH_WIDTH; k++)
+		cm[k] = 0;
+	for (unsigned mm = m; mm; mm &= mm - 1) {
+		int i = __builtin_ctz(mm);
+		double tn[BVH_WIDTH];
+		unsigned hits = node_hits(n, &br[i], ps->tmax[i], tn);
+		if (first) {
+			for (int k = 0; k < BVH_WIDTH; k++)
+				order[k] = tn[k];
+			first = false;
+		}
+		any |= hits;
+		for (; hits; hits &= hits - 1)
+			cm[__builtin_ctz(hits)] |= 1u << i;
+	}
+	return any;
 }
 
 BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct shape *shapes,
@@ -49,21 +77,14 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 	for (;;) {
 		if (!(cur & BVH_LEAF)) {
 			const struct bvh_node *n = &b->nodes[cur];
-			unsigned cm[BVH_WIDTH] = {0, 0, 0, 0};
-			double order[BVH_WIDTH] = {0, 0, 0, 0};
-			bool first = true;
-			for (unsigned mm = m; mm; mm &= mm - 1) {
-				int i = __builtin_ctz(mm);
-				double tn[BVH_WIDTH];
-				unsigned hits = node_hits(n, &br[i], ps->tmax[i], tn);
-				if (first) {
-					for (int k = 0; k < BVH_WIDTH; k++)
-						order[k] = tn[k];
-					first = false;
-				}
-				for (; hits; hits &= hits - 1)
-					cm[__builtin_ctz(hits)] |= 1u << i;
-			}
+			unsigned cm[BVH_WIDTH];
+			double order[BVH_WIDTH];
+#ifdef BVH_PACKET_NODE_SIMD
+			if (ps->same_signs)
+				BVH_PACKET_NODE_SIMD(n, br, ps, m, cm, order);
+			else
+#endif
+				BVH_FN(packet_node_by_ray)(n, br, ps, m, cm, order);
 			int lane[BVH_WIDTH], nl = 0;
 			for (int k = 0; k < BVH_WIDTH; k++)
 				if (cm[k])
