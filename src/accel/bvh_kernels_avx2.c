@@ -97,10 +97,44 @@ BVH_TARGET static inline unsigned tri4_hits(const struct bvh_tri4 *q,
 }
 
 /* The packet's box test (accel/bvh_packet_traverse.h) when all its rays
- * share their directions' signs: each child against four rays at once,
+ * share their directions' signs: four rays at once against each child,
  * lane by lane the operations of node_hits above, so the masks are the
- * single-ray test's; cm[k] the rays of m that hit child k, order the
- * first ray's entry distances. */
+ * single-ray test's. One group of four rays: the bit masks of its rays
+ * that hit each child, in 4 bits a child; t0 the entry distances. */
+BVH_TARGET static inline __attribute__((always_inline)) unsigned
+packet_group_hits(double nearp[3][BVH_WIDTH], double farp[3][BVH_WIDTH],
+		  const struct bvh_packet_state *ps, int g, double t0out[BVH_WIDTH][4])
+{
+	__m256d ox = _mm256_load_pd(ps->org[0] + 4 * g), oy = _mm256_load_pd(ps->org[1] + 4 * g),
+		oz = _mm256_load_pd(ps->org[2] + 4 * g);
+	__m256d ix = _mm256_load_pd(ps->inv[0] + 4 * g), iy = _mm256_load_pd(ps->inv[1] + 4 * g),
+		iz = _mm256_load_pd(ps->inv[2] + 4 * g);
+	__m256d tmin = _mm256_load_pd(ps->tmin + 4 * g), tmax = _mm256_load_pd(ps->tmax + 4 * g);
+	const __m256d scale = _mm256_set1_pd(BVH_TFAR_SCALE);
+	unsigned out = 0;
+	for (int k = 0; k < BVH_WIDTH; k++) {
+		__m256d t0 = _mm256_max_pd(
+			_mm256_max_pd(
+				_mm256_mul_pd(_mm256_sub_pd(_mm256_broadcast_sd(&nearp[0][k]), ox), ix),
+				_mm256_mul_pd(_mm256_sub_pd(_mm256_broadcast_sd(&nearp[1][k]), oy), iy)),
+			_mm256_max_pd(
+				_mm256_mul_pd(_mm256_sub_pd(_mm256_broadcast_sd(&nearp[2][k]), oz), iz),
+				tmin));
+		__m256d t1 = _mm256_min_pd(
+			_mm256_min_pd(
+				_mm256_mul_pd(_mm256_sub_pd(_mm256_broadcast_sd(&farp[0][k]), ox), ix),
+				_mm256_mul_pd(_mm256_sub_pd(_mm256_broadcast_sd(&farp[1][k]), oy), iy)),
+			_mm256_mul_pd(_mm256_sub_pd(_mm256_broadcast_sd(&farp[2][k]), oz), iz));
+		t1 = _mm256_min_pd(_mm256_mul_pd(t1, scale), tmax);
+		out |= (unsigned)_mm256_movemask_pd(_mm256_cmp_pd(t0, t1, _CMP_LE_OQ)) << (4 * k);
+		if (t0out)
+			_mm256_storeu_pd(t0out[k], t0);
+	}
+	return out;
+}
+
+/* cm[k]: the rays of m that hit child k; order: the first ray's entry
+ * distances. The group of the first ray first, for its distances. */
 BVH_TARGET static inline void packet_node_simd(const struct bvh_node *n,
 					       const struct bvh_ray *br,
 					       const struct bvh_packet_state *ps, unsigned m,
@@ -108,53 +142,24 @@ BVH_TARGET static inline void packet_node_simd(const struct bvh_node *n,
 {
 	int f = __builtin_ctz(m), fg = f / 4;
 	const struct bvh_ray *r = &br[f];
-	const float *nearp[3], *farp[3];
+	_Alignas(32) double nearp[3][BVH_WIDTH], farp[3][BVH_WIDTH];
 	for (int a = 0; a < 3; a++) {
-		nearp[a] = (const float *)((const char *)n + r->near_off[a]);
-		farp[a] = (const float *)((const char *)n + r->far_off[a]);
+		_mm256_store_pd(nearp[a], load_plane(n, r->near_off[a]));
+		_mm256_store_pd(farp[a], load_plane(n, r->far_off[a]));
 	}
-	const __m256d scale = _mm256_set1_pd(BVH_TFAR_SCALE);
+	double t0[BVH_WIDTH][4];
+	unsigned h = packet_group_hits(nearp, farp, ps, fg, t0) & (0x1111u * (m >> (4 * fg) & 15u));
 	for (int k = 0; k < BVH_WIDTH; k++) {
-		cm[k] = 0;
-		order[k] = 0.0;
+		order[k] = t0[k][f % 4];
+		cm[k] = (h >> (4 * k) & 15u) << (4 * fg);
 	}
-	for (int k = 0; k < (int)n->nchild; k++) {
-		__m256d nx = _mm256_set1_pd(nearp[0][k]), ny = _mm256_set1_pd(nearp[1][k]),
-			nz = _mm256_set1_pd(nearp[2][k]);
-		__m256d fx = _mm256_set1_pd(farp[0][k]), fy = _mm256_set1_pd(farp[1][k]),
-			fz = _mm256_set1_pd(farp[2][k]);
-		unsigned mk = 0;
-		for (int g = 0; g < BVH_PACKET_MAX / 4; g++) {
-			unsigned gm = m >> (4 * g) & 15u;
-			if (!gm)
-				continue;
-			__m256d ox = _mm256_load_pd(ps->org[0] + 4 * g),
-				oy = _mm256_load_pd(ps->org[1] + 4 * g),
-				oz = _mm256_load_pd(ps->org[2] + 4 * g);
-			__m256d ix = _mm256_load_pd(ps->inv[0] + 4 * g),
-				iy = _mm256_load_pd(ps->inv[1] + 4 * g),
-				iz = _mm256_load_pd(ps->inv[2] + 4 * g);
-			__m256d t0 = _mm256_max_pd(
-				_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(nx, ox), ix),
-					      _mm256_mul_pd(_mm256_sub_pd(ny, oy), iy)),
-				_mm256_max_pd(_mm256_mul_pd(_mm256_sub_pd(nz, oz), iz),
-					      _mm256_load_pd(ps->tmin + 4 * g)));
-			__m256d t1 = _mm256_min_pd(
-				_mm256_min_pd(_mm256_mul_pd(_mm256_sub_pd(fx, ox), ix),
-					      _mm256_mul_pd(_mm256_sub_pd(fy, oy), iy)),
-				_mm256_mul_pd(_mm256_sub_pd(fz, oz), iz));
-			t1 = _mm256_min_pd(_mm256_mul_pd(t1, scale),
-					   _mm256_load_pd(ps->tmax + 4 * g));
-			unsigned hits = (unsigned)_mm256_movemask_pd(
-				_mm256_cmp_pd(t0, t1, _CMP_LE_OQ));
-			mk |= (hits & gm) << (4 * g);
-			if (g == fg) {
-				double tn[4];
-				_mm256_storeu_pd(tn, t0);
-				order[k] = tn[f % 4];
-			}
-		}
-		cm[k] = mk;
+	for (int g = fg + 1; g < BVH_PACKET_MAX / 4; g++) {
+		unsigned gm = m >> (4 * g) & 15u;
+		if (!gm)
+			continue;
+		h = packet_group_hits(nearp, farp, ps, g, NULL) & (0x1111u * gm);
+		for (int k = 0; k < BVH_WIDTH; k++)
+			cm[k] |= (h >> (4 * k) & 15u) << (4 * g);
 	}
 }
 #define BVH_PACKET_NODE_SIMD packet_node_simd
