@@ -2,6 +2,7 @@
  * the linear walk on seeded random scenes, the vector kernels against the
  * portable ones, closed meshes that must not leak, degenerate and
  * non-finite input, and the tree's own invariants. */
+#include <float.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -780,6 +781,195 @@ static void tree_invariants(void)
 	srt_scene_destroy(s);
 }
 
+/* ---- float triangle blocks (bvh.h) */
+
+/* An icosphere with its vertices rounded to float, as a mesh read from a
+ * PLY or OBJ file is. */
+static double to_float(double x)
+{
+	/* through memory: GCC 12.2's SLP vectorizer at -O2 drops the round
+	 * trip of the lanes it packs (accel/bvh.h, bvh_float_exact) */
+	volatile float f = (float)x;
+	return f;
+}
+
+static struct mesh *float_icosphere(int level)
+{
+	struct mesh *m = icosphere(level);
+	for (size_t i = 0; i < m->nvert; i++)
+		m->pos[i] = v3(to_float(m->pos[i].x), to_float(m->pos[i].y), to_float(m->pos[i].z));
+	return m;
+}
+
+/* bvh_float_exact against the round trip through a float in memory: at
+ * the edges of float's range and precision, and on random bit patterns
+ * of floats and of doubles. */
+static void float_exact_by_bits(void)
+{
+	const double edge[] = {0.0, -0.0, 1.0, -1.0, 0.1, 1.0 + 0x1p-23, 1.0 + 0x1p-24,
+			       FLT_MAX, -FLT_MAX, (double)FLT_MAX * (1.0 + 0x1p-24),
+			       0x1p127, 0x1p128, FLT_MIN, 0x1p-126 * (1.0 + 0x1p-23),
+			       0x1p-126 * (1.0 + 0x1p-24), 0x1p-149, -0x1p-149, 0x1p-150,
+			       0x1.8p-149, 3 * 0x1p-149, 0x1p-130 + 0x1p-149,
+			       0x1p-130 + 0x1p-150, DBL_MIN, DBL_TRUE_MIN, INFINITY,
+			       -INFINITY, NAN, 16777217.0, 16777216.0};
+	int bad = 0;
+	for (size_t i = 0; i < sizeof edge / sizeof *edge; i++)
+		bad += bvh_float_exact(edge[i]) != (to_float(edge[i]) == edge[i]);
+	struct test_rng g = {5};
+	int exact = 0;
+	for (int i = 0; i < 200000; i++) {
+		uint64_t r = (uint64_t)(test_rand(&g) * 0x1p32) << 32 |
+			     (uint64_t)(test_rand(&g) * 0x1p32);
+		double x;
+		if (i % 2) { /* a float's bits, widened */
+			uint32_t fb = (uint32_t)r;
+			float f;
+			memcpy(&f, &fb, sizeof f);
+			x = f;
+		} else { /* a double's, sometimes with its low bits cleared */
+			if (i % 4 == 0)
+				r &= ~(((uint64_t)1 << (int)(test_rand(&g) * 53)) - 1);
+			memcpy(&x, &r, sizeof x);
+		}
+		bool ref = to_float(x) == x;
+		exact += ref;
+		bad += bvh_float_exact(x) != ref;
+	}
+	CHECK(bad == 0);
+	CHECK(exact > 100000); /* the floats' half, and some doubles */
+}
+
+/* The reference: every primitive tested by the kernels' own per-primitive
+ * test (shape_prim_intersect, the watertight test for triangles) over the
+ * whole range; the least t. */
+static bool closest_by_scan(const struct srt_scene *s, const struct ray *r, double *t)
+{
+	struct wt_ray wt;
+	CHECK(wt_ray_setup(r, &wt));
+	bool any = false;
+	for (size_t o = 0; o < s->nshapes; o++)
+		for (size_t p = 0; p < shape_prim_count(&s->shapes[o]); p++) {
+			struct tri_hit th;
+			if (shape_prim_intersect(&s->shapes[o], (uint32_t)p, r, &wt, &th) &&
+			    (!any || th.t < *t)) {
+				*t = th.t;
+				any = true;
+			}
+		}
+	return any;
+}
+
+/* Rays at s's objects (within aim of the origin), both kernel sets: the
+ * closest hit is the scan's bit for bit, the primitive it names gives
+ * that t and its barycentrics bit for bit, the two kernel sets agree, and
+ * a shadow segment is blocked exactly when the scan finds a crossing on
+ * it. Returns the rays that differ. */
+static int exact_against_scan(struct srt_scene *s, struct test_rng *g, int n, double aim)
+{
+	int bad = 0, hits = 0;
+	bool simd = s->bvh->simd;
+	for (int i = 0; i < n; i++) {
+		struct vec3 o = v3_scale(random_dir(g), 2.0 + 3.0 * test_rand(g));
+		struct vec3 d = v3_sub(random_in_box(g, aim), o);
+		struct ray r = {o, d, 0.0, INFINITY};
+		double ts = 0.0;
+		bool scan = closest_by_scan(s, &r, &ts);
+		hits += scan;
+		struct ray seg = {o, d, 0.0, 0.25 + test_rand(g)};
+		double tseg = 0.0;
+		bool scan_seg = closest_by_scan(s, &seg, &tseg);
+		struct hit h[2];
+		bool hit[2];
+		struct rgb pass[2];
+		for (int k = 0; k < 2; k++) {
+			struct ray rb = r;
+			s->bvh->simd = k == 0 ? simd : false;
+			hit[k] = scene_intersect(s, &rb, &h[k], QUERY_BVH);
+			pass[k] = scene_transmittance(s, &seg, QUERY_BVH);
+			if (hit[k] != scan || (scan && (h[k].t != ts || rb.tmax != ts))) {
+				bad++;
+				continue;
+			}
+			if (!scan)
+				continue;
+			struct wt_ray wt;
+			wt_ray_setup(&r, &wt);
+			struct tri_hit th;
+			bad += !shape_prim_intersect(&s->shapes[h[k].object], h[k].prim, &r, &wt,
+						     &th) ||
+			       th.t != h[k].t || th.alpha != h[k].alpha || th.beta != h[k].beta;
+		}
+		bad += !same_hit(hit[0], &h[0], hit[1], &h[1]);
+		for (int k = 0; k < 2; k++)
+			bad += (pass[k].r == 0.0) != scan_seg; /* every material opaque */
+	}
+	s->bvh->simd = simd;
+	CHECK(hits > n / 4); /* the rays do meet the objects */
+	return bad;
+}
+
+/* A mesh of float vertices, placed without a transform, is kept in float
+ * blocks alone; the same mesh scaled by 1/3 (coordinates no float holds)
+ * in double blocks alone; both give the exact hits of the scan. */
+static void float_blocks_exact(void)
+{
+	struct test_rng g = {311};
+	struct srt_scene *s = srt_scene_create(NULL);
+	scene_add_mesh(s, float_icosphere(4), -1, NULL, NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	CHECK(s->bvh->ntris4f > 0 && s->bvh->ntris4 == 0);
+	/* every triangle in a block, the padding lanes NaN */
+	size_t lanes = 0;
+	for (size_t i = 0; i < s->bvh->ntris4f; i++)
+		for (int l = 0; l < BVH_WIDTH; l++) {
+			bool used = s->bvh->trisf[i].object[l] != UINT32_MAX;
+			lanes += used;
+			if (!used)
+				CHECK(isnan(s->bvh->trisf[i].v[0][0][l]));
+		}
+	CHECK(lanes == 20 * 256);
+	CHECK(exact_against_scan(s, &g, 3000, 1.0) == 0);
+	srt_scene_destroy(s);
+
+	s = srt_scene_create(NULL);
+	struct srt_pivot third = srt_pivot_identity();
+	third.scale = 1.0 / 3.0;
+	scene_add_mesh(s, float_icosphere(4), -1, &third, NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	CHECK(s->bvh->ntris4 > 0 && s->bvh->ntris4f == 0);
+	CHECK(exact_against_scan(s, &g, 3000, 1.0 / 3.0) == 0);
+	srt_scene_destroy(s);
+}
+
+/* Float and double blocks in one tree, big enough for the parallel build
+ * (its parts' references to both arrays moved on merging), with spheres:
+ * the scan's hits, and the memory counts both arrays. */
+static void float_and_double_blocks(void)
+{
+	struct test_rng g = {312};
+	struct srt_scene *s = srt_scene_create(NULL);
+	scene_add_mesh(s, float_icosphere(6), -1, NULL, NULL); /* 81920 triangles */
+	struct srt_pivot p = srt_pivot_identity();
+	p.scale = 1.0 / 3.0;
+	p.translate = (struct srt_vec3){0.4, 0.1, 0.2};
+	scene_add_mesh(s, float_icosphere(3), -1, &p, NULL);
+	p.scale = 0.7;
+	p.translate = (struct srt_vec3){-0.6, 1.0, 0.1};
+	p.rotate_deg = (struct srt_vec3){10, 20, 30};
+	scene_add_mesh(s, float_icosphere(3), -1, &p, NULL);
+	srt_scene_add_sphere(s, (struct srt_vec3){1.2, 0, 0}, 0.3, -1, NULL, NULL);
+	CHECK(srt_scene_commit(s, NULL));
+	const struct bvh *b = s->bvh;
+	CHECK(b->ntris4f >= 81920 / 4 && b->ntris4 >= 2 * 1280 / 4);
+	CHECK(exact_against_scan(s, &g, 400, 1.5) == 0);
+	size_t held = b->nnodes * sizeof *b->nodes + b->ntris4 * sizeof *b->tris +
+		      b->ntris4f * sizeof *b->trisf + b->nprims * sizeof *b->prims;
+	CHECK(bvh_memory_bytes(b) >= held);
+	CHECK(bvh_memory_bytes(b) <= held + held / 4);
+	srt_scene_destroy(s);
+}
+
 /* The watertight test on its own: a known hit, its barycentrics, both
  * windings, and the open interval (tmin, tmax). */
 static void watertight_kernel(void)
@@ -1133,6 +1323,9 @@ const struct test_case tests_bvh[] = {
 	{"empty_and_single", empty_and_single},
 	{"pathological_builds", pathological_builds},
 	{"tree_invariants", tree_invariants},
+	{"float_exact_by_bits", float_exact_by_bits},
+	{"float_blocks_exact", float_blocks_exact},
+	{"float_and_double_blocks", float_and_double_blocks},
 	{"magnitudes_agree", magnitudes_agree},
 	{NULL, NULL},
 };

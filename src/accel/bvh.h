@@ -7,7 +7,11 @@
  * (single precision, rounded outwards), widened to double so that one
  * AVX2 register holds one plane of all four; leaves hold up to four
  * triangles the same way in double, tested four at once by the watertight
- * test (geometry/triangle_wt.h). Spheres and boards sit in small generic
+ * test (geometry/triangle_wt.h); a block whose vertex coordinates are all
+ * floats exactly (every mesh read from a file as float and placed without
+ * a transform, or with an exactly representable one) is kept in single
+ * precision and widened back on load, the same doubles at 55% of the
+ * bytes. Spheres and boards sit in small generic
  * leaves tested by their own kernels. The build runs the root's subtrees
  * on threads of their own for big scenes. */
 #ifndef SRT_ACCEL_BVH_H
@@ -15,6 +19,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "accel/view.h"
 
@@ -22,10 +27,13 @@
 #define BVH_LEAF_MAX 4 /* primitives a leaf, one triangle block */
 
 /* A child reference: an inner node's index, or a leaf. A triangle leaf is
- * LEAF | block index; a generic leaf is LEAF | GENERIC | first << 2 |
- * (count - 1) into the generic primitive list. */
+ * LEAF | block index into tris, or LEAF | FLOAT | block index into trisf;
+ * a generic leaf is LEAF | GENERIC | first << 2 | (count - 1) into the
+ * generic primitive list (its bit 29 is first's, FLOAT is read only
+ * without GENERIC). */
 #define BVH_LEAF 0x80000000u
 #define BVH_GENERIC 0x40000000u
+#define BVH_FLOAT 0x20000000u
 #define BVH_INDEX_MAX 0x0fffffffu
 
 /* 128 bytes, two cache lines: the children's boxes as lo[axis][child],
@@ -53,6 +61,43 @@ struct bvh_tri4 {
 	uint32_t prim[BVH_WIDTH];
 };
 
+/* struct bvh_tri4 in single precision, for vertices that are floats
+ * exactly ((double)(float)x == x for every coordinate; NaN padding
+ * counts): the kernels widen them to double on load, exactly, and test
+ * the same doubles as a bvh_tri4 of them would. 176 bytes, 16-byte
+ * aligned (a lane row is one SSE load), no padding to a cache line. */
+struct bvh_tri4f {
+	_Alignas(16) float v[3][3][BVH_WIDTH];
+	uint32_t object[BVH_WIDTH];
+	uint32_t prim[BVH_WIDTH];
+};
+
+/* Is x a float exactly ((double)(float)x == x, infinities included, NaN
+ * not)? Read from x's bits: a float has 24 significant bits and
+ * exponents -126 .. 127, its subnormals down to 2^-149. Not written as
+ * the round trip: GCC 12.2 at -O2 drops a (double)(float) pair from the
+ * lanes its SLP vectorizer packs together (a loop storing the round trip
+ * of each vertex's x, y and z rounded z alone), and the build must not
+ * depend on that not reaching a comparison. */
+static inline bool bvh_float_exact(double x)
+{
+	uint64_t u;
+	memcpy(&u, &x, sizeof u);
+	int biased = (int)(u >> 52 & 0x7ff);
+	uint64_t mant = u & (((uint64_t)1 << 52) - 1);
+	if (biased == 0x7ff)
+		return mant == 0; /* infinite: a float; NaN: no */
+	if (biased == 0)
+		return mant == 0; /* zero; a double's subnormals are below float's */
+	int e = biased - 1023;
+	if (e > 127 || e < -149)
+		return false;
+	/* the low bits below float's last place must be zero: 29 of them
+	 * for a normal float, more for a subnormal (last place 2^-149) */
+	int low = e >= -126 ? 29 : -97 - e;
+	return (mant & (((uint64_t)1 << low) - 1)) == 0;
+}
+
 /* A primitive of a generic leaf: a shape and, for meshes, a triangle. */
 struct bvh_prim {
 	uint32_t object, prim;
@@ -61,8 +106,10 @@ struct bvh_prim {
 struct bvh {
 	struct bvh_node *nodes; /* nodes[0] is the root */
 	size_t nnodes, cap_nodes;
-	struct bvh_tri4 *tris;
+	struct bvh_tri4 *tris;  /* blocks of doubles */
 	size_t ntris4, cap_tris4;
+	struct bvh_tri4f *trisf; /* blocks of floats (BVH_FLOAT) */
+	size_t ntris4f, cap_tris4f;
 	struct bvh_prim *prims;
 	size_t nprims, cap_prims;
 	size_t ntriangles;      /* triangles over all meshes */
@@ -76,7 +123,8 @@ struct bvh {
 struct bvh *bvh_build(const struct shape *shapes, size_t n, struct srt_error *err);
 void bvh_destroy(struct bvh *b);
 
-/* Bytes the hierarchy holds (nodes, triangle blocks, generic leaves). */
+/* Bytes the hierarchy holds (nodes, both kinds of triangle blocks,
+ * generic leaves). */
 size_t bvh_memory_bytes(const struct bvh *b);
 
 /* Does this machine have the vector kernels? */

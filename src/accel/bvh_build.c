@@ -57,6 +57,42 @@ static bool grow_aligned(void **arr, size_t *cap, size_t n, size_t elem)
 	return nc <= SIZE_MAX / elem && resize(arr, n, cap, nc, elem);
 }
 
+/* Room up front for the usual counts of n primitives, tris of them
+ * triangles: about tris / 3 blocks (most in float, the meshes read from
+ * files), n / 6 nodes; fit trims what is left over. */
+static void presize(struct bvh *b, size_t n, size_t tris)
+{
+	b->cap_tris4f = tris / 3 + 1;
+	b->cap_tris4 = tris / 24 + 1;
+	b->cap_nodes = n / 6 + 1;
+	b->trisf = big_alloc(b->cap_tris4f * sizeof *b->trisf);
+	b->tris = big_alloc(b->cap_tris4 * sizeof *b->tris);
+	b->nodes = big_alloc(b->cap_nodes * sizeof *b->nodes);
+}
+
+/* Shrinks an array to n elements when it holds more than an eighth
+ * spare: the guesses of presize would otherwise stay held. */
+static bool shrink(void **arr, size_t n, size_t *cap, size_t elem)
+{
+	if (*cap - n <= *cap / 8)
+		return true;
+	void *p = big_alloc((n ? n : 1) * elem);
+	if (!p)
+		return false;
+	memcpy(p, *arr, n * elem);
+	free(*arr);
+	*arr = p;
+	*cap = n ? n : 1;
+	return true;
+}
+
+static bool fit(struct bvh *b)
+{
+	return shrink((void **)&b->nodes, b->nnodes, &b->cap_nodes, sizeof *b->nodes) &&
+	       shrink((void **)&b->tris, b->ntris4, &b->cap_tris4, sizeof *b->tris) &&
+	       shrink((void **)&b->trisf, b->ntris4f, &b->cap_tris4f, sizeof *b->trisf);
+}
+
 static size_t count(const struct range *r)
 {
 	return r->end - r->begin;
@@ -104,31 +140,53 @@ static uint32_t make_leaf(struct builder *bd, const struct range *r)
 		return BVH_LEAF | BVH_GENERIC | (uint32_t)first << 2 |
 		       (uint32_t)(count(r) - 1);
 	}
+	/* the block in double first; kept in float when that is exact */
+	double v[3][3][BVH_WIDTH];
+	uint32_t object[BVH_WIDTH], prim[BVH_WIDTH];
+	bool exact = true;
+	for (int lane = 0; lane < BVH_WIDTH; lane++) {
+		size_t i = r->begin + (size_t)lane;
+		if (i >= r->end) {
+			for (int k = 0; k < 3; k++)
+				v[0][k][lane] = v[1][k][lane] = v[2][k][lane] = NAN;
+			object[lane] = prim[lane] = UINT32_MAX;
+			continue;
+		}
+		object[lane] = ref_object(&bd->refs[i]);
+		prim[lane] = ref_prim(&bd->refs[i]);
+		struct vec3 p[3];
+		shape_triangle(&shapes[object[lane]], prim[lane], p);
+		for (int k = 0; k < 3; k++) {
+			v[k][0][lane] = p[k].x;
+			v[k][1][lane] = p[k].y;
+			v[k][2][lane] = p[k].z;
+			for (int a = 0; a < 3; a++)
+				exact &= bvh_float_exact(v[k][a][lane]);
+		}
+	}
+	if (exact) {
+		if (!grow_aligned((void **)&b->trisf, &b->cap_tris4f, b->ntris4f,
+				  sizeof *b->trisf)) {
+			bd->ok = false;
+			return 0;
+		}
+		struct bvh_tri4f *q = &b->trisf[b->ntris4f];
+		for (int k = 0; k < 3; k++)
+			for (int a = 0; a < 3; a++)
+				for (int lane = 0; lane < BVH_WIDTH; lane++)
+					q->v[k][a][lane] = (float)v[k][a][lane];
+		memcpy(q->object, object, sizeof object);
+		memcpy(q->prim, prim, sizeof prim);
+		return BVH_LEAF | BVH_FLOAT | (uint32_t)b->ntris4f++;
+	}
 	if (!grow_aligned((void **)&b->tris, &b->cap_tris4, b->ntris4, sizeof *b->tris)) {
 		bd->ok = false;
 		return 0;
 	}
 	struct bvh_tri4 *q = &b->tris[b->ntris4];
-	for (int lane = 0; lane < BVH_WIDTH; lane++) {
-		size_t i = r->begin + (size_t)lane;
-		if (i >= r->end) {
-			for (int v = 0; v < 3; v++)
-				for (int k = 0; k < 3; k++)
-					q->v[v][k][lane] = NAN;
-			q->object[lane] = q->prim[lane] = UINT32_MAX;
-			continue;
-		}
-		uint32_t obj = ref_object(&bd->refs[i]), prim = ref_prim(&bd->refs[i]);
-		struct vec3 p[3];
-		shape_triangle(&shapes[obj], prim, p);
-		for (int v = 0; v < 3; v++) {
-			q->v[v][0][lane] = p[v].x;
-			q->v[v][1][lane] = p[v].y;
-			q->v[v][2][lane] = p[v].z;
-		}
-		q->object[lane] = obj;
-		q->prim[lane] = prim;
-	}
+	memcpy(q->v, v, sizeof v);
+	memcpy(q->object, object, sizeof object);
+	memcpy(q->prim, prim, sizeof prim);
 	return BVH_LEAF | (uint32_t)b->ntris4++;
 }
 
@@ -251,24 +309,27 @@ static void *subtree_run(void *arg)
 	struct subtree *st = arg;
 	struct bvh *p = &st->part;
 	size_t n = count(&st->r);
-	p->cap_tris4 = n / 3 + 1; /* as bvh_build guesses */
-	p->cap_nodes = n / 6 + 1;
-	p->tris = big_alloc(p->cap_tris4 * sizeof *p->tris);
-	p->nodes = big_alloc(p->cap_nodes * sizeof *p->nodes);
-	if (!p->tris || !p->nodes)
+	presize(p, n, n);
+	if (!p->tris || !p->trisf || !p->nodes)
 		st->bd.ok = false;
 	else
 		st->ref = build_node(&st->bd, &st->r);
 	return NULL;
 }
 
+/* The offsets of a part's arrays in b. */
+struct offsets {
+	size_t node, tri, trif, prim;
+};
+
 /* A child reference of a part moved by the offsets of its arrays in b. */
-static uint32_t relocate(uint32_t ref, size_t node_off, size_t tri_off, size_t prim_off)
+static uint32_t relocate(uint32_t ref, const struct offsets *o)
 {
 	if (!(ref & BVH_LEAF))
-		return ref + (uint32_t)node_off;
+		return ref + (uint32_t)o->node;
 	if (!(ref & BVH_GENERIC))
-		return ref + (uint32_t)tri_off;
+		return ref + (uint32_t)(ref & BVH_FLOAT ? o->trif : o->tri);
+	size_t prim_off = o->prim;
 	uint32_t first = (ref & ~(BVH_LEAF | BVH_GENERIC)) >> 2;
 	return BVH_LEAF | BVH_GENERIC | (first + (uint32_t)prim_off) << 2 | (ref & 3u);
 }
@@ -278,7 +339,7 @@ static uint32_t relocate(uint32_t ref, size_t node_off, size_t tri_off, size_t p
 static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 {
 	struct bvh *b = bd->bvh;
-	size_t nodes = b->nnodes, tris = b->ntris4, prims = b->nprims;
+	size_t nodes = b->nnodes, tris = b->ntris4, trisf = b->ntris4f, prims = b->nprims;
 	for (int k = 0; k < n; k++) {
 		if (!st[k].used)
 			continue;
@@ -286,10 +347,12 @@ static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 			return false;
 		nodes += st[k].part.nnodes;
 		tris += st[k].part.ntris4;
+		trisf += st[k].part.ntris4f;
 		prims += st[k].part.nprims;
 	}
 	if (!resize((void **)&b->nodes, b->nnodes, &b->cap_nodes, nodes, sizeof *b->nodes) ||
-	    !resize((void **)&b->tris, b->ntris4, &b->cap_tris4, tris, sizeof *b->tris))
+	    !resize((void **)&b->tris, b->ntris4, &b->cap_tris4, tris, sizeof *b->tris) ||
+	    !resize((void **)&b->trisf, b->ntris4f, &b->cap_tris4f, trisf, sizeof *b->trisf))
 		return false;
 	if (prims > b->cap_prims) {
 		void *q = realloc(b->prims, prims * sizeof *b->prims);
@@ -302,19 +365,22 @@ static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 		const struct bvh *p = &st[k].part;
 		if (!st[k].used)
 			continue;
-		size_t node_off = b->nnodes, tri_off = b->ntris4, prim_off = b->nprims;
-		memcpy(b->nodes + node_off, p->nodes, p->nnodes * sizeof *p->nodes);
-		memcpy(b->tris + tri_off, p->tris, p->ntris4 * sizeof *p->tris);
+		struct offsets o = {b->nnodes, b->ntris4, b->ntris4f, b->nprims};
+		memcpy(b->nodes + o.node, p->nodes, p->nnodes * sizeof *p->nodes);
+		if (p->ntris4)
+			memcpy(b->tris + o.tri, p->tris, p->ntris4 * sizeof *p->tris);
+		if (p->ntris4f)
+			memcpy(b->trisf + o.trif, p->trisf, p->ntris4f * sizeof *p->trisf);
 		if (p->nprims)
-			memcpy(b->prims + prim_off, p->prims, p->nprims * sizeof *p->prims);
+			memcpy(b->prims + o.prim, p->prims, p->nprims * sizeof *p->prims);
 		b->nnodes += p->nnodes;
 		b->ntris4 += p->ntris4;
+		b->ntris4f += p->ntris4f;
 		b->nprims += p->nprims;
-		for (size_t i = node_off; i < b->nnodes; i++)
+		for (size_t i = o.node; i < b->nnodes; i++)
 			for (uint32_t j = 0; j < b->nodes[i].nchild; j++)
-				b->nodes[i].child[j] = relocate(b->nodes[i].child[j], node_off,
-								tri_off, prim_off);
-		b->nodes[0].child[k] = relocate(st[k].ref, node_off, tri_off, prim_off);
+				b->nodes[i].child[j] = relocate(b->nodes[i].child[j], &o);
+		b->nodes[0].child[k] = relocate(st[k].ref, &o);
 	}
 	return true;
 }
@@ -356,6 +422,7 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 	for (int k = 0; k < n; k++) {
 		free(st[k].part.nodes);
 		free(st[k].part.tris);
+		free(st[k].part.trisf);
 		free(st[k].part.prims);
 	}
 }
@@ -403,13 +470,12 @@ struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_err
 	if (!bd.refs)
 		goto nomem;
 	bool parallel = n >= PARALLEL_MIN && sysconf(_SC_NPROCESSORS_ONLN) > 1;
-	/* room for the usual counts up front: about n / 3 blocks, n / 6 nodes
-	 * (the root alone when the subtrees come in parts) */
-	b->cap_tris4 = parallel ? 1 : b->ntriangles / 3 + 1;
-	b->cap_nodes = parallel ? 1 : n / 6 + 1;
-	b->tris = big_alloc(b->cap_tris4 * sizeof *b->tris);
-	b->nodes = big_alloc(b->cap_nodes * sizeof *b->nodes);
-	if (!b->tris || !b->nodes)
+	/* the root alone here when the subtrees come in parts */
+	if (parallel)
+		presize(b, 1, 1);
+	else
+		presize(b, n, b->ntriangles);
+	if (!b->tris || !b->trisf || !b->nodes)
 		goto nomem;
 
 	struct range all = {0, n, box_empty(), box_empty(), 0};
@@ -440,7 +506,7 @@ struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_err
 	} else {
 		build_node(&bd, &all);
 	}
-	if (!bd.ok)
+	if (!bd.ok || !fit(b))
 		goto nomem;
 	free(bd.refs);
 	return b;
@@ -457,6 +523,7 @@ void bvh_destroy(struct bvh *b)
 		return;
 	free(b->nodes);
 	free(b->tris);
+	free(b->trisf);
 	free(b->prims);
 	free(b);
 }
@@ -465,6 +532,6 @@ size_t bvh_memory_bytes(const struct bvh *b)
 {
 	if (!b)
 		return 0;
-	return sizeof *b + b->cap_nodes * sizeof *b->nodes +
-	       b->cap_tris4 * sizeof *b->tris + b->cap_prims * sizeof *b->prims;
+	return sizeof *b + b->cap_nodes * sizeof *b->nodes + b->cap_tris4 * sizeof *b->tris +
+	       b->cap_tris4f * sizeof *b->trisf + b->cap_prims * sizeof *b->prims;
 }

@@ -1,10 +1,13 @@
 /* The BVH4 traversals, written once for both kernel sets: a file that
  * includes this defines BVH_FN(name) (the name with its suffix),
- * BVH_TARGET (its function attribute) and, before the include,
+ * BVH_TARGET (its function attribute) and, before the include, the tests
+ * of one ray (accel/bvh_ray_scalar.h or accel/bvh_ray_avx2.h)
  *   unsigned node_hits(const struct bvh_node *, const struct bvh_ray *,
  *                      double tmax, double tnear[4])
- *   unsigned tri4_hits(const struct bvh_tri4 *, const struct bvh_ray *,
- *                      double tmax, double t[4], double alpha[4], double beta[4])
+ *   unsigned tri_leaf_hits(const struct bvh *, uint32_t ref,
+ *                          const struct bvh_ray *, double tmax, double t[4],
+ *                          double alpha[4], double beta[4],
+ *                          const uint32_t **object, const uint32_t **prim)
  * each returning a bit mask of the lanes hit. Not a header of its own:
  * included only by accel/bvh_kernels_*.c. */
 
@@ -85,9 +88,9 @@ BVH_TARGET bool BVH_FN(bvh_closest)(const struct bvh *b, const struct shape *sha
 				}
 			}
 		} else {
-			const struct bvh_tri4 *q = &b->tris[cur & ~BVH_LEAF];
 			double t[BVH_WIDTH], al[BVH_WIDTH], be[BVH_WIDTH];
-			unsigned mask = tri4_hits(q, br, tmax, t, al, be);
+			const uint32_t *obj, *prim;
+			unsigned mask = tri_leaf_hits(b, cur, br, tmax, t, al, be, &obj, &prim);
 			if (mask) {
 				int k = -1;
 				for (int l = 0; l < BVH_WIDTH; l++)
@@ -95,8 +98,8 @@ BVH_TARGET bool BVH_FN(bvh_closest)(const struct bvh *b, const struct shape *sha
 						k = l;
 				tmax = t[k];
 				found = true;
-				best_obj = q->object[k];
-				best_prim = q->prim[k];
+				best_obj = obj[k];
+				best_prim = prim[k];
 				best_a = al[k];
 				best_b = be[k];
 			}
@@ -164,16 +167,16 @@ BVH_TARGET bool BVH_FN(bvh_anyhit)(const struct bvh *b, const struct shape *shap
 				}
 			}
 		} else {
-			const struct bvh_tri4 *q = &b->tris[cur & ~BVH_LEAF];
 			double t[BVH_WIDTH], al[BVH_WIDTH], be[BVH_WIDTH];
-			unsigned mask = tri4_hits(q, br, tmax, t, al, be);
+			const uint32_t *obj, *prim;
+			unsigned mask = tri_leaf_hits(b, cur, br, tmax, t, al, be, &obj, &prim);
 			for (int l = 0; l < BVH_WIDTH; l++) {
 				if (!(mask >> l & 1u))
 					continue;
-				struct hit h = {.t = t[l], .object = (int)q->object[l],
-						.prim = q->prim[l], .alpha = al[l], .beta = be[l]};
+				struct hit h = {.t = t[l], .object = (int)obj[l], .prim = prim[l],
+						.alpha = al[l], .beta = be[l]};
 				if (filter(ctx, &h)) {
-					*blocker = q->object[l];
+					*blocker = obj[l];
 					return true;
 				}
 			}

@@ -57,7 +57,7 @@ static inline bool wt_ray_setup(const struct ray *r, struct wt_ray *w)
 
 /* The test on vertices given as x, y, z arrays. Every step is a plain
  * IEEE operation in a fixed order (no fused multiply-add), so the vector
- * code in accel/bvh_kernels_avx2.c that repeats it lane by lane gets
+ * code in accel/bvh_ray_avx2.h that repeats it lane by lane gets
  * bit-identical answers. A hit counts for t in (tmin, tmax); alpha and
  * beta are the weights of v2 and v3 as in struct tri_hit. */
 static inline bool wt_intersect3(const struct wt_ray *w, const double *a,
