@@ -76,6 +76,11 @@ static struct srt_scene *random_scene(struct test_rng *g)
 				    NULL);
 	}
 	scene_add_mesh(s, soup(g, 400, 5), mi, NULL, NULL);
+	/* and one of float coordinates: its leaves are the BVH's float blocks */
+	struct mesh *f = soup(g, 400, 5);
+	for (size_t k = 0; k < f->nvert; k++)
+		f->pos[k] = v3((float)f->pos[k].x, (float)f->pos[k].y, (float)f->pos[k].z);
+	scene_add_mesh(s, f, mi, NULL, NULL);
 	scene_add_mesh(s, grid(24, -6, -6, 12), mi, NULL, NULL);
 	CHECK(srt_scene_commit(s, NULL));
 	return s;

@@ -1,6 +1,7 @@
 /* The packet traversal of the BVH4, written once for both kernel sets as
  * accel/bvh_traverse.h is (and included after it, with the same
- * node_hits, tri4_hits, BVH_FN and BVH_TARGET): up to BVH_PACKET_MAX
+ * node_hits, tri_leaf_hits, BVH_FN and BVH_TARGET; and, where a kernel set
+ * has one, BVH_PACKET_NODE_SIMD, its box test of several rays at once): up to BVH_PACKET_MAX
  * coherent rays walk the tree together, in the manner of Wald et al.,
  * "Interactive Rendering with Coherent Ray Tracing", Eurographics 2001,
  * over a four-wide tree. A node is entered with the mask of the rays that
@@ -125,11 +126,12 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 				}
 			}
 		} else {
-			const struct bvh_tri4 *q = &b->tris[cur & ~BVH_LEAF];
 			for (unsigned mm = m; mm; mm &= mm - 1) {
 				int i = __builtin_ctz(mm);
 				double t[BVH_WIDTH], al[BVH_WIDTH], be[BVH_WIDTH];
-				unsigned hits = tri4_hits(q, &br[i], ps->tmax[i], t, al, be);
+				const uint32_t *obj, *prim;
+				unsigned hits = tri_leaf_hits(b, cur, &br[i], ps->tmax[i], t, al, be,
+							      &obj, &prim);
 				if (!hits)
 					continue;
 				int k = -1;
@@ -138,8 +140,8 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 						k = l;
 				if (!BVH_FN(packet_take)(ps, i, t[k]))
 					continue;
-				ps->object[i] = q->object[k];
-				ps->prim[i] = q->prim[k];
+				ps->object[i] = obj[k];
+				ps->prim[i] = prim[k];
 				ps->alpha[i] = al[k];
 				ps->beta[i] = be[k];
 			}
