@@ -57,6 +57,18 @@ struct bvh_packet_state {
 	_Alignas(32) double tmax[BVH_PACKET_MAX];
 	bool same_signs; /* every active ray's direction has the first's signs,
 			    so the near and far planes are the same for all */
+	/* The conservative single-precision box test's rays (bvh_packet.c):
+	 * float_ok when every active ray shares the signs, has tmin >= 0 and
+	 * its origin and 1/direction in [2^-100, 2^100] in magnitude (0 for
+	 * the origin too); then the origin rounded up and down to floats (for
+	 * the near planes: towards the box, the far: away), 1/direction
+	 * rounded to nearest, tmin rounded down and tmax up. */
+	bool float_ok;
+	_Alignas(32) float fo_near[3][BVH_PACKET_MAX];
+	_Alignas(32) float fo_far[3][BVH_PACKET_MAX];
+	_Alignas(32) float finv[3][BVH_PACKET_MAX];
+	_Alignas(32) float ftmin[BVH_PACKET_MAX];
+	_Alignas(32) float ftmax[BVH_PACKET_MAX];
 	double t[BVH_PACKET_MAX], alpha[BVH_PACKET_MAX], beta[BVH_PACKET_MAX];
 	uint32_t object[BVH_PACKET_MAX], prim[BVH_PACKET_MAX];
 	unsigned found, tie; /* bit masks over the rays */
@@ -73,6 +85,30 @@ static inline double bvh_next_up(double t)
 	u = t > 0.0 ? u + 1 : u - 1;
 	memcpy(&t, &u, sizeof t);
 	return t;
+}
+
+/* The float next above f (f not NaN, not +inf), by its bit pattern. */
+static inline float bvh_float_next_up(float f)
+{
+	if (f == 0.0f)
+		return FLT_TRUE_MIN;
+	uint32_t u;
+	memcpy(&u, &f, sizeof u);
+	u = f > 0.0f ? u + 1 : u - 1;
+	memcpy(&f, &u, sizeof f);
+	return f;
+}
+
+/* x rounded up, and down, to a float (+-inf beyond float's range). */
+static inline float bvh_float_up(double x)
+{
+	float f = (float)x;
+	return (double)f < x ? bvh_float_next_up(f) : f;
+}
+
+static inline float bvh_float_down(double x)
+{
+	return -bvh_float_up(-x);
 }
 
 /* The closest hit of a generic leaf's primitive over (tmin, tmax)

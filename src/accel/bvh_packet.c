@@ -3,6 +3,36 @@
  * share, which go alone (accel/bvh_packet_traverse.h says why). */
 #include "accel/bvh_kernels.h"
 
+/* The single-precision rays of the conservative box test
+ * (bvh_ray_avx2.h's packet_group_hits_float argues the bounds), or
+ * float_ok false when a ray lies outside the range where they hold. */
+static void packet_float_setup(struct bvh_packet_state *ps, const struct bvh_ray *br,
+			       unsigned active, int first)
+{
+	ps->float_ok = ps->same_signs;
+	for (int i = 0; i < BVH_PACKET_MAX; i++) {
+		for (int a = 0; a < 3; a++)
+			ps->fo_near[a][i] = ps->fo_far[a][i] = ps->finv[a][i] = 0.0f;
+		ps->ftmin[i] = ps->ftmax[i] = 0.0f;
+		if (!(active >> i & 1u))
+			continue;
+		if (!(ps->tmin[i] >= 0.0))
+			ps->float_ok = false;
+		for (int a = 0; a < 3; a++) {
+			double o = br[i].org[a], inv = br[i].inv[a];
+			if (!(fabs(o) <= 0x1p100 && fabs(inv) <= 0x1p100 && fabs(inv) >= 0x1p-100))
+				ps->float_ok = false;
+			/* towards the box for its near planes, away for its far */
+			bool up = !signbit(br[first].inv[a]);
+			ps->fo_near[a][i] = up ? bvh_float_up(o) : bvh_float_down(o);
+			ps->fo_far[a][i] = up ? bvh_float_down(o) : bvh_float_up(o);
+			ps->finv[a][i] = (float)inv;
+		}
+		ps->ftmin[i] = bvh_float_down(ps->tmin[i]);
+		ps->ftmax[i] = bvh_float_up(ps->tmax[i]);
+	}
+}
+
 unsigned bvh_intersect_packet(const struct bvh *b, const struct shape *shapes,
 			      struct ray *r, struct hit *h, int n)
 {
@@ -33,6 +63,7 @@ unsigned bvh_intersect_packet(const struct bvh *b, const struct shape *shapes,
 	}
 	if (!active)
 		return 0;
+	packet_float_setup(&ps, br, active, first);
 	ps.found = 0;
 	ps.tie = 0;
 #ifdef BVH_HAVE_AVX2
