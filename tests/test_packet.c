@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "accel/bvh.h"
+#include "accel/bvh_kernels.h"
 #include "render/query.h"
 #include "scene/scene_impl.h"
 #include "sewerrt/sewerrt.h"
@@ -312,7 +313,94 @@ static void packets_change_no_pixel(void)
 	srt_scene_destroy(s);
 }
 
+/* A coordinate of a box plane: x rounded to a float down, up or to
+ * nearest (a plane exactly through a ray's point, as near as floats go). */
+static float plane_at(double x, int how)
+{
+	return how == 0 ? bvh_float_down(x) : how == 1 ? bvh_float_up(x) : (float)x;
+}
+
+/* The AVX2 packet box test (single precision when the rays allow it)
+ * passes every box the portable one (each ray's double test) passes:
+ * boxes around points of the rays at every magnitude, flat ones through
+ * them, boxes whose planes sit on the rays' points, empty lanes; and
+ * equals it for rays outside the single-precision range. */
+static void packet_box_test_is_conservative(void)
+{
+	if (!bvh_simd_available()) {
+		printf("  skip: no AVX2 on this machine (the portable box test ran everywhere)\n");
+		return;
+	}
+	struct test_rng g = {2026};
+	struct bvh b = {.nnodes = 1};
+	long double_hits = 0, float_extra = 0, culled = 0, tests = 0, float_packets = 0;
+	for (int trial = 0; trial < 20000; trial++) {
+		double mag = pow(10.0, -3 + 7 * test_rand(&g));
+		struct vec3 o = v3_scale(random_in_box(&g, 1), mag);
+		struct vec3 d = random_in_box(&g, 1);
+		struct ray r[BVH_PACKET_MAX];
+		int n = 1 + (int)(test_rand(&g) * BVH_PACKET_MAX);
+		for (int i = 0; i < n; i++) {
+			struct vec3 di = v3_add(d, random_in_box(&g, trial % 3 == 0 ? 0.001 : 0.05));
+			struct vec3 oi = trial % 2 ? o : v3_add(o, v3_scale(random_in_box(&g, 1),
+									     mag * 1e-3));
+			r[i] = (struct ray){oi, di, 0.0, INFINITY};
+			if (trial % 7 == 0)
+				r[i].tmax = mag * 3 * test_rand(&g);
+			if (trial % 11 == 0)
+				r[i].tmin = -mag * test_rand(&g); /* outside the float range */
+		}
+		struct bvh_ray br[BVH_PACKET_MAX];
+		struct bvh_packet_state ps;
+		unsigned active = bvh_packet_setup(&b, r, n, br, &ps);
+		if (!active)
+			continue;
+		float_packets += ps.float_ok;
+		struct bvh_node node;
+		memset(&node, 0, sizeof node);
+		node.nchild = BVH_WIDTH;
+		for (int k = 0; k < BVH_WIDTH; k++) {
+			int i = (int)(test_rand(&g) * n);
+			double t = mag * 2 * test_rand(&g);
+			double p[3] = {r[i].origin.x + t * r[i].dir.x, r[i].origin.y + t * r[i].dir.y,
+				       r[i].origin.z + t * r[i].dir.z};
+			int kind = (int)(test_rand(&g) * 4);
+			for (int a = 0; a < 3; a++) {
+				double w = kind == 0 ? mag * 0.1 * test_rand(&g) : 0.0;
+				if (kind == 3) { /* an empty lane */
+					node.lo[a][k] = INFINITY;
+					node.hi[a][k] = -INFINITY;
+				} else if (kind == 2) { /* planes on the point, either way */
+					node.lo[a][k] = plane_at(p[a], (int)(test_rand(&g) * 3));
+					node.hi[a][k] = plane_at(p[a], (int)(test_rand(&g) * 3));
+				} else {
+					node.lo[a][k] = plane_at(p[a] - w, 0);
+					node.hi[a][k] = plane_at(p[a] + w, kind == 1 ? 2 : 1);
+				}
+			}
+		}
+		unsigned cs[BVH_WIDTH], cv[BVH_WIDTH];
+		bvh_packet_node_scalar(&node, br, &ps, active, cs);
+		bvh_packet_node_avx2(&node, br, &ps, active, cv);
+		for (int k = 0; k < BVH_WIDTH; k++) {
+			double_hits += __builtin_popcount(cs[k]);
+			culled += __builtin_popcount(active & ~cs[k]);
+			float_extra += __builtin_popcount(cv[k] & ~cs[k]);
+			tests += __builtin_popcount(active);
+			CHECK((cs[k] & ~cv[k]) == 0); /* never culls what the double passes */
+			if (!ps.float_ok)
+				CHECK(cs[k] == cv[k]);
+		}
+	}
+	printf("  %ld ray-box tests (%ld packets in single precision): %ld pass the double "
+	       "test, %ld fail it, %ld of those pass the float test\n",
+	       tests, float_packets, double_hits, culled, float_extra);
+	CHECK(double_hits > tests / 8 && culled > tests / 8);
+	CHECK(float_packets > 10000);
+}
+
 const struct test_case tests_packet[] = {
+	{"packet_box_test_is_conservative", packet_box_test_is_conservative},
 	{"packet_matches_single_rays", packet_matches_single_rays},
 	{"ties_go_as_the_single_ray_decides", ties_go_as_the_single_ray_decides},
 	{"packets_change_no_pixel", packets_change_no_pixel},

@@ -121,6 +121,15 @@ bool bvh_closest_scalar(const struct bvh *b, const struct shape *shapes,
 bool bvh_anyhit_scalar(const struct bvh *b, const struct shape *shapes,
 		       const struct bvh_ray *br, hit_filter filter, void *ctx,
 		       uint32_t *blocker);
+/* The packet's rays r[0 .. n-1] set up into br and ps (accel/bvh_packet.c);
+ * the mask of those that can hit anything. */
+unsigned bvh_packet_setup(const struct bvh *b, struct ray *r, int n, struct bvh_ray *br,
+			  struct bvh_packet_state *ps);
+/* The packet's box test of one node as its traversal makes it, for the
+ * tests (tests/test_packet.c): cm[k] the rays of m sent to child k. */
+void bvh_packet_node_scalar(const struct bvh_node *n, const struct bvh_ray *br,
+			    const struct bvh_packet_state *ps, unsigned m,
+			    unsigned cm[BVH_WIDTH]);
 void bvh_closest_packet_scalar(const struct bvh *b, const struct shape *shapes,
 			       const struct bvh_ray *br, unsigned active,
 			       struct bvh_packet_state *ps);
@@ -131,6 +140,8 @@ bool bvh_closest_avx2(const struct bvh *b, const struct shape *shapes,
 bool bvh_anyhit_avx2(const struct bvh *b, const struct shape *shapes,
 		     const struct bvh_ray *br, hit_filter filter, void *ctx,
 		     uint32_t *blocker);
+void bvh_packet_node_avx2(const struct bvh_node *n, const struct bvh_ray *br,
+			  const struct bvh_packet_state *ps, unsigned m, unsigned cm[BVH_WIDTH]);
 void bvh_closest_packet_avx2(const struct bvh *b, const struct shape *shapes,
 			     const struct bvh_ray *br, unsigned active,
 			     struct bvh_packet_state *ps);

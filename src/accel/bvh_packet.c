@@ -4,7 +4,7 @@
 #include "accel/bvh_kernels.h"
 
 /* The single-precision rays of the conservative box test
- * (bvh_ray_avx2.h's packet_group_hits_float argues the bounds), or
+ * (bvh_kernels_avx2.c's packet_group_hits_float argues the bounds), or
  * float_ok false when a ray lies outside the range where they hold. */
 static void packet_float_setup(struct bvh_packet_state *ps, const struct bvh_ray *br,
 			       unsigned active, int first)
@@ -33,39 +33,47 @@ static void packet_float_setup(struct bvh_packet_state *ps, const struct bvh_ray
 	}
 }
 
+unsigned bvh_packet_setup(const struct bvh *b, struct ray *r, int n, struct bvh_ray *br,
+			  struct bvh_packet_state *ps)
+{
+	unsigned active = 0;
+	int first = -1;
+	ps->same_signs = true;
+	for (int i = 0; i < BVH_PACKET_MAX; i++) {
+		for (int a = 0; a < 3; a++)
+			ps->org[a][i] = ps->inv[a][i] = 0.0;
+		ps->tmin[i] = ps->tmax[i] = 0.0;
+		if (i >= n || !bvh_ray_setup(b, &r[i], &br[i]))
+			continue;
+		active |= 1u << i;
+		for (int a = 0; a < 3; a++) {
+			ps->org[a][i] = br[i].org[a];
+			ps->inv[a][i] = br[i].inv[a];
+			if (first >= 0 && br[i].near_off[a] != br[first].near_off[a])
+				ps->same_signs = false;
+		}
+		ps->tmin[i] = br[i].tmin;
+		ps->tmax[i] = r[i].tmax;
+		if (first < 0)
+			first = i;
+	}
+	if (active)
+		packet_float_setup(ps, br, active, first);
+	ps->found = 0;
+	ps->tie = 0;
+	return active;
+}
+
 unsigned bvh_intersect_packet(const struct bvh *b, const struct shape *shapes,
 			      struct ray *r, struct hit *h, int n)
 {
 	struct bvh_ray br[BVH_PACKET_MAX];
 	struct bvh_packet_state ps;
-	unsigned active = 0;
 	if (b->nnodes == 0)
 		return 0;
-	int first = -1;
-	ps.same_signs = true;
-	for (int i = 0; i < BVH_PACKET_MAX; i++) {
-		for (int a = 0; a < 3; a++)
-			ps.org[a][i] = ps.inv[a][i] = 0.0;
-		ps.tmin[i] = ps.tmax[i] = 0.0;
-		if (i >= n || !bvh_ray_setup(b, &r[i], &br[i]))
-			continue;
-		active |= 1u << i;
-		for (int a = 0; a < 3; a++) {
-			ps.org[a][i] = br[i].org[a];
-			ps.inv[a][i] = br[i].inv[a];
-			if (first >= 0 && br[i].near_off[a] != br[first].near_off[a])
-				ps.same_signs = false;
-		}
-		ps.tmin[i] = br[i].tmin;
-		ps.tmax[i] = r[i].tmax;
-		if (first < 0)
-			first = i;
-	}
+	unsigned active = bvh_packet_setup(b, r, n, br, &ps);
 	if (!active)
 		return 0;
-	packet_float_setup(&ps, br, active, first);
-	ps.found = 0;
-	ps.tie = 0;
 #ifdef BVH_HAVE_AVX2
 	if (b->simd)
 		bvh_closest_packet_avx2(b, shapes, br, active, &ps);

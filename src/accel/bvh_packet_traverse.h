@@ -65,6 +65,30 @@ static inline unsigned BVH_FN(packet_node_by_ray)(const struct bvh_node *n,
 	return any;
 }
 
+/* The box test the traversal makes: the kernel set's own for rays that
+ * share their signs, where it has one, else ray by ray. */
+BVH_TARGET static inline void BVH_FN(packet_node)(const struct bvh_node *n,
+						  const struct bvh_ray *br,
+						  const struct bvh_packet_state *ps, unsigned m,
+						  unsigned cm[BVH_WIDTH], double order[BVH_WIDTH])
+{
+#ifdef BVH_PACKET_NODE_SIMD
+	if (ps->same_signs) {
+		BVH_PACKET_NODE_SIMD(n, br, ps, m, cm, order);
+		return;
+	}
+#endif
+	BVH_FN(packet_node_by_ray)(n, br, ps, m, cm, order);
+}
+
+BVH_TARGET void BVH_FN(bvh_packet_node)(const struct bvh_node *n, const struct bvh_ray *br,
+					const struct bvh_packet_state *ps, unsigned m,
+					unsigned cm[BVH_WIDTH])
+{
+	double order[BVH_WIDTH];
+	BVH_FN(packet_node)(n, br, ps, m, cm, order);
+}
+
 BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct shape *shapes,
 					   const struct bvh_ray *br, unsigned active,
 					   struct bvh_packet_state *ps)
@@ -81,12 +105,7 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 			const struct bvh_node *n = &b->nodes[cur];
 			unsigned cm[BVH_WIDTH];
 			double order[BVH_WIDTH];
-#ifdef BVH_PACKET_NODE_SIMD
-			if (ps->same_signs)
-				BVH_PACKET_NODE_SIMD(n, br, ps, m, cm, order);
-			else
-#endif
-				BVH_FN(packet_node_by_ray)(n, br, ps, m, cm, order);
+			BVH_FN(packet_node)(n, br, ps, m, cm, order);
 			int lane[BVH_WIDTH], nl = 0;
 			for (int k = 0; k < BVH_WIDTH; k++)
 				if (cm[k])
