@@ -317,7 +317,14 @@ static void packets_change_no_pixel(void)
  * nearest (a plane exactly through a ray's point, as near as floats go). */
 static float plane_at(double x, int how)
 {
-	return how == 0 ? bvh_float_down(x) : how == 1 ? bvh_float_up(x) : (float)x;
+	if (how == 2)
+		return (float)x;
+	float f = (float)x;
+	if (how == 0 && (double)f > x)
+		f = nextafterf(f, -INFINITY);
+	if (how == 1 && (double)f < x)
+		f = nextafterf(f, INFINITY);
+	return f;
 }
 
 /* The AVX2 packet box test (single precision when the rays allow it)

@@ -87,28 +87,18 @@ static inline double bvh_next_up(double t)
 	return t;
 }
 
-/* The float next above f (f not NaN, not +inf), by its bit pattern. */
-static inline float bvh_float_next_up(float f)
+/* A float at or above x, and one at or below (x not NaN; within float's
+ * range, else +-inf), without branches: x moved out by |x| 2^-23, more
+ * than half a float's ulp at x, and 2^-140 for zero and subnormals, then
+ * rounded to nearest, which comes back by at most half an ulp. */
+static inline float bvh_float_above(double x)
 {
-	if (f == 0.0f)
-		return FLT_TRUE_MIN;
-	uint32_t u;
-	memcpy(&u, &f, sizeof u);
-	u = f > 0.0f ? u + 1 : u - 1;
-	memcpy(&f, &u, sizeof f);
-	return f;
+	return (float)(x + (fabs(x) * 0x1p-23 + 0x1p-140));
 }
 
-/* x rounded up, and down, to a float (+-inf beyond float's range). */
-static inline float bvh_float_up(double x)
+static inline float bvh_float_below(double x)
 {
-	float f = (float)x;
-	return (double)f < x ? bvh_float_next_up(f) : f;
-}
-
-static inline float bvh_float_down(double x)
-{
-	return -bvh_float_up(-x);
+	return (float)(x - (fabs(x) * 0x1p-23 + 0x1p-140));
 }
 
 /* The closest hit of a generic leaf's primitive over (tmin, tmax)

@@ -33,7 +33,7 @@ static inline bool BVH_FN(packet_take)(struct bvh_packet_state *ps, int i, doubl
 	ps->found |= bit;
 	ps->t[i] = t;
 	ps->tmax[i] = bvh_next_up(t);
-	ps->ftmax[i] = bvh_float_up(ps->tmax[i]);
+	ps->ftmax[i] = bvh_float_above(ps->tmax[i]);
 	return true;
 }
 
