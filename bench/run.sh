@@ -416,7 +416,20 @@ for mesh in $MESHES; do
 			fi
 		fi
 	done
+	# coherent primary rays as packets: the same rays in 4x4 pixel blocks
+	mism=$(key "$ours" packet16_mismatch)$(key "$ours" packet8_mismatch)
+	[ "$mism" = 00 ] || fail "$mesh: packets, answers" "packets of 16 / 8 differ from the single rays on $(key "$ours" packet16_mismatch) / $(key "$ours" packet8_mismatch) rays"
+	row "$mesh: primary rays as packets of 16, 1 thread (Mrays/s)" "$(key "$ours" packet16_mrays_1)" "$(e packet16_mrays_1)" "$(r packet16_mrays_1)" \
+		"4x4 pixel blocks of the 8x8 tiles, t bit for bit the single rays'; peer: rtcIntersect16, coherent context"
+	row "$mesh: primary rays as packets of 16, $NT threads (Mrays/s)" "$(key "$ours" packet16_mrays_n)" "$(e packet16_mrays_n)" "$(r packet16_mrays_n)" ""
+	row "$mesh: primary rays as packets of 8, 1 thread (Mrays/s)" "$(key "$ours" packet8_mrays_1)" "" "" "4x2 blocks (sewerrt alone)"
+	if [ $have_embree = 1 ]; then
+		agree=$(key "$theirs" packet16_agree_share)
+		awk -v a="$agree" 'BEGIN { exit !(a >= 0.9999) }' ||
+			fail "$mesh: rtcIntersect16 against rtcIntersect1" "$agree of the hits agree (>= 0.9999 required)"
+	fi
 	if [ "$mesh" = dragon ]; then
+		floor "dragon: primary packets, sewerrt / rtcIntersect16 per thread" "$(r packet16_mrays_1)" ">=" 0.8
 		missed=0
 		floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "$(r primary_mrays_1)" ">=" 0.5 && missed=1
 		floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "$(r shadow_mrays_1)" ">=" 0.5 && missed=1
@@ -431,7 +444,8 @@ case " $MESHES " in
 *)
 	floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "" ">=" 0.5
 	floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "" ">=" 0.5
-	floor "dragon: BVH build, sewerrt / Embree medium" "" "<=" 3 ;;
+	floor "dragon: BVH build, sewerrt / Embree medium" "" "<=" 3
+	floor "dragon: primary packets, sewerrt / rtcIntersect16 per thread" "" ">=" 0.8 ;;
 esac
 
 # ---- a dataset: many frames in one process ----------------------------------
