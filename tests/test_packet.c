@@ -339,7 +339,7 @@ static void packet_box_test_is_conservative(void)
 		return;
 	}
 	struct test_rng g = {2026};
-	struct bvh b = {.nnodes = 1};
+	struct bvh b = {.nnodes = 1, .simd = true};
 	long double_hits = 0, float_extra = 0, culled = 0, tests = 0, float_packets = 0;
 	for (int trial = 0; trial < 20000; trial++) {
 		double mag = pow(10.0, -3 + 7 * test_rand(&g));

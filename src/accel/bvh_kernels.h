@@ -130,6 +130,8 @@ bool bvh_closest_avx2(const struct bvh *b, const struct shape *shapes,
 bool bvh_anyhit_avx2(const struct bvh *b, const struct shape *shapes,
 		     const struct bvh_ray *br, hit_filter filter, void *ctx,
 		     uint32_t *blocker);
+void bvh_packet_float_setup_avx2(struct bvh_packet_state *ps, unsigned active, int first,
+				 int lanes);
 void bvh_packet_node_avx2(const struct bvh_node *n, const struct bvh_ray *br,
 			  const struct bvh_packet_state *ps, unsigned m, unsigned cm[BVH_WIDTH]);
 void bvh_closest_packet_avx2(const struct bvh *b, const struct shape *shapes,

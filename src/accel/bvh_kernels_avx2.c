@@ -160,6 +160,55 @@ BVH_TARGET static inline void packet_node_simd(const struct bvh_node *n,
 }
 #define BVH_PACKET_NODE_SIMD packet_node_simd
 
+/* The single-precision rays of packet_group_hits_float from the double
+ * ones, four lanes at a time: the origin moved out by |o| 2^-23 + 2^-140
+ * (more than half a float's ulp at o) and rounded to nearest, so at or
+ * above o (or below), towards each plane as the bounds there need; 1/d
+ * to nearest; tmin down and tmax up the same way. float_ok as
+ * bvh_packet_setup says: every active lane's origin and 1/d within 2^100,
+ * 1/d above 2^-100, tmin >= 0 (rays must share signs too). */
+BVH_TARGET void bvh_packet_float_setup_avx2(struct bvh_packet_state *ps, unsigned active,
+					    int first, int lanes)
+{
+	const __m256d abs = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+	const __m256d ulp = _mm256_set1_pd(0x1p-23), floor_ = _mm256_set1_pd(0x1p-140);
+	const __m256d big = _mm256_set1_pd(0x1p100), small = _mm256_set1_pd(0x1p-100);
+	bool ok = ps->same_signs;
+	for (int g = 0; g < lanes / 4; g++) {
+		unsigned gm = active >> (4 * g) & 15u;
+		__m256d good = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+		for (int a = 0; a < 3; a++) {
+			__m256d o = _mm256_load_pd(ps->org[a] + 4 * g);
+			__m256d inv = _mm256_load_pd(ps->inv[a] + 4 * g);
+			__m256d ao = _mm256_and_pd(o, abs), ai = _mm256_and_pd(inv, abs);
+			__m256d off = _mm256_add_pd(_mm256_mul_pd(ao, ulp), floor_);
+			__m128 above = _mm256_cvtpd_ps(_mm256_add_pd(o, off));
+			__m128 below = _mm256_cvtpd_ps(_mm256_sub_pd(o, off));
+			/* inv >= 0: the near planes are the lo ones, the origin goes up */
+			bool up = !signbit(ps->inv[a][first]);
+			_mm_store_ps(ps->fo_near[a] + 4 * g, up ? above : below);
+			_mm_store_ps(ps->fo_far[a] + 4 * g, up ? below : above);
+			_mm_store_ps(ps->finv[a] + 4 * g, _mm256_cvtpd_ps(inv));
+			good = _mm256_and_pd(good, _mm256_cmp_pd(ao, big, _CMP_LE_OQ));
+			good = _mm256_and_pd(good, _mm256_cmp_pd(ai, big, _CMP_LE_OQ));
+			good = _mm256_and_pd(good, _mm256_cmp_pd(ai, small, _CMP_GE_OQ));
+		}
+		__m256d tmin = _mm256_load_pd(ps->tmin + 4 * g), tmax = _mm256_load_pd(ps->tmax + 4 * g);
+		good = _mm256_and_pd(good, _mm256_cmp_pd(tmin, _mm256_setzero_pd(), _CMP_GE_OQ));
+		_mm_store_ps(ps->ftmin + 4 * g,
+			     _mm256_cvtpd_ps(_mm256_sub_pd(
+				     tmin, _mm256_add_pd(_mm256_mul_pd(_mm256_and_pd(tmin, abs), ulp),
+							 floor_))));
+		_mm_store_ps(ps->ftmax + 4 * g,
+			     _mm256_cvtpd_ps(_mm256_add_pd(
+				     tmax, _mm256_add_pd(_mm256_mul_pd(_mm256_and_pd(tmax, abs), ulp),
+							 floor_))));
+		if (((unsigned)_mm256_movemask_pd(good) & gm) != gm)
+			ok = false;
+	}
+	ps->float_ok = ok;
+}
+
 #define BVH_FN(name) name##_avx2
 #include "accel/bvh_traverse.h"
 #include "accel/bvh_packet_traverse.h"

@@ -3,58 +3,44 @@
  * share, which go alone (accel/bvh_packet_traverse.h says why). */
 #include "accel/bvh_kernels.h"
 
-/* The packet's rays in both precisions. The single-precision rays of the
- * conservative box test (bvh_kernels_avx2.c's packet_group_hits_float
- * argues its bounds) need float_ok: every active ray with the first's
- * signs, tmin >= 0, origin and 1/direction within 2^100 in magnitude and
- * 1/direction above 2^-100; else the box test stays in double. */
+/* The packet's rays: each ray's own set-up (bvh_ray_setup, which the
+ * leaves' exact tests take), and structure-of-arrays copies for the box
+ * tests of several rays at once; with the AVX2 kernels, the rays in
+ * single precision for the conservative box test too
+ * (bvh_packet_float_setup_avx2: float_ok when it may run). */
 unsigned bvh_packet_setup(const struct bvh *b, struct ray *r, int n, struct bvh_ray *br,
 			  struct bvh_packet_state *ps)
 {
 	unsigned active = 0;
 	int first = -1;
-	bool up[3] = {false, false, false};
-	ps->same_signs = ps->float_ok = true;
-	for (int i = 0; i < BVH_PACKET_MAX; i++) {
+	ps->same_signs = true;
+	ps->float_ok = false;
+	/* the box tests read whole groups of 8 lanes (4 in double) */
+	int lanes = n < BVH_PACKET_MAX - 7 ? (n + 7) & ~7 : BVH_PACKET_MAX;
+	for (int i = 0; i < lanes; i++) {
 		if (i >= n || !bvh_ray_setup(b, &r[i], &br[i])) {
 			/* lanes no ray uses: any finite values, masked out */
-			for (int a = 0; a < 3; a++) {
+			for (int a = 0; a < 3; a++)
 				ps->org[a][i] = ps->inv[a][i] = 0.0;
-				ps->fo_near[a][i] = ps->fo_far[a][i] = ps->finv[a][i] = 0.0f;
-			}
 			ps->tmin[i] = ps->tmax[i] = 0.0;
-			ps->ftmin[i] = ps->ftmax[i] = 0.0f;
 			continue;
 		}
 		active |= 1u << i;
-		if (first < 0) {
+		if (first < 0)
 			first = i;
-			for (int a = 0; a < 3; a++)
-				up[a] = !signbit(br[i].inv[a]);
-		}
 		for (int a = 0; a < 3; a++) {
-			double o = br[i].org[a], inv = br[i].inv[a];
-			ps->org[a][i] = o;
-			ps->inv[a][i] = inv;
+			ps->org[a][i] = br[i].org[a];
+			ps->inv[a][i] = br[i].inv[a];
 			if (br[i].near_off[a] != br[first].near_off[a])
 				ps->same_signs = false;
-			if (!(fabs(o) <= 0x1p100 && fabs(inv) <= 0x1p100 && fabs(inv) >= 0x1p-100))
-				ps->float_ok = false;
-			/* the origin towards the box for its near planes, away for
-			 * its far (inv >= 0: near = lo, the origin rounded up) */
-			float o_up = bvh_float_above(o), o_down = bvh_float_below(o);
-			ps->fo_near[a][i] = up[a] ? o_up : o_down;
-			ps->fo_far[a][i] = up[a] ? o_down : o_up;
-			ps->finv[a][i] = (float)inv;
 		}
 		ps->tmin[i] = br[i].tmin;
 		ps->tmax[i] = r[i].tmax;
-		if (!(ps->tmin[i] >= 0.0))
-			ps->float_ok = false;
-		ps->ftmin[i] = bvh_float_below(ps->tmin[i]);
-		ps->ftmax[i] = bvh_float_above(ps->tmax[i]);
 	}
-	ps->float_ok = ps->float_ok && ps->same_signs;
+#ifdef BVH_HAVE_AVX2
+	if (b->simd && active)
+		bvh_packet_float_setup_avx2(ps, active, first, lanes);
+#endif
 	ps->found = 0;
 	ps->tie = 0;
 	return active;
