@@ -57,12 +57,13 @@ struct bvh_packet_state {
 	_Alignas(32) double tmax[BVH_PACKET_MAX];
 	bool same_signs; /* every active ray's direction has the first's signs,
 			    so the near and far planes are the same for all */
-	/* The conservative single-precision box test's rays (bvh_packet.c):
-	 * float_ok when every active ray shares the signs, has tmin >= 0 and
-	 * its origin and 1/direction in [2^-100, 2^100] in magnitude (0 for
-	 * the origin too); then the origin rounded up and down to floats (for
-	 * the near planes: towards the box, the far: away), 1/direction
-	 * rounded to nearest, tmin rounded down and tmax up. */
+	/* The conservative single-precision box test's rays, set up with the
+	 * AVX2 kernels only (bvh_packet_float_setup_avx2): float_ok when every
+	 * active ray shares the signs, has tmin >= 0, its origin and
+	 * 1/direction within 2^100 in magnitude and 1/direction above 2^-100;
+	 * then the origin rounded to floats towards the box for the near
+	 * planes and away for the far, 1/direction to nearest, tmin down and
+	 * tmax up (kept so by packet_take). */
 	bool float_ok;
 	_Alignas(32) float fo_near[3][BVH_PACKET_MAX];
 	_Alignas(32) float fo_far[3][BVH_PACKET_MAX];

@@ -1,24 +1,28 @@
 /* The packet traversal of the BVH4, written once for both kernel sets as
  * accel/bvh_traverse.h is (and included after it, with the same
  * node_hits, tri_leaf_hits, BVH_FN and BVH_TARGET; and, where a kernel set
- * has one, BVH_PACKET_NODE_SIMD, its box test of several rays at once): up to BVH_PACKET_MAX
- * coherent rays walk the tree together, in the manner of Wald et al.,
- * "Interactive Rendering with Coherent Ray Tracing", Eurographics 2001,
- * over a four-wide tree. A node is entered with the mask of the rays that
- * hit its box; each of them tests the four children by the single-ray
- * box test (the same operations, so the same boxes pass for the same
- * bound), and a child is visited with the mask of the rays that hit it.
- * Children go near first by the entry distances of the packet's first
- * ray. At a leaf, each ray of the mask runs the single-ray leaf test.
+ * has one, BVH_PACKET_NODE_SIMD, its box test of several rays at once):
+ * up to BVH_PACKET_MAX coherent rays walk the tree together, in the
+ * manner of Wald et al., "Interactive Rendering with Coherent Ray
+ * Tracing", Eurographics 2001, over a four-wide tree. A node is entered
+ * with the mask of the rays that hit its box; each of them tests the four
+ * children, and a child is visited with the mask of the rays that pass
+ * its box. The test is each ray's single-ray box test (ray by ray, or
+ * four rays at once by the same operations), or, in the AVX2 set when the
+ * rays allow it, a single-precision test that passes every box the
+ * double one passes (bvh_kernels_avx2.c argues it). Children go near first
+ * by the entry distances of the packet's first ray. At a leaf, each ray of
+ * the mask runs the single-ray leaf test.
  *
- * Why the answers are the single-ray ones: the box test is conservative
+ * Why the answers are the single-ray ones: the box tests are conservative
  * (bvh_kernels.h), so whatever the order, every ray tests every primitive
- * it could hit before its best t; the closest hit is the minimum over
- * them, which does not depend on order, and within a triangle block the
- * lowest lane among equal t wins, as in bvh_closest. Only a tie between
- * leaves depends on the order: a ray's bound is the next double above
- * its best t (struct bvh_packet_state), so a second hit at that very t is
- * seen; the ray is then marked in tie, leaves the packet, and
+ * it could hit before its best t (and perhaps more: the exact leaf tests
+ * keep what they keep); the closest hit is the minimum over them, which
+ * does not depend on order, and within a triangle block the lowest lane
+ * among equal t wins, as in bvh_closest. Only a tie between leaves
+ * depends on the order: a ray's bound is the next double above its best
+ * t (struct bvh_packet_state), so a second hit at that very t is seen;
+ * the ray is then marked in tie, leaves the packet, and
  * accel/bvh_packet.c traces it alone. */
 
 /* One ray's candidate hit t of a leaf: better, a tie, or (never: the bound
