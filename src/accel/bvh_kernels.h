@@ -42,11 +42,15 @@ struct bvh_ray {
  * NaN range). */
 bool bvh_ray_setup(const struct bvh *b, const struct ray *r, struct bvh_ray *br);
 
+/* Two hits of a ray nearer than this, relative, are a near tie, which the
+ * single-ray query decides (accel/bvh_packet_traverse.h says why). */
+#define BVH_NEAR_TIE 0x1p-30
+
 /* What the packet traversal (accel/bvh_packet_traverse.h) keeps a ray:
  * tmax[i], the bound its leaf tests take (strict: a hit counts for t <
- * tmax[i]), is the ray's own tmax until a hit, then the next double above
- * the best t, so that a second primitive at exactly that t is seen: the
- * ray is then marked in tie and left to the single-ray query
+ * tmax[i]), is the ray's own tmax until a hit, then just above the best t
+ * widened by BVH_NEAR_TIE, so that a second primitive that near is seen:
+ * the ray is then marked in tie and left to the single-ray query
  * (accel/bvh_packet.c), whose visiting order decides ties. */
 struct bvh_packet_state {
 	/* the rays' bvh_ray fields structure-of-arrays, for box tests of

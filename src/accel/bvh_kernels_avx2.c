@@ -114,39 +114,43 @@ packet_group_hits_float(const struct bvh_node *n, const size_t near_off[3],
 BVH_TARGET static inline void packet_node_simd(const struct bvh_node *n,
 					       const struct bvh_ray *br,
 					       const struct bvh_packet_state *ps, unsigned m,
-					       unsigned cm[BVH_WIDTH], double order[BVH_WIDTH])
+					       unsigned cm[BVH_WIDTH], double order[BVH_WIDTH],
+					       float t0[BVH_WIDTH][BVH_PACKET_MAX])
 {
 	int f = __builtin_ctz(m), fg = f / 4;
 	const struct bvh_ray *r = &br[f];
 	if (ps->float_ok) {
-		float t0f[BVH_WIDTH][8];
-		int f8 = f / 8;
-		unsigned h = packet_group_hits_float(n, r->near_off, r->far_off, ps, f8, t0f) &
-			     (0x01010101u * (m >> (8 * f8) & 255u));
-		for (int k = 0; k < BVH_WIDTH; k++) {
-			order[k] = t0f[k][f % 8];
-			cm[k] = (h >> (8 * k) & 255u) << (8 * f8);
-		}
-		for (int g = f8 + 1; g < BVH_PACKET_MAX / 8; g++) {
+		for (int k = 0; k < BVH_WIDTH; k++)
+			cm[k] = 0;
+		for (int g = 0; g < BVH_PACKET_MAX / 8; g++) {
 			unsigned gm = m >> (8 * g) & 255u;
-			if (!gm)
+			float tg[BVH_WIDTH][8];
+			if (!gm) { /* no ray of the group: nothing to drop later */
+				for (int k = 0; k < BVH_WIDTH; k++)
+					_mm256_storeu_ps(t0[k] + 8 * g, _mm256_set1_ps(-INFINITY));
 				continue;
-			h = packet_group_hits_float(n, r->near_off, r->far_off, ps, g, NULL) &
-			    (0x01010101u * gm);
-			for (int k = 0; k < BVH_WIDTH; k++)
+			}
+			unsigned h = packet_group_hits_float(n, r->near_off, r->far_off, ps, g, tg) &
+				     (0x01010101u * gm);
+			for (int k = 0; k < BVH_WIDTH; k++) {
 				cm[k] |= (h >> (8 * k) & 255u) << (8 * g);
+				_mm256_storeu_ps(t0[k] + 8 * g, _mm256_loadu_ps(tg[k]));
+			}
 		}
+		for (int k = 0; k < BVH_WIDTH; k++)
+			order[k] = t0[k][f];
 		return;
 	}
+	(void)t0;
 	_Alignas(32) double nearp[3][BVH_WIDTH], farp[3][BVH_WIDTH];
 	for (int a = 0; a < 3; a++) {
 		_mm256_store_pd(nearp[a], load_plane(n, r->near_off[a]));
 		_mm256_store_pd(farp[a], load_plane(n, r->far_off[a]));
 	}
-	double t0[BVH_WIDTH][4];
-	unsigned h = packet_group_hits(nearp, farp, ps, fg, t0) & (0x1111u * (m >> (4 * fg) & 15u));
+	double tn[BVH_WIDTH][4];
+	unsigned h = packet_group_hits(nearp, farp, ps, fg, tn) & (0x1111u * (m >> (4 * fg) & 15u));
 	for (int k = 0; k < BVH_WIDTH; k++) {
-		order[k] = t0[k][f % 4];
+		order[k] = tn[k][f % 4];
 		cm[k] = (h >> (4 * k) & 15u) << (4 * fg);
 	}
 	for (int g = fg + 1; g < BVH_PACKET_MAX / 4; g++) {
@@ -159,6 +163,19 @@ BVH_TARGET static inline void packet_node_simd(const struct bvh_node *n,
 	}
 }
 #define BVH_PACKET_NODE_SIMD packet_node_simd
+
+/* The rays whose bound still admits a hit at or beyond the lower bounds
+ * t0 (a child's, from packet_group_hits_float): t0 <= tmax, rounded up. */
+BVH_TARGET static inline unsigned packet_keep(const float t0[BVH_PACKET_MAX],
+					      const struct bvh_packet_state *ps)
+{
+	unsigned lo = (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(
+		_mm256_loadu_ps(t0), _mm256_load_ps(ps->ftmax), _CMP_LE_OQ));
+	unsigned hi = (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(
+		_mm256_loadu_ps(t0 + 8), _mm256_load_ps(ps->ftmax + 8), _CMP_LE_OQ));
+	return lo | hi << 8;
+}
+#define BVH_PACKET_KEEP packet_keep
 
 /* The single-precision rays of packet_group_hits_float from the double
  * ones, four lanes at a time: the origin moved out by |o| 2^-23 + 2^-140
@@ -206,6 +223,8 @@ BVH_TARGET void bvh_packet_float_setup_avx2(struct bvh_packet_state *ps, unsigne
 		if (((unsigned)_mm256_movemask_pd(good) & gm) != gm)
 			ok = false;
 	}
+	for (int i = lanes; i < BVH_PACKET_MAX; i++) /* read by packet_keep, masked */
+		ps->ftmax[i] = 0.0f;
 	ps->float_ok = ok;
 }
 

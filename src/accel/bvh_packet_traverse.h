@@ -19,24 +19,37 @@
  * it could hit before its best t (and perhaps more: the exact leaf tests
  * keep what they keep); the closest hit is the minimum over them, which
  * does not depend on order, and within a triangle block the lowest lane
- * among equal t wins, as in bvh_closest. Only a tie between leaves
- * depends on the order: a ray's bound is the next double above its best
- * t (struct bvh_packet_state), so a second hit at that very t is seen;
- * the ray is then marked in tie, leaves the packet, and
- * accel/bvh_packet.c traces it alone. */
+ * among equal t wins, as in bvh_closest. What depends on the order is a
+ * tie between leaves, and a near one: the single ray skips a box whose
+ * entry distance (rounded) lies beyond its best so far, and a hit inside
+ * the box may come out a few ulps nearer than that entry (rounding again:
+ * a hit on a box face), which the single ray then never sees while the
+ * packet may. Both mean two hits within a few ulps of each other. So a
+ * ray's bound is its best t widened by BVH_NEAR_TIE (struct
+ * bvh_packet_state): a second hit that near, on either side, is seen, the
+ * ray is marked in tie, leaves the packet, and accel/bvh_packet.c traces
+ * it alone. (The few ulps hold while a triangle is not some 2^28 times
+ * larger than its distance from the ray's origin, where the rounding of
+ * its t could outgrow BVH_NEAR_TIE.) */
 
-/* One ray's candidate hit t of a leaf: better, a tie, or (never: the bound
- * admits no more than the best) worse. */
+/* One ray's candidate hit t of a leaf: a new best, or a near tie with the
+ * best (within BVH_NEAR_TIE of it, either side: the ray goes alone), or
+ * (never: the bound admits nothing further) worse. */
 static inline bool BVH_FN(packet_take)(struct bvh_packet_state *ps, int i, double t)
 {
 	unsigned bit = 1u << i;
-	if ((ps->found & bit) && t == ps->t[i]) {
-		ps->tie |= bit;
-		return false;
+	if (ps->found & bit) {
+		double best = ps->t[i];
+		if (fabs(t - best) <= fabs(best) * BVH_NEAR_TIE) {
+			ps->tie |= bit;
+			return false;
+		}
+		if (!(t < best))
+			return false;
 	}
 	ps->found |= bit;
 	ps->t[i] = t;
-	ps->tmax[i] = bvh_next_up(t);
+	ps->tmax[i] = bvh_next_up(t + fabs(t) * BVH_NEAR_TIE);
 	ps->ftmax[i] = bvh_float_above(ps->tmax[i]);
 	return true;
 }
@@ -71,16 +84,23 @@ static inline unsigned BVH_FN(packet_node_by_ray)(const struct bvh_node *n,
 
 /* The box test the traversal makes: the kernel set's own for rays that
  * share their signs, where it has one, else ray by ray. */
+/* With the single-precision test (ps->float_ok), t0[k][i] is also a lower
+ * bound of every hit of ray i in child k (bvh_kernels_avx2.c), kept with
+ * the child on the stack to drop the rays whose best hit is nearer by
+ * the time it is popped, as the single ray skips such boxes. */
 BVH_TARGET static inline void BVH_FN(packet_node)(const struct bvh_node *n,
 						  const struct bvh_ray *br,
 						  const struct bvh_packet_state *ps, unsigned m,
-						  unsigned cm[BVH_WIDTH], double order[BVH_WIDTH])
+						  unsigned cm[BVH_WIDTH], double order[BVH_WIDTH],
+						  float t0[BVH_WIDTH][BVH_PACKET_MAX])
 {
 #ifdef BVH_PACKET_NODE_SIMD
 	if (ps->same_signs) {
-		BVH_PACKET_NODE_SIMD(n, br, ps, m, cm, order);
+		BVH_PACKET_NODE_SIMD(n, br, ps, m, cm, order, t0);
 		return;
 	}
+#else
+	(void)t0;
 #endif
 	BVH_FN(packet_node_by_ray)(n, br, ps, m, cm, order);
 }
@@ -90,7 +110,8 @@ BVH_TARGET void BVH_FN(bvh_packet_node)(const struct bvh_node *n, const struct b
 					unsigned cm[BVH_WIDTH])
 {
 	double order[BVH_WIDTH];
-	BVH_FN(packet_node)(n, br, ps, m, cm, order);
+	float t0[BVH_WIDTH][BVH_PACKET_MAX];
+	BVH_FN(packet_node)(n, br, ps, m, cm, order, t0);
 }
 
 BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct shape *shapes,
@@ -100,6 +121,7 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 	struct {
 		uint32_t ref;
 		unsigned mask;
+		float t0[BVH_PACKET_MAX]; /* with ps->float_ok: packet_node */
 	} stack[BVH_STACK];
 	int sp = 0;
 	uint32_t cur = 0; /* the root node */
@@ -109,7 +131,8 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 			const struct bvh_node *n = &b->nodes[cur];
 			unsigned cm[BVH_WIDTH];
 			double order[BVH_WIDTH];
-			BVH_FN(packet_node)(n, br, ps, m, cm, order);
+			float t0[BVH_WIDTH][BVH_PACKET_MAX];
+			BVH_FN(packet_node)(n, br, ps, m, cm, order, t0);
 			int lane[BVH_WIDTH], nl = 0;
 			for (int k = 0; k < BVH_WIDTH; k++)
 				if (cm[k])
@@ -126,6 +149,8 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 				for (int i = nl - 1; i > 0; i--) {
 					stack[sp].ref = n->child[lane[i]];
 					stack[sp].mask = cm[lane[i]];
+					if (ps->float_ok)
+						memcpy(stack[sp].t0, t0[lane[i]], sizeof stack[sp].t0);
 					sp++;
 				}
 				cur = n->child[lane[0]];
@@ -176,6 +201,10 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 				return;
 			sp--;
 			m = stack[sp].mask & ~ps->tie;
+#ifdef BVH_PACKET_NODE_SIMD
+			if (ps->float_ok)
+				m &= BVH_PACKET_KEEP(stack[sp].t0, ps);
+#endif
 			if (m) {
 				cur = stack[sp].ref;
 				break;
