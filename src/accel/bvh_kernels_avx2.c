@@ -65,7 +65,11 @@ packet_group_hits(double nearp[3][BVH_WIDTH], double farp[3][BVH_WIDTH],
  * rounded up: t1 >= the double's t1. So t0 <= t1 whenever the double's
  * t0 <= t1. Infinite planes (empty lanes, huge boxes) give infinities of
  * the same signs as the double test's, never NaN: the operands are
- * finite. Returns 8 bits a child; t0out (may be NULL) the entry bounds. */
+ * finite. The same bounds make t0 lie below the exact entry distance
+ * (the double's 1/d is within 2^-53 of the real one), so below the t of
+ * every hit inside the box, whose own rounding is far under 2^-20
+ * (packet_keep drops rays by it). Returns 8 bits a child; t0out (may be
+ * NULL) the entry bounds. */
 BVH_TARGET static inline __attribute__((always_inline)) unsigned
 packet_group_hits_float(const struct bvh_node *n, const size_t near_off[3],
 			const size_t far_off[3], const struct bvh_packet_state *ps, int g,
