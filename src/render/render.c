@@ -60,15 +60,15 @@ static struct rgb background(const struct job *job)
 
 /* Whether the primary rays go as packets (render_block): one sample a
  * pixel without adaptive subsampling (the default), through the BVH, and
- * SEWERRT_NO_PACKETS unset (the switch the image tests compare against:
- * the images are the same bit for bit either way). */
+ * SEWERRT_NO_PACKETS unset or 0 (the switch the image tests compare
+ * against: the images are the same bit for bit either way). */
 static bool packets_pay(const struct srt_scene *scene, const struct srt_render_settings *st)
 {
 	if (st->samples > 1 || st->adaptive > 0.0 || query_mode_of(st) != QUERY_BVH ||
 	    !scene->bvh)
 		return false;
 	const char *off = getenv("SEWERRT_NO_PACKETS");
-	return !(off && *off);
+	return !(off && *off && strcmp(off, "0"));
 }
 
 /* A tent sample may fall up to a pixel beyond the image's edge, where
