@@ -96,6 +96,20 @@ static const struct ray_cone *pixel_cone(const struct camera *cam, int x, int y,
 	return cone;
 }
 
+/* A pixel's colour and whether its centre has a ray, into the image. */
+static void store_pixel(struct worker *w, int x, int y, struct rgb c, bool valid)
+{
+	const struct job *job = w->job;
+	size_t k = (size_t)y * job->cam->width + x;
+	float *px = job->img->rgb + 3 * k;
+	px[0] = (float)c.r;
+	px[1] = (float)c.g;
+	px[2] = (float)c.b;
+	job->img->mask[k] = valid;
+	w->traced += valid;
+	w->with_ray += valid;
+}
+
 /* One pixel from settings.samples samples, averaged (the tent's weights
  * are in where the samples fall). A sample that the camera gives no ray
  * sees the background; the mask tells whether the centre has a ray. */
@@ -124,26 +138,20 @@ static void render_pixel(struct worker *w, int x, int y)
 		w->primary++;
 		sum = rgb_add(sum, trace_ray(&w->tracer, &r, cp, 0, 1.0));
 	}
-	struct rgb c = rgb_scale(sum, 1.0 / ps->n);
-	size_t k = (size_t)y * cam->width + x;
-	float *px = job->img->rgb + 3 * k;
-	px[0] = (float)c.r;
-	px[1] = (float)c.g;
-	px[2] = (float)c.b;
 	struct ray centre;
 	if (ps->n > 1)
 		centre_valid = camera_generate(cam, x + 0.5, y + 0.5, 0.5, 0.5, &centre);
-	job->img->mask[k] = centre_valid;
-	w->traced += centre_valid;
-	w->with_ray += centre_valid;
+	store_pixel(w, x, y, rgb_scale(sum, 1.0 / ps->n), centre_valid);
 }
 
 /* One sample a pixel and no adaptive subsampling: the primary rays of a
  * block of pixels (PACKET_W x PACKET_H, clipped to the tile) traced as one
  * packet (scene_intersect_packet, whose hits are scene_intersect's), each
  * then shaded from its hit as render_pixel shades it. A pixel the camera
- * gives no ray stays out of the packet. The one sample is the pixel's
- * centre through the lens's centre (sampler_pixel), with no seed. */
+ * gives no ray stays out of the packet. The one sample is sampler_pixel's:
+ * the pixel's centre (offsets 0) through the lens's centre; the sums
+ * render_pixel makes (x + 0.5 + 0, 0 + colour, colour / 1) are kept, so
+ * that the bits are its bits. */
 #define PACKET_W 4
 #define PACKET_H 4
 static void render_block(struct worker *w, int bx, int by, int x1, int y1)
@@ -179,15 +187,7 @@ static void render_block(struct worker *w, int bx, int by, int x1, int y1)
 								      hits >> i & 1u ? &h[i] : NULL,
 								      cp[i], 0, 1.0));
 			}
-			struct rgb c = rgb_scale(sum, 1.0 / 1);
-			size_t k = (size_t)y * cam->width + x;
-			float *px = job->img->rgb + 3 * k;
-			px[0] = (float)c.r;
-			px[1] = (float)c.g;
-			px[2] = (float)c.b;
-			job->img->mask[k] = i >= 0;
-			w->traced += i >= 0;
-			w->with_ray += i >= 0;
+			store_pixel(w, x, y, rgb_scale(sum, 1.0 / 1), i >= 0);
 		}
 }
 
