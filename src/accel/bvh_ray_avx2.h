@@ -121,11 +121,10 @@ tri4_test(const void *q, bool single, const struct bvh_ray *r, double tmax,
 /* The triangle leaf ref (BVH_LEAF without BVH_GENERIC) against one ray
  * over (tmin, tmax): the mask of the lanes hit, their t and barycentrics
  * in t, al, be, and the block's object and prim arrays in *object, *prim. */
-BVH_TARGET static inline unsigned tri_leaf_hits(const struct bvh *b, uint32_t ref,
-						const struct bvh_ray *r, double tmax,
-						double t[BVH_WIDTH], double al[BVH_WIDTH],
-						double be[BVH_WIDTH], const uint32_t **object,
-						const uint32_t **prim)
+BVH_TARGET static inline __attribute__((always_inline)) unsigned
+tri_leaf_hits(const struct bvh *b, uint32_t ref, const struct bvh_ray *r, double tmax,
+	      double t[BVH_WIDTH], double al[BVH_WIDTH], double be[BVH_WIDTH],
+	      const uint32_t **object, const uint32_t **prim)
 {
 	if (ref & BVH_FLOAT) {
 		const struct bvh_tri4f *q = &b->trisf[ref & BVH_INDEX_MAX];
