@@ -14,6 +14,10 @@
 #include "core/big_alloc.h"
 #include "core/error.h"
 
+/* Threads a build runs at most at once: the root's four subtrees, and
+ * the fill of the references over the processors. */
+#define BVH_THREADS_MAX 16
+
 /* One build (or one subtree of a parallel build): the shapes, the shared
  * reference array, the arrays it fills. */
 struct builder {
@@ -295,18 +299,42 @@ static uint32_t build_node(struct builder *bd, const struct range *r)
 
 /* ---- the root's subtrees on threads of their own */
 
+/* Runs fn on each of the n items (elem bytes apart from items), on
+ * threads of their own but the first, which runs here (as does any
+ * whose thread cannot be had); returns when all are done. */
+static void run_all(void *(*fn)(void *), void *items, size_t elem, int n)
+{
+	pthread_t th[BVH_THREADS_MAX];
+	bool threaded[BVH_THREADS_MAX] = {false};
+	for (int k = 1; k < n; k++)
+		threaded[k] = pthread_create(&th[k], NULL, fn, (char *)items + (size_t)k * elem) == 0;
+	fn(items);
+	for (int k = 1; k < n; k++) {
+		if (threaded[k])
+			pthread_join(th[k], NULL);
+		else
+			fn((char *)items + (size_t)k * elem);
+	}
+}
+
 struct subtree {
 	struct builder bd; /* its own node and leaf arrays (bd.bvh) */
 	struct bvh part;
 	struct range r;
 	uint32_t ref;
-	pthread_t thread;
-	bool used, threaded;
+	bool used;
+	/* for merge_run: the whole tree, the offsets of the part in it, and
+	 * which of the root's children the part is */
+	struct bvh *into;
+	size_t node_off, tri_off, trif_off, prim_off;
+	int child;
 };
 
 static void *subtree_run(void *arg)
 {
 	struct subtree *st = arg;
+	if (!st->used)
+		return NULL;
 	struct bvh *p = &st->part;
 	size_t n = count(&st->r);
 	presize(p, n, n);
@@ -335,6 +363,30 @@ static uint32_t relocate(uint32_t ref, const struct offsets *o)
 }
 
 
+/* Copies one part into the whole tree at its offsets, its references
+ * moved; the parts' copies run side by side. */
+static void *merge_run(void *arg)
+{
+	struct subtree *st = arg;
+	if (!st->used)
+		return NULL;
+	const struct bvh *p = &st->part;
+	struct bvh *b = st->into;
+	struct offsets o = {st->node_off, st->tri_off, st->trif_off, st->prim_off};
+	memcpy(b->nodes + o.node, p->nodes, p->nnodes * sizeof *p->nodes);
+	if (p->ntris4)
+		memcpy(b->tris + o.tri, p->tris, p->ntris4 * sizeof *p->tris);
+	if (p->ntris4f)
+		memcpy(b->trisf + o.trif, p->trisf, p->ntris4f * sizeof *p->trisf);
+	if (p->nprims)
+		memcpy(b->prims + o.prim, p->prims, p->nprims * sizeof *p->prims);
+	for (size_t i = o.node; i < o.node + p->nnodes; i++)
+		for (uint32_t j = 0; j < b->nodes[i].nchild; j++)
+			b->nodes[i].child[j] = relocate(b->nodes[i].child[j], &o);
+	b->nodes[0].child[st->child] = relocate(st->ref, &o);
+	return NULL;
+}
+
 /* Appends the parts' arrays to b in order, their references moved. */
 static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 {
@@ -345,6 +397,12 @@ static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 			continue;
 		if (!st[k].bd.ok)
 			return false;
+		st[k].into = b;
+		st[k].child = k;
+		st[k].node_off = nodes;
+		st[k].tri_off = tris;
+		st[k].trif_off = trisf;
+		st[k].prim_off = prims;
 		nodes += st[k].part.nnodes;
 		tris += st[k].part.ntris4;
 		trisf += st[k].part.ntris4f;
@@ -361,38 +419,49 @@ static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 		b->prims = q;
 		b->cap_prims = prims;
 	}
-	for (int k = 0; k < n; k++) {
-		const struct bvh *p = &st[k].part;
-		if (!st[k].used)
-			continue;
-		struct offsets o = {b->nnodes, b->ntris4, b->ntris4f, b->nprims};
-		memcpy(b->nodes + o.node, p->nodes, p->nnodes * sizeof *p->nodes);
-		if (p->ntris4)
-			memcpy(b->tris + o.tri, p->tris, p->ntris4 * sizeof *p->tris);
-		if (p->ntris4f)
-			memcpy(b->trisf + o.trif, p->trisf, p->ntris4f * sizeof *p->trisf);
-		if (p->nprims)
-			memcpy(b->prims + o.prim, p->prims, p->nprims * sizeof *p->prims);
-		b->nnodes += p->nnodes;
-		b->ntris4 += p->ntris4;
-		b->ntris4f += p->ntris4f;
-		b->nprims += p->nprims;
-		for (size_t i = o.node; i < b->nnodes; i++)
-			for (uint32_t j = 0; j < b->nodes[i].nchild; j++)
-				b->nodes[i].child[j] = relocate(b->nodes[i].child[j], &o);
-		b->nodes[0].child[k] = relocate(st[k].ref, &o);
-	}
+	run_all(merge_run, st, sizeof *st, n);
+	b->nnodes = nodes;
+	b->ntris4 = tris;
+	b->ntris4f = trisf;
+	b->nprims = prims;
 	return true;
 }
 
-/* The root made here; its subtrees built in parallel (each child range
- * touches only its own part of refs), then appended to b. The tree is the
- * one build_node would make, laid out subtree by subtree. */
+/* One half of the root's first split, split again (unless a leaf). */
+struct half {
+	struct builder *bd;
+	struct range r, c[2];
+	int n;
+};
+
+static void *half_run(void *arg)
+{
+	struct half *h = arg;
+	h->n = 1;
+	h->c[0] = h->r;
+	if (!is_leaf(h->bd, &h->r)) {
+		sah_split(h->bd->refs, h->bd->bvh->simd, &h->r, &h->c[0], &h->c[1]);
+		h->n = 2;
+	}
+	return NULL;
+}
+
+/* The root made here: the whole split in two, each half split in two
+ * again side by side (each touches only its own part of refs), the four
+ * subtrees built in parallel, then appended to b, laid out subtree by
+ * subtree. (build_node would split the larger of the halves' halves
+ * last; splitting both halves lets the second level run in parallel.) */
 static void build_root_parallel(struct builder *bd, const struct range *all)
 {
 	struct bvh *b = bd->bvh;
+	struct half h[2] = {{.bd = bd}, {.bd = bd}};
+	sah_split(bd->refs, b->simd, all, &h[0].r, &h[1].r);
+	run_all(half_run, h, sizeof *h, 2);
 	struct range c[BVH_WIDTH];
-	int n = split_children(bd, all, c);
+	int n = 0;
+	for (int k = 0; k < 2; k++)
+		for (int j = 0; j < h[k].n; j++)
+			c[n++] = h[k].c[j];
 	size_t idx;
 	if (!alloc_node(bd, &idx))
 		return;
@@ -410,13 +479,9 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 		st[k].part.simd = b->simd;
 		st[k].bd = (struct builder){bd->shapes, bd->refs, &st[k].part, true};
 		st[k].r = c[k];
-		st[k].threaded = pthread_create(&st[k].thread, NULL, subtree_run, &st[k]) == 0;
-		if (!st[k].threaded) /* no thread to be had: build it here */
-			subtree_run(&st[k]);
 	}
-	for (int k = 0; k < n; k++)
-		if (st[k].threaded)
-			pthread_join(st[k].thread, NULL);
+	if (bd->ok)
+		run_all(subtree_run, st, sizeof *st, n);
 	if (bd->ok && !merge(bd, st, n))
 		bd->ok = false;
 	for (int k = 0; k < n; k++) {
@@ -430,6 +495,47 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 /* Threads for the subtrees: only for big scenes, where the build takes
  * long enough to pay for them. */
 #define PARALLEL_MIN 65536
+
+/* A share of the reference array to fill: refs[begin .. end), and the
+ * bounds of its boxes and centroids. */
+struct fill {
+	const struct shape *shapes;
+	size_t nshapes;
+	struct bref *refs;
+	size_t begin, end;
+	struct box box, cbox;
+};
+
+static void *fill_run(void *arg)
+{
+	struct fill *f = arg;
+	/* the shape and primitive of refs[begin] */
+	size_t i = 0, first = 0;
+	while (i < f->nshapes && first + shape_prim_count(&f->shapes[i]) <= f->begin)
+		first += shape_prim_count(&f->shapes[i++]);
+	double c[3];
+	for (size_t at = f->begin; at < f->end; i++, first = at) {
+		size_t k = shape_prim_count(&f->shapes[i]);
+		for (size_t p = at - first; p < k && at < f->end; p++) {
+			struct bref *r = &f->refs[at++];
+			r->b = prim_box(f->shapes, (uint32_t)i, (uint32_t)p);
+			r->b.lo[3] = (double)i;
+			r->b.hi[3] = (double)p;
+			centroid(&r->b, c);
+			box_grow_box(&f->box, &r->b);
+			box_grow_point(&f->cbox, c);
+		}
+	}
+	return NULL;
+}
+
+/* The threads filling the reference array: the processors, up to
+ * BVH_THREADS_MAX. */
+static int fill_threads(void)
+{
+	long n = sysconf(_SC_NPROCESSORS_ONLN);
+	return n < 1 ? 1 : n > BVH_THREADS_MAX ? BVH_THREADS_MAX : (int)n;
+}
 
 bool bvh_simd_available(void)
 {
@@ -479,19 +585,16 @@ struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_err
 		goto nomem;
 
 	struct range all = {0, n, box_empty(), box_empty(), 0};
-	size_t at = 0;
-	double c[3];
-	for (size_t i = 0; i < nshapes; i++) {
-		size_t k = shape_prim_count(&shapes[i]);
-		for (size_t p = 0; p < k; p++) {
-			struct bref *r = &bd.refs[at++];
-			r->b = prim_box(shapes, (uint32_t)i, (uint32_t)p);
-			r->b.lo[3] = (double)i;
-			r->b.hi[3] = (double)p;
-			centroid(&r->b, c);
-			box_grow_box(&all.box, &r->b);
-			box_grow_point(&all.cbox, c);
-		}
+	struct fill fill[BVH_THREADS_MAX];
+	int nfill = parallel ? fill_threads() : 1;
+	for (int k = 0; k < nfill; k++)
+		fill[k] = (struct fill){shapes, nshapes, bd.refs, n * (size_t)k / (size_t)nfill,
+					n * (size_t)(k + 1) / (size_t)nfill, box_empty(),
+					box_empty()};
+	run_all(fill_run, fill, sizeof *fill, nfill);
+	for (int k = 0; k < nfill; k++) {
+		box_grow_box(&all.box, &fill[k].box);
+		box_grow_box(&all.cbox, &fill[k].cbox);
 	}
 	if (is_leaf(&bd, &all)) { /* the root is always a node */
 		size_t idx;

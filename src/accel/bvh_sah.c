@@ -185,6 +185,77 @@ __attribute__((target("avx2"))) static void bin_refs_avx2(const struct bref *ref
 }
 #endif
 
+/* The SAH cost of splitting in's bins of axis k before bin i, for i = 1
+ * .. nb - 1 in cost[i] (INFINITY where a side is empty): area times leaf
+ * blocks on each side, the areas scaled by as. */
+static void sweep(const struct bin *bins, int nb, double as, double cost[NBINS])
+{
+	/* right[i]: cost share of bins i .. nb - 1 */
+	double right_cost[NBINS];
+	struct box acc = box_empty();
+	size_t n = 0;
+	for (int i = nb - 1; i > 0; i--) {
+		box_grow_box(&acc, &bins[i].b);
+		n += bins[i].n;
+		right_cost[i] = n ? half_area(&acc, as) * blocks(n) : -1.0;
+	}
+	acc = box_empty();
+	n = 0;
+	for (int i = 1; i < nb; i++) {
+		box_grow_box(&acc, &bins[i - 1].b);
+		n += bins[i - 1].n;
+		cost[i] = !n || right_cost[i] < 0.0
+				  ? INFINITY
+				  : half_area(&acc, as) * blocks(n) + right_cost[i];
+	}
+}
+
+#ifdef BVH_BUILD_AVX2
+/* half_area of the box lo, hi (lanes x, y, z; the fourth ignored) in
+ * registers: the same operations in the same order. */
+__attribute__((target("avx2"))) static inline double half_area_avx2(__m256d lo, __m256d hi,
+								  __m256d s)
+{
+	__m256d d = _mm256_mul_pd(_mm256_sub_pd(hi, lo), s);
+	double dx = _mm256_cvtsd_f64(d);
+	if (!(dx >= 0.0)) /* an empty box */
+		return 0.0;
+	/* (dx dy, dy dz, dz dx, 0), then (dx dy + dy dz) + dz dx */
+	__m256d e = _mm256_mul_pd(d, _mm256_permute4x64_pd(d, _MM_SHUFFLE(3, 0, 2, 1)));
+	__m128d e01 = _mm256_castpd256_pd128(e), e2 = _mm256_extractf128_pd(e, 1);
+	return _mm_cvtsd_f64(_mm_add_sd(_mm_add_sd(e01, _mm_unpackhi_pd(e01, e01)), e2));
+}
+
+/* sweep with the growing boxes in registers (the portable one keeps them
+ * in memory); the same costs bit for bit. */
+__attribute__((target("avx2"))) static void sweep_avx2(const struct bin *bins, int nb,
+						      double as, double cost[NBINS])
+{
+	double right_cost[NBINS];
+	__m256d s = _mm256_set1_pd(as);
+	__m256d inf = _mm256_set1_pd(INFINITY), ninf = _mm256_set1_pd(-INFINITY);
+	__m256d lo = inf, hi = ninf;
+	size_t n = 0;
+	for (int i = nb - 1; i > 0; i--) {
+		lo = _mm256_min_pd(_mm256_load_pd(bins[i].b.lo), lo);
+		hi = _mm256_max_pd(_mm256_load_pd(bins[i].b.hi), hi);
+		n += bins[i].n;
+		right_cost[i] = n ? half_area_avx2(lo, hi, s) * blocks(n) : -1.0;
+	}
+	lo = inf;
+	hi = ninf;
+	n = 0;
+	for (int i = 1; i < nb; i++) {
+		lo = _mm256_min_pd(_mm256_load_pd(bins[i - 1].b.lo), lo);
+		hi = _mm256_max_pd(_mm256_load_pd(bins[i - 1].b.hi), hi);
+		n += bins[i - 1].n;
+		cost[i] = !n || right_cost[i] < 0.0
+				  ? INFINITY
+				  : half_area_avx2(lo, hi, s) * blocks(n) + right_cost[i];
+	}
+}
+#endif
+
 void sah_split(struct bref *refs, bool simd, const struct range *in, struct range *l,
 	       struct range *r)
 {
@@ -219,23 +290,15 @@ void sah_split(struct bref *refs, bool simd, const struct range *in, struct rang
 	for (int k = 0; k < 3; k++) {
 		if (!use[k])
 			continue;
-		/* right[i]: cost share of bins i .. nb - 1 */
-		double right_cost[NBINS];
-		struct box acc = box_empty();
-		size_t n = 0;
-		for (int i = nb - 1; i > 0; i--) {
-			box_grow_box(&acc, &bins[k][i].b);
-			n += bins[k][i].n;
-			right_cost[i] = n ? half_area(&acc, as) * blocks(n) : -1.0;
-		}
-		acc = box_empty();
-		n = 0;
+		double costs[NBINS];
+#ifdef BVH_BUILD_AVX2
+		if (simd)
+			sweep_avx2(bins[k], nb, as, costs);
+		else
+#endif
+			sweep(bins[k], nb, as, costs);
 		for (int i = 1; i < nb; i++) {
-			box_grow_box(&acc, &bins[k][i - 1].b);
-			n += bins[k][i - 1].n;
-			if (!n || right_cost[i] < 0.0)
-				continue;
-			double cost = half_area(&acc, as) * blocks(n) + right_cost[i];
+			double cost = costs[i];
 			if (cost < best_cost) {
 				best_cost = cost;
 				best_axis = k;
