@@ -194,6 +194,25 @@ static uint32_t make_leaf(struct builder *bd, const struct range *r)
 	return BVH_LEAF | (uint32_t)b->ntris4++;
 }
 
+/* The float next to a finite f towards -inf (f > -FLT_MAX) or +inf
+ * (f < FLT_MAX): nextafterf by the bits (IEEE 754 orders a sign's
+ * floats as their bit patterns), inline, six calls a child box. */
+static float float_prev(float f)
+{
+	if (f == 0.0f)
+		return -FLT_TRUE_MIN;
+	uint32_t u;
+	memcpy(&u, &f, sizeof u);
+	u = f > 0.0f ? u - 1 : u + 1;
+	memcpy(&f, &u, sizeof f);
+	return f;
+}
+
+static float float_next(float f)
+{
+	return -float_prev(-f);
+}
+
 /* The float at or below x (-inf below float's range), and at or above. */
 static float float_down(double x)
 {
@@ -202,7 +221,7 @@ static float float_down(double x)
 	if (x >= FLT_MAX)
 		return FLT_MAX;
 	float f = (float)x;
-	return (double)f > x ? nextafterf(f, -INFINITY) : f;
+	return (double)f > x ? float_prev(f) : f;
 }
 
 static float float_up(double x)
@@ -212,7 +231,7 @@ static float float_up(double x)
 	if (x <= -FLT_MAX)
 		return -FLT_MAX;
 	float f = (float)x;
-	return (double)f < x ? nextafterf(f, INFINITY) : f;
+	return (double)f < x ? float_next(f) : f;
 }
 
 /* A child's box in lane k, widened by 2^-40 of its largest coordinate
@@ -222,9 +241,12 @@ static float float_up(double x)
  * (bvh_kernels.h). */
 static void set_child_box(struct bvh_node *n, int k, const struct box *b)
 {
-	double m = 0.0;
-	for (int a = 0; a < 3; a++)
-		m = fmax(m, fmax(fabs(b->lo[a]), fabs(b->hi[a])));
+	double m = 0.0; /* the largest magnitude (the bounds are not NaN) */
+	for (int a = 0; a < 3; a++) {
+		double l = fabs(b->lo[a]), h = fabs(b->hi[a]);
+		m = l > m ? l : m;
+		m = h > m ? h : m;
+	}
 	double pad = m * 0x1p-40;
 	for (int a = 0; a < 3; a++) {
 		n->lo[a][k] = float_down(b->lo[a] - pad);

@@ -53,11 +53,19 @@ partition_avx2(struct bref *refs, const struct range *in, int axis, size_t split
 	__m256d inf = _mm256_set1_pd(INFINITY), ninf = _mm256_set1_pd(-INFINITY);
 	__m256d llo = inf, lhi = ninf, lclo = inf, lchi = ninf;
 	__m256d rlo = inf, rhi = ninf, rclo = inf, rchi = ninf;
+	/* bin_of(c) < split, for split in 1 .. nb - 1, is !(f >= split) for
+	 * f = (c - lo) scale: f NaN or <= 0 is bin 0, and else the bin is
+	 * below split exactly when f is (the clamp to nb - 1 is at or above
+	 * split). The centroid's lane axis is bin_of's centroid, f its f. */
+	__m256d vlo = _mm256_set1_pd(lo), vsc = _mm256_set1_pd(scale);
+	__m256d vsplit = _mm256_set1_pd((double)split);
+	(void)nb;
 	while (i < j) {
 		__m256d blo = _mm256_load_pd(refs[i].b.lo), bhi = _mm256_load_pd(refs[i].b.hi);
 		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, blo), _mm256_mul_pd(half, bhi));
-		bool left = axis >= 0 ? bin_of(0.5 * refs[i].b.lo[axis] + 0.5 * refs[i].b.hi[axis],
-					      lo, scale, nb) < split
+		__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, vlo), vsc);
+		bool left = axis >= 0 ? !(_mm256_movemask_pd(_mm256_cmp_pd(f, vsplit, _CMP_GE_OQ)) >>
+					  axis & 1)
 				      : i < mid;
 		if (left) {
 			llo = _mm256_min_pd(blo, llo);
@@ -165,22 +173,27 @@ __attribute__((target("avx2"))) static void bin_refs_avx2(const struct bref *ref
 	__m256d sc = _mm256_setr_pd(use[0] ? scale[0] : 0.0, use[1] ? scale[1] : 0.0,
 				    use[2] ? scale[2] : 0.0, 0.0);
 	__m256d zero = _mm256_setzero_pd(), top = _mm256_set1_pd(nb - 1);
+	/* an axis out of use has scale 0 and fills its bin 0, which the
+	 * sweep never reads: no test of use in the loop */
 	for (size_t i = in->begin; i < in->end; i++) {
 		__m256d lo = _mm256_load_pd(refs[i].b.lo), hi = _mm256_load_pd(refs[i].b.hi);
 		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, lo), _mm256_mul_pd(half, hi));
 		__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, cmin), sc);
 		/* max(f, 0) is 0 for NaN (the second operand), as bin_of */
 		f = _mm256_min_pd(_mm256_max_pd(f, zero), top);
-		int idx[4];
-		_mm_storeu_si128((__m128i *)idx, _mm256_cvttpd_epi32(f));
-		for (int k = 0; k < 3; k++) {
-			if (!use[k])
-				continue;
-			struct bin *bn = &bins[k][idx[k]];
-			_mm256_store_pd(bn->b.lo, _mm256_min_pd(lo, _mm256_load_pd(bn->b.lo)));
-			_mm256_store_pd(bn->b.hi, _mm256_max_pd(hi, _mm256_load_pd(bn->b.hi)));
-			bn->n++;
-		}
+		__m128i idx = _mm256_cvttpd_epi32(f);
+		struct bin *b0 = &bins[0][_mm_cvtsi128_si32(idx)];
+		struct bin *b1 = &bins[1][_mm_extract_epi32(idx, 1)];
+		struct bin *b2 = &bins[2][_mm_extract_epi32(idx, 2)];
+		_mm256_store_pd(b0->b.lo, _mm256_min_pd(lo, _mm256_load_pd(b0->b.lo)));
+		_mm256_store_pd(b0->b.hi, _mm256_max_pd(hi, _mm256_load_pd(b0->b.hi)));
+		b0->n++;
+		_mm256_store_pd(b1->b.lo, _mm256_min_pd(lo, _mm256_load_pd(b1->b.lo)));
+		_mm256_store_pd(b1->b.hi, _mm256_max_pd(hi, _mm256_load_pd(b1->b.hi)));
+		b1->n++;
+		_mm256_store_pd(b2->b.lo, _mm256_min_pd(lo, _mm256_load_pd(b2->b.lo)));
+		_mm256_store_pd(b2->b.hi, _mm256_max_pd(hi, _mm256_load_pd(b2->b.hi)));
+		b2->n++;
 	}
 }
 #endif
