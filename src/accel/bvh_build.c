@@ -27,12 +27,6 @@ struct builder {
 	bool ok;
 };
 
-static struct box prim_box(const struct shape *shapes, uint32_t object, uint32_t prim)
-{
-	struct box b = box_empty();
-	shape_prim_bounds(&shapes[object], prim, b.lo, b.hi);
-	return b;
-}
 
 
 /* Grows a 32-byte aligned array to exactly cap elements. */
@@ -192,46 +186,6 @@ static uint32_t make_leaf(struct builder *bd, const struct range *r)
 	memcpy(q->object, object, sizeof object);
 	memcpy(q->prim, prim, sizeof prim);
 	return BVH_LEAF | (uint32_t)b->ntris4++;
-}
-
-/* The float next to a finite f towards -inf (f > -FLT_MAX) or +inf
- * (f < FLT_MAX): nextafterf by the bits (IEEE 754 orders a sign's
- * floats as their bit patterns), inline, six calls a child box. */
-static float float_prev(float f)
-{
-	if (f == 0.0f)
-		return -FLT_TRUE_MIN;
-	uint32_t u;
-	memcpy(&u, &f, sizeof u);
-	u = f > 0.0f ? u - 1 : u + 1;
-	memcpy(&f, &u, sizeof f);
-	return f;
-}
-
-static float float_next(float f)
-{
-	return -float_prev(-f);
-}
-
-/* The float at or below x (-inf below float's range), and at or above. */
-static float float_down(double x)
-{
-	if (!(x >= -FLT_MAX))
-		return -INFINITY;
-	if (x >= FLT_MAX)
-		return FLT_MAX;
-	float f = (float)x;
-	return (double)f > x ? float_prev(f) : f;
-}
-
-static float float_up(double x)
-{
-	if (!(x <= FLT_MAX))
-		return INFINITY;
-	if (x <= -FLT_MAX)
-		return -FLT_MAX;
-	float f = (float)x;
-	return (double)f < x ? float_next(f) : f;
 }
 
 /* A child's box in lane k, widened by 2^-40 of its largest coordinate
@@ -540,11 +494,12 @@ static void *fill_run(void *arg)
 		size_t k = shape_prim_count(&f->shapes[i]);
 		for (size_t p = at - first; p < k && at < f->end; p++) {
 			struct bref *r = &f->refs[at++];
-			r->b = prim_box(f->shapes, (uint32_t)i, (uint32_t)p);
-			r->b.lo[3] = (double)i;
-			r->b.hi[3] = (double)p;
-			centroid(&r->b, c);
-			box_grow_box(&f->box, &r->b);
+			double lo[3], hi[3];
+			shape_prim_bounds(&f->shapes[i], (uint32_t)p, lo, hi);
+			ref_set(r, lo, hi, (uint32_t)i, (uint32_t)p);
+			struct box b = ref_box(r);
+			centroid(&b, c);
+			box_grow_box(&f->box, &b);
 			box_grow_point(&f->cbox, c);
 		}
 	}

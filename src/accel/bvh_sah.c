@@ -61,7 +61,8 @@ partition_avx2(struct bref *refs, const struct range *in, int axis, size_t split
 	__m256d vsplit = _mm256_set1_pd((double)split);
 	(void)nb;
 	while (i < j) {
-		__m256d blo = _mm256_load_pd(refs[i].b.lo), bhi = _mm256_load_pd(refs[i].b.hi);
+		__m256d blo = _mm256_cvtps_pd(_mm_load_ps(refs[i].lo)),
+			bhi = _mm256_cvtps_pd(_mm_load_ps(refs[i].hi));
 		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, blo), _mm256_mul_pd(half, bhi));
 		__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, vlo), vsc);
 		bool left = axis >= 0 ? !(_mm256_movemask_pd(_mm256_cmp_pd(f, vsplit, _CMP_GE_OQ)) >>
@@ -114,10 +115,11 @@ static void partition(struct bref *refs, bool simd, const struct range *in, int 
 	l->box = r->box = l->cbox = r->cbox = box_empty();
 	double c[3];
 	while (i < j) {
-		centroid(&refs[i].b, c);
+		struct box b = ref_box(&refs[i]);
+		centroid(&b, c);
 		bool left = axis >= 0 ? bin_of(c[axis], lo, scale, nb) < split : i < mid;
 		if (left) {
-			box_grow_box(&l->box, &refs[i].b);
+			box_grow_box(&l->box, &b);
 			box_grow_point(&l->cbox, c);
 			i++;
 		} else {
@@ -125,7 +127,7 @@ static void partition(struct bref *refs, bool simd, const struct range *in, int 
 			struct bref t = refs[i];
 			refs[i] = refs[j];
 			refs[j] = t;
-			box_grow_box(&r->box, &refs[j].b);
+			box_grow_box(&r->box, &b);
 			box_grow_point(&r->cbox, c);
 		}
 	}
@@ -146,7 +148,8 @@ static void bin_refs(const struct bref *refs, const struct range *in, const doub
 {
 	double c[3];
 	for (size_t i = in->begin; i < in->end; i++) {
-		const struct box *b = &refs[i].b;
+		struct box rb = ref_box(&refs[i]);
+		const struct box *b = &rb;
 		centroid(b, c);
 		for (int k = 0; k < 3; k++) {
 			if (!use[k])
@@ -176,7 +179,8 @@ __attribute__((target("avx2"))) static void bin_refs_avx2(const struct bref *ref
 	/* an axis out of use has scale 0 and fills its bin 0, which the
 	 * sweep never reads: no test of use in the loop */
 	for (size_t i = in->begin; i < in->end; i++) {
-		__m256d lo = _mm256_load_pd(refs[i].b.lo), hi = _mm256_load_pd(refs[i].b.hi);
+		__m256d lo = _mm256_cvtps_pd(_mm_load_ps(refs[i].lo)),
+			hi = _mm256_cvtps_pd(_mm_load_ps(refs[i].hi));
 		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, lo), _mm256_mul_pd(half, hi));
 		__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, cmin), sc);
 		/* max(f, 0) is 0 for NaN (the second operand), as bin_of */

@@ -4,31 +4,94 @@
 #ifndef SRT_ACCEL_BVH_SAH_H
 #define SRT_ACCEL_BVH_SAH_H
 
+#include <float.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 /* Four lanes, the last unused, so that one AVX2 register holds a corner. */
 struct box {
 	_Alignas(32) double lo[4], hi[4];
 };
 
-/* A primitive while building: its box, and who it is in the spare lanes
- * (object in lo[3], prim in hi[3]; integers below 2^32 are exact doubles),
- * which keeps a reference at two vector loads. */
+/* A primitive while building: its box in single precision, rounded
+ * outwards from the primitive's own bounds, and who it is in the spare
+ * lanes (object's bits in lo[3], prim's in hi[3]: below 2^28, so as floats
+ * small positive numbers, never NaN). 32 bytes, two SSE loads widened to
+ * double: half the memory the binning and partition of double boxes
+ * stream through (they were 35% of the dragon's build). The boxes of
+ * ranges and nodes are unions of these, so they stay conservative; and a
+ * node's box is rounded to float anyway (bvh.h). */
 struct bref {
-	struct box b;
+	_Alignas(32) float lo[4], hi[4];
 };
 
 static inline uint32_t ref_object(const struct bref *r)
 {
-	return (uint32_t)r->b.lo[3];
+	uint32_t u;
+	memcpy(&u, &r->lo[3], sizeof u);
+	return u;
 }
 
 static inline uint32_t ref_prim(const struct bref *r)
 {
-	return (uint32_t)r->b.hi[3];
+	uint32_t u;
+	memcpy(&u, &r->hi[3], sizeof u);
+	return u;
+}
+
+/* The float next to a finite f towards -inf (f > -FLT_MAX) or +inf
+ * (f < FLT_MAX): nextafterf by the bits (IEEE 754 orders a sign's
+ * floats as their bit patterns), inline. */
+static inline float float_prev(float f)
+{
+	if (f == 0.0f)
+		return -FLT_TRUE_MIN;
+	uint32_t u;
+	memcpy(&u, &f, sizeof u);
+	u = f > 0.0f ? u - 1 : u + 1;
+	memcpy(&f, &u, sizeof f);
+	return f;
+}
+
+static inline float float_next(float f)
+{
+	return -float_prev(-f);
+}
+
+/* The float at or below x (-inf below float's range), and at or above. */
+static inline float float_down(double x)
+{
+	if (!(x >= -FLT_MAX))
+		return -INFINITY;
+	if (x >= FLT_MAX)
+		return FLT_MAX;
+	float f = (float)x;
+	return (double)f > x ? float_prev(f) : f;
+}
+
+static inline float float_up(double x)
+{
+	if (!(x <= FLT_MAX))
+		return INFINITY;
+	if (x <= -FLT_MAX)
+		return -FLT_MAX;
+	float f = (float)x;
+	return (double)f < x ? float_next(f) : f;
+}
+
+/* The reference of primitive prim of object, its box b rounded outwards. */
+static inline void ref_set(struct bref *r, const double lo[3], const double hi[3],
+			   uint32_t object, uint32_t prim)
+{
+	for (int k = 0; k < 3; k++) {
+		r->lo[k] = float_down(lo[k]);
+		r->hi[k] = float_up(hi[k]);
+	}
+	memcpy(&r->lo[3], &object, sizeof object);
+	memcpy(&r->hi[3], &prim, sizeof prim);
 }
 
 struct range {
@@ -58,6 +121,17 @@ static inline void box_grow_box(struct box *b, const struct box *o)
 		b->lo[k] = o->lo[k] < b->lo[k] ? o->lo[k] : b->lo[k];
 		b->hi[k] = o->hi[k] > b->hi[k] ? o->hi[k] : b->hi[k];
 	}
+}
+
+/* A reference's box in double (exactly; the fourth lanes meaningless). */
+static inline struct box ref_box(const struct bref *r)
+{
+	struct box b;
+	for (int k = 0; k < 4; k++) {
+		b.lo[k] = r->lo[k];
+		b.hi[k] = r->hi[k];
+	}
+	return b;
 }
 
 static inline void centroid(const struct box *b, double c[3])
