@@ -23,6 +23,7 @@
 struct builder {
 	const struct shape *shapes;
 	struct bref *refs;
+	size_t end; /* the end of this build's share of refs */
 	struct bvh *bvh;
 	bool ok;
 };
@@ -138,10 +139,31 @@ static uint32_t make_leaf(struct builder *bd, const struct range *r)
 		return BVH_LEAF | BVH_GENERIC | (uint32_t)first << 2 |
 		       (uint32_t)(count(r) - 1);
 	}
+	/* Leaves come depth first, over consecutive ranges of refs: the
+	 * index rows of the next few references' triangles are fetched now,
+	 * for the leaves after this one. The mesh's rows and vertices are in
+	 * file order, the references in space: these loads missed the cache
+	 * (three quarters of make_leaf's time, one after the other). */
+	for (size_t i = r->end; i < r->end + 2 * BVH_WIDTH && i < bd->end; i++) {
+		const struct shape *sh = &shapes[ref_object(&bd->refs[i])];
+		if (shape_has_triangles(sh))
+			__builtin_prefetch(sh->w.mesh->tri[ref_prim(&bd->refs[i])]);
+	}
 	/* the block in double first; kept in float when that is exact */
 	double v[3][3][BVH_WIDTH];
 	uint32_t object[BVH_WIDTH], prim[BVH_WIDTH];
 	bool exact = true;
+	struct vec3 p[BVH_WIDTH][3];
+	/* all four triangles' corners fetched before any is used, so that
+	 * their loads overlap */
+	for (int lane = 0; lane < BVH_WIDTH; lane++) {
+		size_t i = r->begin + (size_t)lane;
+		if (i >= r->end)
+			continue;
+		object[lane] = ref_object(&bd->refs[i]);
+		prim[lane] = ref_prim(&bd->refs[i]);
+		shape_triangle(&shapes[object[lane]], prim[lane], p[lane]);
+	}
 	for (int lane = 0; lane < BVH_WIDTH; lane++) {
 		size_t i = r->begin + (size_t)lane;
 		if (i >= r->end) {
@@ -150,14 +172,11 @@ static uint32_t make_leaf(struct builder *bd, const struct range *r)
 			object[lane] = prim[lane] = UINT32_MAX;
 			continue;
 		}
-		object[lane] = ref_object(&bd->refs[i]);
-		prim[lane] = ref_prim(&bd->refs[i]);
-		struct vec3 p[3];
-		shape_triangle(&shapes[object[lane]], prim[lane], p);
 		for (int k = 0; k < 3; k++) {
-			v[k][0][lane] = p[k].x;
-			v[k][1][lane] = p[k].y;
-			v[k][2][lane] = p[k].z;
+			struct vec3 *pk = &p[lane][k];
+			v[k][0][lane] = pk->x;
+			v[k][1][lane] = pk->y;
+			v[k][2][lane] = pk->z;
 			for (int a = 0; a < 3; a++)
 				exact &= bvh_float_exact(v[k][a][lane]);
 		}
@@ -453,7 +472,7 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 		}
 		st[k].used = true;
 		st[k].part.simd = b->simd;
-		st[k].bd = (struct builder){bd->shapes, bd->refs, &st[k].part, true};
+		st[k].bd = (struct builder){bd->shapes, bd->refs, c[k].end, &st[k].part, true};
 		st[k].r = c[k];
 	}
 	if (bd->ok)
@@ -527,7 +546,7 @@ bool bvh_simd_available(void)
 struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_error *err)
 {
 	struct bvh *b = calloc(1, sizeof *b);
-	struct builder bd = {shapes, NULL, b, true};
+	struct builder bd = {shapes, NULL, 0, b, true};
 	if (!b)
 		goto nomem;
 	const char *no_simd = getenv("SEWERRT_NO_SIMD");
@@ -547,6 +566,7 @@ struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_err
 		}
 	}
 	b->nprimitives = n;
+	bd.end = n;
 	if (n == 0)
 		return b;
 	bd.refs = big_alloc(n * sizeof *bd.refs);
