@@ -1,9 +1,10 @@
 /* The inside of the BVH queries: the per-ray data the traversal kernels
  * share, the scalar piece both kernel sets call (generic leaves), and the
- * two kernel sets themselves: portable
- * (bvh_kernels_scalar.c) and AVX2 (bvh_kernels_avx2.c). Both walk the
- * tree in the same order and do the same IEEE operations in the same
- * order, so they give bit-identical answers (tests/test_bvh.c checks). */
+ * two kernel sets themselves: portable (bvh_kernels_scalar.c over the
+ * one-ray tests of bvh_ray_scalar.h) and AVX2 (bvh_kernels_avx2.c over
+ * bvh_ray_avx2.h). Both walk the tree in the same order and do the same
+ * IEEE operations in the same order, so they give bit-identical answers
+ * (tests/test_bvh.c checks). */
 #ifndef SRT_ACCEL_BVH_KERNELS_H
 #define SRT_ACCEL_BVH_KERNELS_H
 
