@@ -1,5 +1,7 @@
 /* Image tests: analytic scenes checked numerically, thread-count
  * independence, and the default scene against a committed reference. */
+#include <float.h>
+#include <math.h>
 #include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -747,6 +749,52 @@ static void srgb_levels_match_the_transfer_function(void)
 	CHECK(image_srgb8(0.0031308) == 10); /* 12.92 * 0.0031308 * 255 = 10.3 */
 }
 
+/* The frame's encoder reads floats by their bits (image_srgb8_encode):
+ * it must give image_srgb8's level for every float. Checked on the 64
+ * floats either side of each of the 255 level thresholds (where a wrong
+ * rounding of a threshold to float would show), on seeded values, and on
+ * the ends: zeros, negatives, NaN, infinities, subnormals, 2^-14 and 1. */
+static void srgb_frame_encoder_matches_the_levels(void)
+{
+	enum { NEAR = 64, RANDOM = 100000 };
+	static float in[255 * 2 * NEAR + RANDOM + 16];
+	size_t n = 0;
+	for (int k = 1; k < 256; k++) {
+		/* the threshold: the first double of level k, by bisection */
+		double lo = 0.0, hi = 1.0;
+		for (int it = 0; it < 64; it++) {
+			double mid = 0.5 * (lo + hi);
+			if (image_srgb8(mid) >= k)
+				hi = mid;
+			else
+				lo = mid;
+		}
+		float f = (float)hi;
+		for (int j = 0; j < NEAR; j++)
+			f = nextafterf(f, 0.0f);
+		for (int j = 0; j < 2 * NEAR; j++, f = nextafterf(f, 2.0f))
+			in[n++] = f;
+	}
+	struct test_rng r = {2027};
+	for (int k = 0; k < RANDOM; k++) {
+		double u = test_rand(&r);
+		in[n++] = (float)(k % 2 ? u * u * u * 1.5 : u);
+	}
+	const float ends[] = {0.0f, -0.0f, -1.0f, NAN, -NAN, INFINITY, -INFINITY, 1e-40f,
+			      0x1p-14f, nextafterf(0x1p-14f, 0.0f), 1.0f,
+			      nextafterf(1.0f, 0.0f), 7.0f, FLT_MAX, 0.0031308f, 0.5f};
+	for (size_t k = 0; k < sizeof ends / sizeof *ends; k++)
+		in[n++] = ends[k];
+	static uint8_t out[sizeof in / sizeof *in];
+	image_srgb8_encode(in, out, n);
+	int bad = 0;
+	for (size_t k = 0; k < n; k++)
+		bad += out[k] != image_srgb8(in[k]);
+	CHECK(bad == 0);
+	CHECK(out[n - 16] == 0 && out[n - 13] == 0 && out[n - 11] == 255 && out[n - 6] == 255);
+	CHECK(out[n - 1] == 188 && out[n - 2] == 10);
+}
+
 /* srt_render takes the camera handle, made for the settings' size; the
  * camera writes its own file, in one all-or-nothing set with the image's. */
 static void the_camera_renders_and_writes_itself(void)
@@ -800,6 +848,7 @@ const struct test_case tests_render[] = {
 	{"tiles_spread_over_renders_are_one_render", tiles_spread_over_renders_are_one_render},
 	{"the_camera_renders_and_writes_itself", the_camera_renders_and_writes_itself},
 	{"srgb_levels_match_the_transfer_function", srgb_levels_match_the_transfer_function},
+	{"srgb_frame_encoder_matches_the_levels", srgb_frame_encoder_matches_the_levels},
 	{"outputs_are_all_or_nothing", outputs_are_all_or_nothing},
 	{"sizes_beyond_memory_or_png_are_refused", sizes_beyond_memory_or_png_are_refused},
 	{"plain_sphere_projected_area", plain_sphere_projected_area},

@@ -1,6 +1,7 @@
 #define _DEFAULT_SOURCE /* madvise's MADV_HUGEPAGE (Linux) */
 #include "core/big_alloc.h"
 
+#include <stdint.h>
 #include <stdlib.h>
 #include <sys/mman.h>
 
@@ -14,6 +15,21 @@ void *big_alloc(size_t size)
 #ifdef MADV_HUGEPAGE
 	if (p)
 		madvise(p, size, MADV_HUGEPAGE); /* only a hint: failure is fine */
+#endif
+	return p;
+}
+
+void *big_calloc(size_t size)
+{
+	void *p = calloc(1, size + (size == 0));
+#ifdef MADV_HUGEPAGE
+	const uintptr_t huge = (uintptr_t)2 << 20;
+	if (p && size >= 2 * huge) {
+		uintptr_t a = ((uintptr_t)p + huge - 1) & ~(huge - 1);
+		uintptr_t e = ((uintptr_t)p + size) & ~(huge - 1);
+		if (e > a)
+			madvise((void *)a, e - a, MADV_HUGEPAGE); /* a hint */
+	}
 #endif
 	return p;
 }

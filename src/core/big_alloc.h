@@ -10,4 +10,11 @@
 
 void *big_alloc(size_t size);
 
+/* Zeroed memory for a big buffer that threads fill in parallel: calloc's
+ * (only 16-byte aligned), whose fresh pages the system gives already zero,
+ * so nothing here touches them; the 2 MB blocks inside are marked for huge
+ * pages. Each page is then zeroed by the kernel where it is first written,
+ * by the thread writing it, not all by the allocating one. free() frees it. */
+void *big_calloc(size_t size);
+
 #endif

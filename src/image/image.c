@@ -11,12 +11,9 @@
 
 void *image_buffer(size_t bytes)
 {
-	/* huge pages for a frame that every worker first touches at once;
-	 * zeroed, as calloc's */
-	void *p = big_alloc(bytes);
-	if (p)
-		memset(p, 0, bytes);
-	return p;
+	/* zeroed; its pages first touched by the workers that fill them, in
+	 * parallel (a memset here was a serial twentieth of a 1080p render) */
+	return big_calloc(bytes);
 }
 
 struct srt_image *srt_image_create(int width, int height, struct srt_error *err)
@@ -105,6 +102,13 @@ static struct {
 	double next;  /* the threshold inside the bucket, or +inf */
 	uint8_t level; /* the level at the bucket's start */
 } srgb_bucket[SRGB_BUCKETS];
+/* The same buckets for single-precision values (the image's own), split
+ * into a byte and a float array (17 KB, where the doubles' table is 57 KB:
+ * it stays in the first-level cache while a frame is encoded). A float c
+ * is at least a double threshold t exactly when it is at least the
+ * smallest float not below t, which srgb_next_f holds. */
+static uint8_t srgb_level_f[SRGB_BUCKETS];
+static float srgb_next_f[SRGB_BUCKETS];
 static pthread_once_t srgb_once = PTHREAD_ONCE_INIT;
 
 
@@ -146,6 +150,12 @@ static void srgb_init(void)
 		srgb_bucket[b].level = (uint8_t)level;
 		srgb_bucket[b].next = level < 255 && srgb_threshold[level + 1] < end
 					      ? srgb_threshold[level + 1] : INFINITY;
+		double next = srgb_bucket[b].next;
+		float up = (float)next;
+		if ((double)up < next)
+			up = nextafterf(up, INFINITY);
+		srgb_level_f[b] = (uint8_t)level;
+		srgb_next_f[b] = up;
 	}
 }
 
@@ -165,9 +175,24 @@ uint8_t image_srgb8(double c)
 	return srgb_lookup(c);
 }
 
+/* srgb_lookup for a float, from its bits: [2^-14, 1) is the bit range
+ * [0x38800000, 0x3f800000), where bits >> 15 are the exponent and the top
+ * 8 mantissa bits, srgb_index's bucket; +inf and [1, inf) give 255, and
+ * what is left (below 2^-14, negatives, NaN) 0. */
+static inline uint8_t srgb_lookup_f(float c)
+{
+	uint32_t bits;
+	memcpy(&bits, &c, sizeof bits);
+	if (bits - 0x38800000u < 0x3f800000u - 0x38800000u) {
+		uint32_t b = (bits >> 15) - (0x38800000u >> 15);
+		return (uint8_t)(srgb_level_f[b] + (c >= srgb_next_f[b]));
+	}
+	return bits >= 0x3f800000u && bits <= 0x7f800000u ? 255 : 0;
+}
+
 void image_srgb8_encode(const float *in, uint8_t *out, size_t n)
 {
 	pthread_once(&srgb_once, srgb_init);
 	for (size_t k = 0; k < n; k++)
-		out[k] = srgb_lookup(in[k]);
+		out[k] = srgb_lookup_f(in[k]);
 }
