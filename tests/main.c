@@ -18,6 +18,7 @@
 	X(scene)      \
 	X(mesh)       \
 	X(bvh)        \
+	X(light_buffer) \
 	X(json)       \
 	X(tracer)     \
 	X(area_light) \

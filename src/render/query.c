@@ -3,6 +3,8 @@
  * each transparent object it crosses filters once, by the material at its
  * nearest crossing. */
 #include "render/query.h"
+
+#include "accel/light_buffer.h"
 #include "scene/surface.h"
 
 bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
@@ -24,7 +26,7 @@ struct shadow_set {
 	const struct srt_scene *s;
 	int n;
 	bool overflow; /* more objects than fit: walk linearly instead */
-	struct {
+	struct shadow_entry {
 		int object;
 		int material;
 		double t;
@@ -103,6 +105,23 @@ static struct rgb linear_shadow(const struct accel_view *v, const struct srt_sce
 	return f.through;
 }
 
+/* The product of the set's filters, in the order of the objects' indices
+ * (the linear walk's): the same bits whatever order the crossings were
+ * found in, by the hierarchy or by a light buffer. */
+static struct rgb shadow_set_through(struct shadow_set *set)
+{
+	for (int i = 1; i < set->n; i++)
+		for (int j = i; j > 0 && set->e[j].object < set->e[j - 1].object; j--) {
+			struct shadow_entry tmp = set->e[j];
+			set->e[j] = set->e[j - 1];
+			set->e[j - 1] = tmp;
+		}
+	struct rgb through = rgb(1, 1, 1);
+	for (int i = 0; i < set->n; i++)
+		through = rgb_mul(through, filter_of(&set->s->materials[set->e[i].material]));
+	return through;
+}
+
 struct rgb scene_shadow(const struct srt_scene *s, const struct ray *r,
 			enum query_mode mode, int *blocker)
 {
@@ -121,10 +140,41 @@ struct rgb scene_shadow(const struct srt_scene *s, const struct ray *r,
 	 * the linear walk has no such limit */
 	if (set.overflow)
 		return linear_shadow(&v, s, r, QUERY_LINEAR_BOUNDS);
-	struct rgb through = rgb(1, 1, 1);
-	for (int i = 0; i < set.n; i++)
-		through = rgb_mul(through, filter_of(&s->materials[set.e[i].material]));
-	return through;
+	return shadow_set_through(&set);
+}
+
+struct rgb scene_shadow_light(const struct srt_scene *s, size_t light, const struct ray *r,
+			      enum query_mode mode, int *blocker)
+{
+	uint32_t n;
+	const struct light_buffer_entry *list =
+		mode == QUERY_BVH ? light_buffer_cell(s->light_buffer, light, r, &n) : NULL;
+	if (!list)
+		return scene_shadow(s, r, mode, blocker);
+	if (blocker)
+		*blocker = -1;
+	/* the cell's shapes, each by the test the hierarchy's leaves give it
+	 * (bvh_prim_intersect), through the same filter; a list holds at
+	 * most LIGHT_BUFFER_MAX_LIST < SHADOW_SET_MAX shapes */
+	struct shadow_set set;
+	set.s = s;
+	set.n = 0;
+	set.overflow = false;
+	double reach = r->tmax * (1.0 + 0x1p-40);
+	for (uint32_t i = 0; i < n; i++) {
+		struct tri_hit th;
+		if (list[i].near > reach ||
+		    !shape_prim_intersect(&s->shapes[list[i].shape], 0, r, NULL, &th))
+			continue;
+		struct hit h = {.t = th.t, .object = (int)list[i].shape, .prim = 0,
+				.alpha = th.alpha, .beta = th.beta};
+		if (shadow_set_filter(&set, &h)) {
+			if (blocker)
+				*blocker = (int)list[i].shape;
+			return rgb(0, 0, 0);
+		}
+	}
+	return shadow_set_through(&set);
 }
 
 struct rgb scene_transmittance(const struct srt_scene *s, const struct ray *r,

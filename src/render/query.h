@@ -17,6 +17,12 @@ bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
 struct rgb scene_transmittance(const struct srt_scene *s, const struct ray *r,
 			       enum query_mode mode);
 
+/* scene_shadow for a shadow ray r to the scene's point light light (r->tmax
+ * its distance): the same answer, from the light's light buffer when it
+ * has one that vouches for r (accel/light_buffer.h). */
+struct rgb scene_shadow_light(const struct srt_scene *s, size_t light, const struct ray *r,
+			      enum query_mode mode, int *blocker);
+
 /* scene_transmittance that also names, in *blocker, an opaque object that
  * stopped the ray (-1: none named; the linear walk names none). */
 struct rgb scene_shadow(const struct srt_scene *s, const struct ray *r,

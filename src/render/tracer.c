@@ -47,7 +47,7 @@ static struct rgb shade_lights(struct tracer *t, const struct surface *sf,
 		if (shadow_cache_stops(s, t->blocker, k, &sr))
 			continue;
 		int blocker;
-		struct rgb pass = scene_shadow(s, &sr, t->mode, &blocker);
+		struct rgb pass = scene_shadow_light(s, k, &sr, t->mode, &blocker);
 		if (pass.r <= 0.0 && pass.g <= 0.0 && pass.b <= 0.0) {
 			shadow_cache_keep(s, t->blocker, k, blocker);
 			continue;

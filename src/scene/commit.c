@@ -3,6 +3,7 @@
 #include <stdlib.h>
 
 #include "accel/bvh.h"
+#include "accel/light_buffer.h"
 #include "core/error.h"
 #include "scene/scene_impl.h"
 
@@ -11,6 +12,8 @@ static void uncommit(struct srt_scene *s)
 {
 	bvh_destroy(s->bvh);
 	s->bvh = NULL;
+	light_buffer_destroy(s->light_buffer);
+	s->light_buffer = NULL;
 	for (size_t i = 0; i < s->nshapes; i++)
 		shape_release(&s->shapes[i]);
 	free(s->shapes);
@@ -49,6 +52,19 @@ bool srt_scene_commit(struct srt_scene *s, struct srt_error *err)
 	}
 	s->bvh = bvh_build(s->shapes, s->nshapes, err);
 	if (!s->bvh)
+		return false;
+	/* every light's position (render/query.c asks only the point lights') */
+	struct vec3 *pos = malloc((s->nlights ? s->nlights : 1) * sizeof *pos);
+	if (!pos)
+		return error_fail(err, SRT_ERR_NOMEM, "out of memory committing the scene");
+	for (size_t k = 0; k < s->nlights; k++) {
+		const struct srt_light *L = &s->lights[k];
+		pos[k] = v3(L->position.x, L->position.y, L->position.z);
+	}
+	bool ok = light_buffer_build(s->shapes, s->nshapes, pos, s->nlights, &s->light_buffer,
+				     err);
+	free(pos);
+	if (!ok)
 		return false;
 	s->committed = true;
 	return true;

@@ -2,6 +2,7 @@
 #include <string.h>
 
 #include "accel/bvh.h"
+#include "accel/light_buffer.h"
 #include "core/error.h"
 #include "scene/scene_impl.h"
 #include "shade/light.h"
@@ -81,6 +82,7 @@ void srt_scene_destroy(struct srt_scene *s)
 	free(s->materials);
 	free(s->lights);
 	bvh_destroy(s->bvh);
+	light_buffer_destroy(s->light_buffer);
 	scene_textures_free(s);
 	free(s);
 }

@@ -17,6 +17,7 @@ struct object {
 	struct shape_desc shape; /* as given, its mesh owned */
 };
 
+struct light_buffer;
 struct texture;
 struct texture_cache;
 /* a calibration target's board (srt_scene_add_target), for its corners */
@@ -45,6 +46,9 @@ struct srt_scene {
 	struct shape *shapes;
 	size_t nshapes;
 	struct bvh *bvh;
+	/* the point lights' light buffer (accel/light_buffer.h), for scenes
+	 * of few shapes; NULL: shadow rays walk the hierarchy */
+	struct light_buffer *light_buffer;
 	bool committed;
 	/* triangles mesh files had that were dropped at load
 	 * (load/mesh_clean.h), for srt_scene_dropped_triangles */

@@ -1,0 +1,302 @@
+/* The light buffer (accel/light_buffer.h): on seeded random scenes of
+ * spheres and boards, some of them glass, with lights inside, beside and
+ * far from them, every shadow segment gets from it bit for bit the answer
+ * of the hierarchy and of the linear walk; every shape that crosses a
+ * segment is in the cell's list; rays it cannot vouch for, cells a mesh
+ * may cross and scenes beyond its budget go to the hierarchy; and on the
+ * thesis's scene it answers every shadow ray with a short list. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "accel/light_buffer.h"
+#include "geometry/mesh.h"
+#include "render/query.h"
+#include "scene/surface.h"
+#include "test.h"
+
+static struct vec3 in_box(struct test_rng *g, double h)
+{
+	return v3(h * (2 * test_rand(g) - 1), h * (2 * test_rand(g) - 1),
+		  h * (2 * test_rand(g) - 1));
+}
+
+static struct vec3 unit_dir(struct test_rng *g)
+{
+	for (;;) {
+		struct vec3 d = in_box(g, 1.0);
+		double l2 = v3_dot(d, d);
+		if (l2 > 1e-6 && l2 <= 1.0)
+			return v3_scale(d, 1.0 / sqrt(l2));
+	}
+}
+
+static struct srt_vec3 sv(struct vec3 p)
+{
+	return (struct srt_vec3){p.x, p.y, p.z};
+}
+
+/* 30 spheres and 6 tilted boards in [-5, 5]^3, a third of them glass, and
+ * 6 point lights: one inside a sphere, one a hair off a sphere's surface,
+ * the others anywhere in [-8, 8]^3. */
+static struct srt_scene *random_scene(struct test_rng *g)
+{
+	struct srt_error err = {.code = SRT_OK};
+	struct srt_scene *s = srt_scene_create(&err);
+	struct srt_material opaque = srt_material_default(), glass = srt_material_default();
+	glass.transparency = 0.7;
+	glass.color = (struct srt_color){0.9, 0.6, 0.3};
+	int mo = srt_scene_add_material(s, &opaque, &err);
+	int mg = srt_scene_add_material(s, &glass, &err);
+	struct vec3 first = v3(0, 0, 0);
+	double first_r = 1.0;
+	for (int i = 0; i < 30; i++) {
+		struct vec3 c = in_box(g, 5.0);
+		double r = 0.1 + 1.4 * test_rand(g);
+		if (i == 0)
+			first = c, first_r = r;
+		srt_scene_add_sphere(s, sv(c), r, i % 3 ? mo : mg, NULL, &err);
+	}
+	for (int i = 0; i < 6; i++) {
+		struct srt_pivot p = srt_pivot_identity();
+		p.translate = sv(in_box(g, 5.0));
+		p.rotate_deg = sv(in_box(g, 180.0));
+		srt_scene_add_board(s, 1 + 4 * test_rand(g), 1 + 4 * test_rand(g), i % 2 ? mo : mg,
+				    &p, &err);
+	}
+	for (int k = 0; k < 6; k++) {
+		struct vec3 p = in_box(g, 8.0);
+		if (k == 0)
+			p = first; /* inside the first sphere */
+		if (k == 1) /* just outside it */
+			p = v3_madd(first, v3(0, 1, 0), first_r * (1 + 1e-9));
+		struct srt_light L = {.position = sv(p), .color = {1, 1, 1}, .intensity = 10,
+				      .falloff = SRT_FALLOFF_INVERSE_SQUARE};
+		srt_scene_add_light(s, &L, &err);
+	}
+	if (!CHECK(err.code == SRT_OK) || !CHECK(srt_scene_commit(s, &err))) {
+		srt_scene_destroy(s);
+		return NULL;
+	}
+	return s;
+}
+
+static bool same_rgb(struct rgb a, struct rgb b)
+{
+	return memcmp(&a, &b, sizeof a) == 0;
+}
+
+/* The tracer's shadow ray (render/tracer.c) from the hit of a ray from
+ * eye in direction d to light k, or false for none (no hit, or the light
+ * behind the surface). */
+static bool shadow_ray_of(const struct srt_scene *s, struct vec3 eye, struct vec3 d, size_t k,
+			  struct ray *sr)
+{
+	struct ray r = {eye, d, 0.0, INFINITY};
+	struct hit h;
+	if (!scene_intersect(s, &r, &h, QUERY_BVH))
+		return false;
+	struct surface sf;
+	scene_surface(s, &r, &h, &sf);
+	struct vec3 ng = v3_dot(d, sf.ng) < 0.0 ? sf.ng : v3_neg(sf.ng);
+	const struct srt_light *L = &s->lights[k];
+	struct vec3 to = v3_sub(v3(L->position.x, L->position.y, L->position.z), sf.point);
+	double dist = v3_len(to), eps = ray_offset_eps(sf.point, eye);
+	if (!(dist > eps))
+		return false;
+	struct vec3 l = v3_scale(to, 1.0 / dist);
+	if (v3_dot(l, ng) <= 0.0)
+		return false;
+	*sr = (struct ray){ray_offset_origin(sf.point, ng, l, eps), l, 0.0, dist};
+	return true;
+}
+
+/* Every shape the segment crosses is listed (unless it lies beyond the
+ * segment's reach by its near bound, which the query skips anyway). */
+static bool lists_every_crossing(const struct srt_scene *s, const struct ray *sr,
+				 const struct light_buffer_entry *list, uint32_t n)
+{
+	for (size_t i = 0; i < s->nshapes; i++) {
+		struct tri_hit th;
+		if (!shape_prim_intersect(&s->shapes[i], 0, sr, NULL, &th))
+			continue;
+		bool found = false;
+		for (uint32_t j = 0; j < n; j++)
+			found |= list[j].shape == i && !(list[j].near > sr->tmax);
+		if (!found)
+			return false;
+	}
+	return true;
+}
+
+static void answers_are_the_hierarchys_bit_for_bit(void)
+{
+	struct test_rng g = {1986};
+	long rays = 0, vouched = 0, mismatch = 0, missing = 0, through = 0;
+	for (int sc = 0; sc < 6; sc++) {
+		struct srt_scene *s = random_scene(&g);
+		if (!s)
+			return;
+		CHECK(s->light_buffer != NULL);
+		for (int i = 0; i < 6000; i++) {
+			struct vec3 eye = in_box(&g, 9.0), d = unit_dir(&g);
+			for (size_t k = 0; k < s->nlights; k++) {
+				struct ray sr;
+				/* from surfaces as the tracer makes them, and from
+				 * anywhere to the light */
+				if (i % 2) {
+					const struct srt_light *L = &s->lights[k];
+					struct vec3 to = v3_sub(v3(L->position.x, L->position.y,
+								   L->position.z), eye);
+					double dist = v3_len(to);
+					sr = (struct ray){eye, v3_scale(to, 1.0 / dist), 0.0, dist};
+				} else if (!shadow_ray_of(s, eye, d, k, &sr)) {
+					continue;
+				}
+				rays++;
+				uint32_t n;
+				const struct light_buffer_entry *list =
+					light_buffer_cell(s->light_buffer, k, &sr, &n);
+				if (list) {
+					vouched++;
+					missing += !lists_every_crossing(s, &sr, list, n);
+				}
+				struct rgb lb = scene_shadow_light(s, k, &sr, QUERY_BVH, NULL);
+				struct rgb bvh = scene_shadow(s, &sr, QUERY_BVH, NULL);
+				struct rgb lin = scene_shadow(s, &sr, QUERY_LINEAR, NULL);
+				mismatch += !same_rgb(lb, bvh) || !same_rgb(lb, lin);
+				through += lb.r > 0.0 && lb.r < 1.0; /* filtered by glass */
+			}
+		}
+		srt_scene_destroy(s);
+	}
+	printf("    %ld shadow rays, %ld from the light buffer, %ld through glass\n", rays,
+	       vouched, through);
+	CHECK(rays > 20000);
+	CHECK(vouched > rays / 2); /* the buffer's own path is what is tested */
+	CHECK(through > 100);
+	CHECK(missing == 0);
+	CHECK(mismatch == 0);
+}
+
+/* Two glass spheres on one shadow ray: the product of their filters is
+ * taken in the objects' order whoever finds them, so the hierarchy, the
+ * buffer and the walk agree to the bit (in either order of adding them). */
+static void glass_behind_glass_filters_in_one_order(void)
+{
+	for (int order = 0; order < 2; order++) {
+		struct srt_error err = {.code = SRT_OK};
+		struct srt_scene *s = srt_scene_create(&err);
+		struct srt_material a = srt_material_default(), b = srt_material_default();
+		a.transparency = 0.3, a.color = (struct srt_color){0.7, 0.11, 0.9};
+		b.transparency = 0.9, b.color = (struct srt_color){0.13, 0.8, 0.3};
+		int ma = srt_scene_add_material(s, &a, &err), mb = srt_scene_add_material(s, &b, &err);
+		srt_scene_add_sphere(s, (struct srt_vec3){0, 2, 0}, 0.5, order ? mb : ma, NULL, &err);
+		srt_scene_add_sphere(s, (struct srt_vec3){0, 4, 0}, 0.5, order ? ma : mb, NULL, &err);
+		struct srt_light L = {.position = {0, 6, 0}, .color = {1, 1, 1}, .intensity = 1};
+		srt_scene_add_light(s, &L, &err);
+		if (!CHECK(srt_scene_commit(s, &err))) {
+			srt_scene_destroy(s);
+			return;
+		}
+		struct ray sr = {v3(0, 0, 0), v3(0, 1, 0), 0.0, 6.0};
+		uint32_t n = 0;
+		CHECK(light_buffer_cell(s->light_buffer, 0, &sr, &n) != NULL && n == 2);
+		struct rgb lb = scene_shadow_light(s, 0, &sr, QUERY_BVH, NULL);
+		struct rgb lin = scene_shadow(s, &sr, QUERY_LINEAR, NULL);
+		CHECK(same_rgb(lb, lin) && same_rgb(lb, scene_shadow(s, &sr, QUERY_BVH, NULL)));
+		/* 0.3 (0.7, 0.11, 0.9) x 0.9 (0.13, 0.8, 0.3) */
+		CHECK_NEAR(lb.r, 0.27 * 0.7 * 0.13, 1e-15);
+		CHECK_NEAR(lb.g, 0.27 * 0.11 * 0.8, 1e-15);
+		CHECK_NEAR(lb.b, 0.27 * 0.9 * 0.3, 1e-15);
+		srt_scene_destroy(s);
+	}
+}
+
+/* What goes to the hierarchy: a segment that does not end at its light
+ * (farther than eta), one starting behind its origin (tmin < 0), and the
+ * cells a mesh may cross; a scene beyond the budget has no buffer. */
+static void what_it_cannot_vouch_for_goes_to_the_hierarchy(void)
+{
+	struct srt_error err = {.code = SRT_OK};
+	struct srt_scene *s = srt_scene_create(&err);
+	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1.0, -1, NULL, &err);
+	struct mesh *m = mesh_create(3, 1, false, false, false, false);
+	m->pos[0] = v3(-1, 5, -1), m->pos[1] = v3(1, 5, -1), m->pos[2] = v3(0, 5, 1);
+	m->tri[0][0] = 0, m->tri[0][1] = 1, m->tri[0][2] = 2;
+	scene_add_mesh(s, m, -1, NULL, &err);
+	struct srt_light L = {.position = {0, 10, 0}, .color = {1, 1, 1}, .intensity = 1};
+	srt_scene_add_light(s, &L, &err);
+	if (!CHECK(srt_scene_commit(s, &err)) || !CHECK(s->light_buffer != NULL)) {
+		srt_scene_destroy(s);
+		return;
+	}
+	uint32_t n;
+	/* straight down from the light: through the triangle's cells */
+	struct ray down = {v3(0, 1, 0), v3(0, 1, 0), 0.0, 9.0};
+	CHECK(light_buffer_cell(s->light_buffer, 0, &down, &n) == NULL);
+	/* sideways, far from the triangle: the buffer answers */
+	struct ray side = {v3(10, 10, 0), v3(-1, 0, 0), 0.0, 10.0};
+	CHECK(light_buffer_cell(s->light_buffer, 0, &side, &n) != NULL && n == 0);
+	struct ray short_of = side;
+	short_of.tmax = 9.9; /* ends 0.1 before the light: eta is 1e-5 here */
+	CHECK(light_buffer_cell(s->light_buffer, 0, &short_of, &n) == NULL);
+	struct ray behind = side;
+	behind.tmin = -1.0;
+	CHECK(light_buffer_cell(s->light_buffer, 0, &behind, &n) == NULL);
+	srt_scene_destroy(s);
+
+	/* the budget: more shapes than LIGHT_BUFFER_MAX_SHAPES */
+	s = srt_scene_create(&err);
+	size_t nshapes = LIGHT_BUFFER_MAX_SHAPES + 1;
+	for (size_t i = 0; i < nshapes; i++)
+		srt_scene_add_sphere(s, (struct srt_vec3){(double)i, 0, 0}, 0.25, -1, NULL, &err);
+	srt_scene_add_light(s, &L, &err);
+	CHECK(srt_scene_commit(s, &err) && s->light_buffer == NULL);
+	srt_scene_destroy(s);
+}
+
+/* The thesis's scene: every shadow ray from its floor and spheres is
+ * answered by the buffer, with a list of 1.7 shapes on average (measured;
+ * bound 2.5): what makes it cheaper than the hierarchy. */
+static void the_thesis_scene_is_answered_with_short_lists(void)
+{
+	struct srt_error err = {.code = SRT_OK};
+	struct srt_scene *s = srt_scene_create_default(&err);
+	if (!CHECK(s != NULL) || !CHECK(srt_scene_commit(s, &err))) {
+		srt_scene_destroy(s);
+		return;
+	}
+	struct test_rng g = {2010};
+	struct vec3 eye = v3(0, 7, 16);
+	long rays = 0, vouched = 0, listed = 0;
+	for (int i = 0; i < 20000; i++) {
+		struct vec3 at = v3(12 * test_rand(&g) - 6, 2.2 * test_rand(&g), 12 * test_rand(&g) - 6);
+		struct vec3 d = v3_norm(v3_sub(at, eye));
+		for (size_t k = 0; k < s->nlights; k++) {
+			struct ray sr;
+			if (!shadow_ray_of(s, eye, d, k, &sr))
+				continue;
+			rays++;
+			uint32_t n;
+			if (light_buffer_cell(s->light_buffer, k, &sr, &n)) {
+				vouched++;
+				listed += n;
+			}
+		}
+	}
+	CHECK(rays > 40000);
+	CHECK(vouched == rays);
+	CHECK(vouched > 0 && (double)listed / (double)vouched < 2.5);
+	srt_scene_destroy(s);
+}
+
+const struct test_case tests_light_buffer[] = {
+	{"answers_are_the_hierarchys_bit_for_bit", answers_are_the_hierarchys_bit_for_bit},
+	{"glass_behind_glass_filters_in_one_order", glass_behind_glass_filters_in_one_order},
+	{"what_it_cannot_vouch_for_goes_to_the_hierarchy",
+	 what_it_cannot_vouch_for_goes_to_the_hierarchy},
+	{"the_thesis_scene_is_answered_with_short_lists",
+	 the_thesis_scene_is_answered_with_short_lists},
+	{NULL, NULL},
+};
