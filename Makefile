@@ -30,10 +30,12 @@ PKG_LIBS   = $(shell pkg-config --libs $(PKGS))
 # version suffix of the library's name (-3_1), so both come from it.
 EXR_CFLAGS = -I$(shell pkg-config --variable=OpenEXR_includedir OpenEXR)
 EXR_LIBS   = -lOpenEXRCore$(shell pkg-config --variable=libsuffix OpenEXR)
-# The preview window (cli/preview.c) is the program's alone: SDL2 is
-# compiled into that unit and linked into the program, never the library.
+# The preview window (cli/preview.c) is the program's alone: SDL2's
+# header is compiled into its units, and the library is opened at run time
+# when a window is asked for (cli/sdl_api.h), never linked: it and the 50
+# libraries it needs were most of the program's start-up.
 SDL_CFLAGS = $(shell pkg-config --cflags sdl2)
-SDL_LIBS   = $(shell pkg-config --libs sdl2)
+SDL_LIBS   = -ldl
 CPPFLAGS   = -Iinclude -Isrc -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS) $(EXR_CFLAGS)
 CFLAGS_ALL = $(WARN) $(OPT) -fvisibility=hidden -MMD -MP $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) $(EXR_LIBS) -lpthread -lm $(LDLIBS)
@@ -101,7 +103,7 @@ $(BUILD)/libsewerrt.so: $(BUILD)/libsewerrt.so.$(VERSION)
 	ln -sf libsewerrt.so.$(VERSION) $(BUILD)/libsewerrt.so.$(SOMAJOR)
 	ln -sf libsewerrt.so.$(VERSION) $@
 
-$(BUILD)/obj/cli/preview.o: CPPFLAGS += $(SDL_CFLAGS)
+$(BUILD)/obj/cli/preview.o $(BUILD)/obj/cli/sdl_api.o: CPPFLAGS += $(SDL_CFLAGS)
 
 $(BUILD)/sewerrt: $(CLI_OBJ) $(BUILD)/libsewerrt.a
 	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL) $(SDL_LIBS)

@@ -15,7 +15,6 @@
  * cancels the render in flight; the next view starts from the coarse pass.
  *
  * The public API alone (include/sewerrt/sewerrt.h), as all of cli/. */
-#include <SDL.h>
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
@@ -29,7 +28,11 @@
 
 #include "preview.h"
 #include "preview_session.h"
+#include "sdl_api.h"
 #include "view_camera.h"
+
+/* SDL2, loaded when the first window opens (cli/sdl_api.h) */
+static const struct sdl_api *sdl;
 
 /* ---- the window's side ---- */
 
@@ -375,7 +378,7 @@ static void set_title(struct window *w, bool force)
 	char title[512];
 	snprintf(title, sizeof title, "sewerrt: %s | %s | %s | H: controls", w->label, show, state);
 	if (strcmp(title, w->title)) {
-		SDL_SetWindowTitle(w->win, title);
+		sdl->SetWindowTitle(w->win, title);
 		snprintf(w->title, sizeof w->title, "%s", title);
 	}
 	w->title_at = t + 0.25;
@@ -397,11 +400,11 @@ static void present(struct window *w, bool force)
 	pv->news[0] = '\0';
 	pthread_mutex_unlock(&pv->lock);
 	if (dirty)
-		SDL_UpdateTexture(w->tex, NULL, w->frame, pv->width * 3);
+		sdl->UpdateTexture(w->tex, NULL, w->frame, pv->width * 3);
 	if (dirty || force) {
-		SDL_RenderClear(w->ren);
-		SDL_RenderCopy(w->ren, w->tex, NULL, NULL);
-		SDL_RenderPresent(w->ren);
+		sdl->RenderClear(w->ren);
+		sdl->RenderCopy(w->ren, w->tex, NULL, NULL);
+		sdl->RenderPresent(w->ren);
 	}
 	set_title(w, dirty || said[0]);
 	if (said[0]) {
@@ -414,40 +417,45 @@ static void present(struct window *w, bool force)
  * screen. */
 static bool open_window(struct window *w, int width, int height)
 {
-	SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "0"); /* nearest: 1:1 is exact */
+	char why[512];
+	if (!(sdl = sdl_api_load(why, sizeof why))) {
+		fprintf(stderr, "sewerrt: view: cannot open a window: %s\n", why);
+		return false;
+	}
+	sdl->SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "0"); /* nearest: 1:1 is exact */
 	/* Where no display can be reached SDL falls back on its offscreen
 	 * driver, whose windows nobody sees. Unless SDL_VIDEODRIVER asks for
 	 * a driver, only those that show a window are tried (Wayland only when
 	 * WAYLAND_DISPLAY is set, or libwayland prints a complaint of its own). */
 	if (!getenv("SDL_VIDEODRIVER"))
-		SDL_SetHint(SDL_HINT_VIDEODRIVER,
+		sdl->SetHint(SDL_HINT_VIDEODRIVER,
 			    getenv("WAYLAND_DISPLAY") ? "x11,wayland,kmsdrm" : "x11,kmsdrm");
-	if (SDL_Init(SDL_INIT_VIDEO) != 0) {
+	if (sdl->Init(SDL_INIT_VIDEO) != 0) {
 		bool none = !getenv("DISPLAY") && !getenv("WAYLAND_DISPLAY");
-		fprintf(stderr, "sewerrt: view: cannot open a window: %s%s\n", SDL_GetError(),
+		fprintf(stderr, "sewerrt: view: cannot open a window: %s%s\n", sdl->GetError(),
 			none ? " (no display: DISPLAY and WAYLAND_DISPLAY are not set)" : "");
 		return false;
 	}
 	int share = 1;
 	SDL_Rect screen;
-	if (SDL_GetDisplayUsableBounds(0, &screen) == 0)
+	if (sdl->GetDisplayUsableBounds(0, &screen) == 0)
 		while (width / share > screen.w || height / share > screen.h)
 			share++;
-	w->win = SDL_CreateWindow("sewerrt", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED,
+	w->win = sdl->CreateWindow("sewerrt", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED,
 				  width / share, height / share, 0);
 	/* The window shows an image and nothing more: SDL's software renderer
 	 * copies it in, exact at 1:1, onto the window's own framebuffer (X11's
 	 * shared memory), with no GPU driver and its threads (Mesa's under a
 	 * virtual display); SDL_RENDER_DRIVER and SDL_FRAMEBUFFER_ACCELERATION
 	 * still choose otherwise. */
-	SDL_SetHintWithPriority(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0", SDL_HINT_DEFAULT);
+	sdl->SetHintWithPriority(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0", SDL_HINT_DEFAULT);
 	if (w->win)
-		w->ren = SDL_CreateRenderer(w->win, -1, SDL_RENDERER_SOFTWARE);
+		w->ren = sdl->CreateRenderer(w->win, -1, SDL_RENDERER_SOFTWARE);
 	if (w->ren)
-		w->tex = SDL_CreateTexture(w->ren, SDL_PIXELFORMAT_RGB24,
+		w->tex = sdl->CreateTexture(w->ren, SDL_PIXELFORMAT_RGB24,
 					   SDL_TEXTUREACCESS_STREAMING, width, height);
 	if (!w->tex) {
-		fprintf(stderr, "sewerrt: view: cannot open a window: %s\n", SDL_GetError());
+		fprintf(stderr, "sewerrt: view: cannot open a window: %s\n", sdl->GetError());
 		return false;
 	}
 	if (share > 1)
@@ -510,16 +518,16 @@ int preview_main(const struct options *o, struct srt_scene *scene,
 		 * and one sent as the window closes fails (BadWindow on
 		 * X_SendEvent), and Xlib's default handler ends the process
 		 * with status 1 (seen under ASan, 1 run in 4 under load) */
-		bool got = SDL_PollEvent(&ev);
+		bool got = sdl->PollEvent(&ev);
 		if (!got) {
-			SDL_Delay(10);
-			got = SDL_PollEvent(&ev);
+			sdl->Delay(10);
+			got = sdl->PollEvent(&ev);
 		}
 		bool expose = false;
 		while (got && running) {
 			running = handle(&w, &ev);
 			expose = expose || ev.type == SDL_WINDOWEVENT;
-			got = SDL_PollEvent(&ev);
+			got = sdl->PollEvent(&ev);
 		}
 		if (running)
 			apply_motion(&w);
@@ -536,12 +544,13 @@ destroy:
 	pthread_mutex_destroy(&pv->lock);
 close:
 	if (w.tex)
-		SDL_DestroyTexture(w.tex);
+		sdl->DestroyTexture(w.tex);
 	if (w.ren)
-		SDL_DestroyRenderer(w.ren);
+		sdl->DestroyRenderer(w.ren);
 	if (w.win)
-		SDL_DestroyWindow(w.win);
-	SDL_Quit();
+		sdl->DestroyWindow(w.win);
+	if (sdl)
+		sdl->Quit();
 	srt_image_destroy(pv->image);
 	srt_camera_destroy(pv->camera);
 free_pv:
