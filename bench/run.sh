@@ -195,7 +195,7 @@ if [ -z "$POV" ]; then
 	sh tools/install-deps.sh --for "make bench" deps/bench.txt >"$LOGS/install.log" 2>&1 || true
 	POV=$(command -v povray 2>/dev/null || true)
 fi
-pov1="" povn="" psnr=""
+pov1="" povn="" psnr="" default_psnr=""
 if [ -z "$POV" ]; then
 	skip "default scene vs POV-Ray" "povray is not installed (Debian package povray; $(last_err "$LOGS/install.log"))"
 else
@@ -208,6 +208,7 @@ else
 		fail "default scene, POV-Ray, $NT threads" "$(grep -i error "$LOGS/povn.log" | head -n 1)"; povn=""; }
 	if [ -n "$pov1" ] && [ -n "$ours1" ]; then
 		versus_pov "default scene" "$OUT/ours.png" "$OUT/pov.png" "$OUT/diff_pov.png"
+		default_psnr=$psnr
 	fi
 	[ -n "$ours1" ] && [ -n "$pov1" ] &&
 		row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "$pov1" "$(ratio "$pov1" "$ours1")x" "$povver, whole process, median; ratio = POV / sewerrt"
@@ -215,10 +216,17 @@ else
 		row "default scene ${W}x$H depth $DEPTH, $NT threads (s)" "$oursn" "$povn" "$(ratio "$povn" "$oursn")x" "whole process, median"
 fi
 [ -z "$POV" ] && [ -n "$ours1" ] && row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "" "" "whole process, median"
+# Issue 11's floors: 8 times POV-Ray's whole process on one thread and on
+# all, with the pictures agreeing to 50 dB.
+floor "default scene: sewerrt vs POV-Ray image, PSNR (dB)" "$default_psnr" ">=" 50
 # shellcheck disable=SC2086
 floor "default scene: POV-Ray / sewerrt, 1 thread" \
-	"$([ -n "$pov1" ] && [ -n "$ours1" ] && ratio "$pov1" "$ours1")" ">=" 4 &&
+	"$([ -n "$pov1" ] && [ -n "$ours1" ] && ratio "$pov1" "$ours1")" ">=" 8 &&
 	profile "default scene, 1 thread" "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/profile.png"
+# shellcheck disable=SC2086
+floor "default scene: POV-Ray / sewerrt, $NT threads" \
+	"$([ -n "$povn" ] && [ -n "$oursn" ] && ratio "$povn" "$oursn")" ">=" 8 &&
+	profile "default scene, $NT threads" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/profile.png"
 
 # ---- the whole process, phase by phase ----------------------------------------
 
@@ -290,7 +298,7 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 	fi
 fi
 # shellcheck disable=SC2086
-floor "scaling (render): $NT threads / 1 thread" "$scale" ">=" 1.8 &&
+floor "scaling (render): $NT threads / 1 thread" "$scale" ">=" 1.9 &&
 	profile "default scene, $NT threads" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/profile.png"
 
 # ---- BVH against the thesis's linear walk (when the build has --accel) ----
@@ -418,10 +426,12 @@ for mesh in $MESHES; do
 	done
 	if [ "$mesh" = dragon ]; then
 		missed=0
-		floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "$(r primary_mrays_1)" ">=" 0.5 && missed=1
-		floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "$(r shadow_mrays_1)" ">=" 0.5 && missed=1
+		floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "$(r primary_mrays_1)" ">=" 0.9 && missed=1
+		floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "$(r shadow_mrays_1)" ">=" 0.9 && missed=1
 		# no BVH built: its build time is not a BVH build time
-		floor "dragon: BVH build, sewerrt / Embree medium" "$([ $no_accel = 0 ] && rb build_s)" "<=" 3 && missed=1
+		floor "dragon: BVH build, sewerrt / Embree medium" "$([ $no_accel = 0 ] && rb build_s)" "<=" 1.2 && missed=1
+		floor "dragon: acceleration memory (bytes/triangle)" \
+			"$([ $no_accel = 0 ] && key "$ours" accel_bytes_per_tri)" "<=" 80 && missed=1
 		[ $missed = 1 ] && profile "dragon: sewerrt build and rays, 1 thread" "$OUT/rays" "$ply" \
 			"$OUT/profile.rays" --side "$SIDE" --repeat 1 --build-repeat 1 --threads 1
 	fi
@@ -429,9 +439,10 @@ done
 case " $MESHES " in
 *" dragon "*) ;;
 *)
-	floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "" ">=" 0.5
-	floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "" ">=" 0.5
-	floor "dragon: BVH build, sewerrt / Embree medium" "" "<=" 3 ;;
+	floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "" ">=" 0.9
+	floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "" ">=" 0.9
+	floor "dragon: BVH build, sewerrt / Embree medium" "" "<=" 1.2
+	floor "dragon: acceleration memory (bytes/triangle)" "" "<=" 80 ;;
 esac
 
 # ---- a dataset: many frames in one process ----------------------------------
