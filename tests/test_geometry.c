@@ -1,7 +1,10 @@
 /* Intersections: sphere (eq. 15-17), triangle (eq. 6-14), board, bounding
  * spheres (eq. 23). Expected values are worked by hand from the formulas;
  * most configurations are chosen so the answer is exact in binary. */
+#include <float.h>
+#include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "geometry/board.h"
 #include "geometry/bsphere.h"
@@ -605,7 +608,31 @@ static void bsphere_conservative(void)
 	CHECK(bad == 0);
 }
 
+/* max_num and min_num (math/vec.h) stand in for fmax and fmin in the hot
+ * paths: the same value, to the bit, on every pair of special values
+ * (zeros of both signs differ only where C leaves fmax's choice open). */
+static void max_num_and_min_num_are_fmax_and_fmin(void)
+{
+	const double v[] = {0.0, -0.0, 1.0, -1.0, 0x1p-1074, -0x1p-1074, DBL_MAX, -DBL_MAX,
+			    INFINITY, -INFINITY, NAN, -NAN, 3.5, 2.25};
+	int n = (int)(sizeof v / sizeof *v), bad = 0;
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < n; j++) {
+			double a = v[i], b = v[j];
+			if (a == 0.0 && b == 0.0)
+				continue;
+			double mx = max_num(a, b), fx = fmax(a, b);
+			double mn = min_num(a, b), fn = fmin(a, b);
+			bad += !(memcmp(&mx, &fx, sizeof mx) == 0 || (mx != mx && fx != fx));
+			bad += !(memcmp(&mn, &fn, sizeof mn) == 0 || (mn != mn && fn != fn));
+		}
+	CHECK(bad == 0);
+	CHECK(max_num(NAN, 2.0) == 2.0 && max_num(2.0, NAN) == 2.0 && min_num(NAN, 3.0) == 3.0);
+	CHECK(v3_maxabs(v3(-7.0, NAN, 2.0)) == 7.0);
+}
+
 const struct test_case tests_geometry[] = {
+	{"max_num_and_min_num_are_fmax_and_fmin", max_num_and_min_num_are_fmax_and_fmin},
 	{"sphere_from_outside", sphere_from_outside},
 	{"sphere_general_position", sphere_general_position},
 	{"sphere_from_inside", sphere_from_inside},

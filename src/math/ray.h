@@ -23,7 +23,7 @@ struct ray {
  * away), not with anything else in the scene. */
 static inline double ray_offset_eps(struct vec3 p, struct vec3 origin)
 {
-	return SRT_OFFSET_REL * fmax(v3_maxabs(p), v3_maxabs(origin));
+	return SRT_OFFSET_REL * max_num(v3_maxabs(p), v3_maxabs(origin));
 }
 
 /* The origin p moved by eps off the surface with geometric normal ng, to

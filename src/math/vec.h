@@ -67,9 +67,20 @@ static inline double v3_angle(struct vec3 a, struct vec3 b)
 {
 	return atan2(v3_len(v3_cross(a, b)), v3_dot(a, b));
 }
+/* fmax and fmin to the bit (the number where one side is NaN), inline:
+ * without -ffinite-math-only GCC calls libm's for them, on every hit and
+ * shadow ray. */
+static inline double max_num(double a, double b)
+{
+	return a >= b || b != b ? a : b;
+}
+static inline double min_num(double a, double b)
+{
+	return a <= b || b != b ? a : b;
+}
 static inline double v3_maxabs(struct vec3 a)
 {
-	return fmax(fabs(a.x), fmax(fabs(a.y), fabs(a.z)));
+	return max_num(fabs(a.x), max_num(fabs(a.y), fabs(a.z)));
 }
 static inline bool v3_finite(struct vec3 a)
 {

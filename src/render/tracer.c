@@ -86,11 +86,11 @@ static bool refracted_dir(const struct ray *r, const struct surface *sf,
 /* Radiance saturates at the image's largest value (it stores float): a
  * scene of finite but huge colours and intensities (colour^3 through two
  * glasses and a mirror overflows double) gives white, never +inf, and no
- * infinity meets a zero weight to make NaN further up the tree. fmin also
+ * infinity meets a zero weight to make NaN further up the tree. min_num (fmin) also
  * takes NaN to FLT_MAX. Finite images are unchanged to the bit. */
 static struct rgb saturate(struct rgb c)
 {
-	return rgb(fmin(c.r, FLT_MAX), fmin(c.g, FLT_MAX), fmin(c.b, FLT_MAX));
+	return rgb(min_num(c.r, FLT_MAX), min_num(c.g, FLT_MAX), min_num(c.b, FLT_MAX));
 }
 
 /* What a ray that leaves the scene sees: the environment, filtered by the
