@@ -179,6 +179,82 @@ static void answers_are_the_hierarchys_bit_for_bit(void)
 	CHECK(mismatch == 0);
 }
 
+/* Area lights: segments from surfaces to points of a sphere light's
+ * surface and of a rectangle's, as render/area_light.c makes them (ending
+ * an offset short of the light), get the hierarchy's answer too; the
+ * buffer widens its cells by the light's reach. */
+static void area_light_samples_get_the_hierarchys_answer(void)
+{
+	struct test_rng g = {1987};
+	long rays = 0, vouched = 0, mismatch = 0, missing = 0;
+	for (int sc = 0; sc < 4; sc++) {
+		struct srt_scene *s = random_scene(&g);
+		if (!s)
+			return;
+		struct srt_error err = {.code = SRT_OK};
+		struct srt_light sl = {.position = sv(in_box(&g, 7.0)), .color = {1, 1, 1},
+				       .intensity = 10, .shape = SRT_LIGHT_SPHERE,
+				       .radius = 0.2 + test_rand(&g)};
+		struct srt_light rl = {.position = sv(in_box(&g, 7.0)), .color = {1, 1, 1},
+				       .intensity = 10, .shape = SRT_LIGHT_RECT,
+				       .edge_u = {1.5, 0, 0.3}, .edge_v = {0, 0.2, 2.0}};
+		int ks = srt_scene_add_light(s, &sl, &err), kr = srt_scene_add_light(s, &rl, &err);
+		if (!CHECK(ks >= 0 && kr >= 0) || !CHECK(srt_scene_commit(s, &err))) {
+			srt_scene_destroy(s);
+			return;
+		}
+		for (int i = 0; i < 8000; i++) {
+			/* towards the scene's middle, where the shapes are */
+			struct vec3 eye = in_box(&g, 9.0);
+			struct vec3 d = v3_norm(v3_sub(in_box(&g, 3.0), eye));
+			struct ray r = {eye, d, 0.0, INFINITY};
+			struct hit h;
+			if (!scene_intersect(s, &r, &h, QUERY_BVH))
+				continue;
+			struct surface sf;
+			scene_surface(s, &r, &h, &sf);
+			struct vec3 ng = v3_dot(d, sf.ng) < 0.0 ? sf.ng : v3_neg(sf.ng);
+			double eps = ray_offset_eps(sf.point, eye);
+			for (int smp = 0; smp < 6; smp++) {
+				int which = smp % 2;
+				size_t k = (size_t)(which ? kr : ks);
+				const struct srt_light *L = &s->lights[k];
+				struct vec3 c = v3(L->position.x, L->position.y, L->position.z);
+				struct vec3 q = which ? v3_madd(v3_madd(c, v3(1.5, 0, 0.3), test_rand(&g) - 0.5),
+								v3(0, 0.2, 2.0), test_rand(&g) - 0.5)
+						      : v3_madd(c, unit_dir(&g), L->radius);
+				struct vec3 to = v3_sub(q, sf.point);
+				double dist = v3_len(to);
+				if (!(dist > eps))
+					continue;
+				struct vec3 l = v3_scale(to, 1.0 / dist);
+				if (v3_dot(l, ng) <= 0.0)
+					continue;
+				struct vec3 o = ray_offset_origin(sf.point, ng, l, eps);
+				struct vec3 end = v3_madd(sf.point, l, dist);
+				struct ray sr = {o, l, 0.0, dist - ray_offset_eps(end, o)};
+				rays++;
+				uint32_t n;
+				const struct light_buffer_entry *list =
+					light_buffer_cell(s->light_buffer, k, &sr, &n);
+				if (list) {
+					vouched++;
+					missing += !lists_every_crossing(s, &sr, list, n);
+				}
+				struct rgb lb = scene_shadow_light(s, k, &sr, QUERY_BVH, NULL);
+				mismatch += !same_rgb(lb, scene_shadow(s, &sr, QUERY_BVH, NULL)) ||
+					    !same_rgb(lb, scene_shadow(s, &sr, QUERY_LINEAR, NULL));
+			}
+		}
+		srt_scene_destroy(s);
+	}
+	printf("    %ld area-light shadow rays, %ld from the light buffer\n", rays, vouched);
+	CHECK(rays > 10000);
+	CHECK(vouched > rays / 2);
+	CHECK(missing == 0);
+	CHECK(mismatch == 0);
+}
+
 /* Two glass spheres on one shadow ray: the product of their filters is
  * taken in the objects' order whoever finds them, so the hierarchy, the
  * buffer and the walk agree to the bit (in either order of adding them). */
@@ -293,6 +369,8 @@ static void the_thesis_scene_is_answered_with_short_lists(void)
 
 const struct test_case tests_light_buffer[] = {
 	{"answers_are_the_hierarchys_bit_for_bit", answers_are_the_hierarchys_bit_for_bit},
+	{"area_light_samples_get_the_hierarchys_answer",
+	 area_light_samples_get_the_hierarchys_answer},
 	{"glass_behind_glass_filters_in_one_order", glass_behind_glass_filters_in_one_order},
 	{"what_it_cannot_vouch_for_goes_to_the_hierarchy",
 	 what_it_cannot_vouch_for_goes_to_the_hierarchy},

@@ -22,7 +22,7 @@ static double comp(struct vec3 q, int axis)
 }
 
 /* A shape's bounds as the cells see them: a ball and, for boards, their
- * box, both widened by eta, relative to the light. */
+ * box, both widened by the light's w, relative to the light. */
 struct bounds {
 	struct vec3 c; /* the ball's centre - light */
 	double r;
@@ -93,15 +93,15 @@ static bool push(struct light_buffer *lb, uint32_t v, float near)
 	return true;
 }
 
-static void bounds_of(const struct shape *sh, struct vec3 light, double eta, struct bounds *b)
+static void bounds_of(const struct shape *sh, struct vec3 light, double w, struct bounds *b)
 {
 	b->c = v3_sub(sh->bound.center, light);
-	b->r = sh->bound.radius + eta;
+	b->r = sh->bound.radius + w;
 	b->listable = sh->kind == SHAPE_SPHERE || sh->kind == SHAPE_BOARD;
 	b->has_box = sh->kind == SHAPE_BOARD;
 	if (sh->kind == SHAPE_SPHERE) { /* its own ball is tighter than its bound */
 		b->c = v3_sub(sh->w.sphere.center, light);
-		b->r = sh->w.sphere.radius + eta;
+		b->r = sh->w.sphere.radius + w;
 	}
 	/* the nearest point's distance: of the ball, or the box's if larger */
 	double near = v3_len(b->c) - b->r;
@@ -109,16 +109,16 @@ static void bounds_of(const struct shape *sh, struct vec3 light, double eta, str
 		double lo[3], hi[3], gap2 = 0.0;
 		shape_prim_bounds(sh, 0, lo, hi);
 		for (int k = 0; k < 3; k++) {
-			b->lo[k] = lo[k] - comp(light, k) - eta;
-			b->hi[k] = hi[k] - comp(light, k) + eta;
+			b->lo[k] = lo[k] - comp(light, k) - w;
+			b->hi[k] = hi[k] - comp(light, k) + w;
 			double gap = b->lo[k] > 0.0 ? b->lo[k] : b->hi[k] < 0.0 ? -b->hi[k] : 0.0;
 			gap2 += gap * gap;
 		}
 		near = fmax(near, sqrt(gap2));
 	}
-	/* less eta again (the segment's end may stray eta from the light) and
+	/* less w again (the segment's end may stray w from the light) and
 	 * a relative 1e-12 for the rounding here, then down to a float */
-	near = (near - eta) * (1.0 - 1e-12);
+	near = (near - w) * (1.0 - 1e-12);
 	float f = (float)near;
 	if ((double)f > near)
 		f = nextafterf(f, -INFINITY);
@@ -157,7 +157,8 @@ static bool fill_cell(struct light_buffer *lb, struct light_buffer_cell *cl, int
 }
 
 bool light_buffer_build(const struct shape *shapes, size_t nshapes, const struct vec3 *pos,
-			size_t nlights, struct light_buffer **out, struct srt_error *err)
+			const double *reach, size_t nlights, struct light_buffer **out,
+			struct srt_error *err)
 {
 	*out = NULL;
 	if (nlights == 0 || nshapes == 0 || nshapes > LIGHT_BUFFER_MAX_SHAPES ||
@@ -169,7 +170,7 @@ bool light_buffer_build(const struct shape *shapes, size_t nshapes, const struct
 	for (size_t i = 0; i < nshapes; i++)
 		extent = fmax(extent, v3_maxabs(shapes[i].bound.center) + shapes[i].bound.radius);
 	for (size_t k = 0; k < nlights; k++)
-		extent = fmax(extent, v3_maxabs(pos[k]));
+		extent = fmax(extent, v3_maxabs(pos[k]) + reach[k]);
 	if (!(extent <= 1e150))
 		return true; /* no finite widening to speak of */
 	struct light_buffer *lb = calloc(1, sizeof *lb);
@@ -178,14 +179,18 @@ bool light_buffer_build(const struct shape *shapes, size_t nshapes, const struct
 		lb->nlights = nlights;
 		lb->eta = 1e-6 * extent;
 		lb->pos = malloc(nlights * sizeof *lb->pos);
+		lb->widen = malloc(nlights * sizeof *lb->widen);
 		lb->cells = malloc(nlights * CELLS * sizeof *lb->cells);
 	}
 	uint32_t *near = malloc(nshapes * sizeof *near);
-	bool ok = lb && bs && near && lb->pos && lb->cells;
+	bool ok = lb && bs && near && lb->pos && lb->widen && lb->cells;
 	for (size_t k = 0; ok && k < nlights; k++) {
 		lb->pos[k] = pos[k];
+		/* w of light_buffer.h; 1 + 1e-9 against the rounding of the
+		 * sample points on the light's surface */
+		lb->widen[k] = (reach[k] * (1.0 + 1e-9) + lb->eta) / 0.9;
 		for (size_t i = 0; i < nshapes; i++)
-			bounds_of(&shapes[i], pos[k], lb->eta, &bs[i]);
+			bounds_of(&shapes[i], pos[k], lb->widen[k], &bs[i]);
 		/* blocks of BLOCK x BLOCK cells first: a cell's shapes are among
 		 * its block's, and most shapes meet few blocks */
 		for (int blk = 0; ok && blk < 6 * (S / BLOCK) * (S / BLOCK); blk++) {
@@ -220,6 +225,7 @@ void light_buffer_destroy(struct light_buffer *lb)
 	if (!lb)
 		return;
 	free(lb->pos);
+	free(lb->widen);
 	free(lb->cells);
 	free(lb->list);
 	free(lb);

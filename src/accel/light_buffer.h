@@ -18,9 +18,13 @@
  * runs its distance to the light, so its end e is near the light L but
  * not on it. Every point of the segment from o to e lies within |e - L|
  * of the ray from L through o (q - L = (1 - s)(o - L) + s (e - L)), so
- * with bounds widened by eta >= |e - L| the cell of o - L is the one to
- * ask; light_buffer_cell checks |e - L| <= eta for each ray and answers
- * "ask the hierarchy" for a ray it cannot vouch for. */
+ * with bounds widened by w >= |e - L| the cell of o - L is the one to
+ * ask; light_buffer_cell checks |e - L| <= 0.9 w for each ray and answers
+ * "ask the hierarchy" for a ray it cannot vouch for. For a point light w
+ * is eta, a millionth of the scene's size, far above the offsets; an area
+ * light's samples end on its surface, within its reach r of its centre
+ * (a sphere's radius, half a rectangle's two edges), and its w is
+ * (r + eta) / 0.9: the same argument, with cells that list more. */
 #ifndef SRT_ACCEL_LIGHT_BUFFER_H
 #define SRT_ACCEL_LIGHT_BUFFER_H
 
@@ -63,23 +67,27 @@ struct light_buffer_entry {
 
 struct light_buffer {
 	size_t nlights;
-	double eta; /* the widening of every shape's bounds */
+	double eta;    /* a millionth of the scene's extent */
 	struct vec3 *pos;
+	double *widen; /* a light's w (above) */
 	struct light_buffer_cell *cells; /* LIGHT_BUFFER_CELLS a light */
 	struct light_buffer_entry *list;
 	size_t nlist, cap_list;
 };
 
-/* Builds the buffers of the n point lights at pos over the placed shapes.
+/* Builds the buffers of the n lights at pos, of reach reach[] (0: a
+ * point), over the placed shapes.
  * *out is NULL (and the call true) when the scene is beyond
  * LIGHT_BUFFER_MAX_SHAPES or _LIGHTS or has no light; false with err set when out of
  * memory. */
 bool light_buffer_build(const struct shape *shapes, size_t nshapes, const struct vec3 *pos,
-			size_t nlights, struct light_buffer **out, struct srt_error *err);
+			const double *reach, size_t nlights, struct light_buffer **out,
+			struct srt_error *err);
 void light_buffer_destroy(struct light_buffer *lb);
 
-/* The shapes a shadow ray r (from near a surface to point light light,
- * r->tmax its distance) may cross: *n of them, in increasing order of
+/* The shapes a shadow ray r (from near a surface to light light, r->tmax
+ * its distance to the light's centre or to a point of its surface) may
+ * cross: *n of them, in increasing order of
  * shape, those whose near exceeds r->tmax (1 + 2^-40) excepted; NULL
  * when the hierarchy must answer (see above). Inline: it runs for every
  * shadow ray to a point light. */
@@ -90,12 +98,12 @@ static inline const struct light_buffer_entry *light_buffer_cell(const struct li
 		return NULL;
 	struct vec3 L = lb->pos[light], o = r->origin, d = r->dir;
 	double t = r->tmax;
-	/* the segment's end e against the light: |e - L| <= sqrt(3) |e -
-	 * L|inf, kept under eta with room for the rounding of e itself (a few
-	 * ulps of |o| + t, which the second test bounds); NaN fails both */
-	double lim = 0.5 * lb->eta;
-	if (!(fabs(o.x + t * d.x - L.x) <= lim && fabs(o.y + t * d.y - L.y) <= lim &&
-	      fabs(o.z + t * d.z - L.z) <= lim &&
+	/* the segment's end e against the light: |e - L| <= 0.9 w, with
+	 * room for the rounding of e itself (a few ulps of |o| + t, which the
+	 * second test keeps under 1e-3 eta); NaN fails both */
+	double ex = o.x + t * d.x - L.x, ey = o.y + t * d.y - L.y, ez = o.z + t * d.z - L.z;
+	double lim = 0.9 * lb->widen[light];
+	if (!(ex * ex + ey * ey + ez * ez <= lim * lim &&
 	      fabs(o.x) + fabs(o.y) + fabs(o.z) + t <= 1e12 * lb->eta))
 		return NULL;
 	/* the cell of q = o - L: its face by the largest component, (qm),

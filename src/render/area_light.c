@@ -4,7 +4,8 @@
 #include "shade/phong.h"
 
 /* Does the segment sr reach light k? The shadow cache first, then the
- * hierarchy; pass is what comes through (coloured glass filters it). */
+ * light's light buffer or the hierarchy; pass is what comes through
+ * (coloured glass filters it). */
 static bool shadow_passes(const struct shadow_query *q, size_t k, const struct ray *sr,
 			  struct rgb *pass)
 {
@@ -12,7 +13,7 @@ static bool shadow_passes(const struct shadow_query *q, size_t k, const struct r
 	if (shadow_cache_stops(q->scene, q->blocker, k, sr))
 		return false;
 	int blocker;
-	*pass = scene_shadow(q->scene, sr, q->mode, &blocker);
+	*pass = scene_shadow_light(q->scene, k, sr, q->mode, &blocker);
 	if (pass->r <= 0.0 && pass->g <= 0.0 && pass->b <= 0.0) {
 		shadow_cache_keep(q->scene, q->blocker, k, blocker);
 		return false;

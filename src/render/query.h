@@ -17,9 +17,10 @@ bool scene_intersect(const struct srt_scene *s, struct ray *r, struct hit *h,
 struct rgb scene_transmittance(const struct srt_scene *s, const struct ray *r,
 			       enum query_mode mode);
 
-/* scene_shadow for a shadow ray r to the scene's point light light (r->tmax
- * its distance): the same answer, from the light's light buffer when it
- * has one that vouches for r (accel/light_buffer.h). */
+/* scene_shadow for a shadow ray r to the scene's light light (r->tmax its
+ * distance to the light, or to the point of an area light sampled): the
+ * same answer, from the light's light buffer when it has one that vouches
+ * for r (accel/light_buffer.h). */
 struct rgb scene_shadow_light(const struct srt_scene *s, size_t light, const struct ray *r,
 			      enum query_mode mode, int *blocker);
 

@@ -53,17 +53,28 @@ bool srt_scene_commit(struct srt_scene *s, struct srt_error *err)
 	s->bvh = bvh_build(s->shapes, s->nshapes, err);
 	if (!s->bvh)
 		return false;
-	/* every light's position (render/query.c asks only the point lights') */
-	struct vec3 *pos = malloc((s->nlights ? s->nlights : 1) * sizeof *pos);
-	if (!pos)
+	/* every light's centre, and how far from it its samples may lie */
+	size_t nl = s->nlights ? s->nlights : 1;
+	struct vec3 *pos = malloc(nl * sizeof *pos);
+	double *reach = malloc(nl * sizeof *reach);
+	if (!pos || !reach) {
+		free(pos);
+		free(reach);
 		return error_fail(err, SRT_ERR_NOMEM, "out of memory committing the scene");
+	}
 	for (size_t k = 0; k < s->nlights; k++) {
 		const struct srt_light *L = &s->lights[k];
 		pos[k] = v3(L->position.x, L->position.y, L->position.z);
+		struct vec3 eu = v3(L->edge_u.x, L->edge_u.y, L->edge_u.z);
+		struct vec3 ev = v3(L->edge_v.x, L->edge_v.y, L->edge_v.z);
+		reach[k] = L->shape == SRT_LIGHT_SPHERE ? L->radius
+			   : L->shape == SRT_LIGHT_RECT ? 0.5 * (v3_len(eu) + v3_len(ev))
+							: 0.0;
 	}
-	bool ok = light_buffer_build(s->shapes, s->nshapes, pos, s->nlights, &s->light_buffer,
-				     err);
+	bool ok = light_buffer_build(s->shapes, s->nshapes, pos, reach, s->nlights,
+				     &s->light_buffer, err);
 	free(pos);
+	free(reach);
 	if (!ok)
 		return false;
 	s->committed = true;
