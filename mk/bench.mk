@@ -18,7 +18,7 @@ endif
 
 .PHONY: bench bench-tools
 
-bench-tools: $(BENCH_OUT)/rays $(BENCH_OUT)/imgcmp $(BENCH_OUT)/breakdown
+bench-tools: $(BENCH_OUT)/rays $(BENCH_OUT)/imgcmp $(BENCH_OUT)/breakdown $(BENCH_OUT)/png_choice
 
 # The allocation functions are wrapped, so that the harness can count the
 # heap the commit keeps (bench/alloc_count.c).
@@ -32,6 +32,11 @@ $(BENCH_OUT)/rays: $(BUILD)/obj/bench/rays.o $(BUILD)/obj/bench/alloc_count.o $(
 $(BENCH_OUT)/breakdown: $(BUILD)/obj/bench/breakdown.o $(BUILD)/libsewerrt.a
 	@mkdir -p $(dir $@)
 	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
+
+# libpng's settings on a rendered frame (bench/png_choice.c)
+$(BENCH_OUT)/png_choice: $(BUILD)/obj/bench/png_choice.o
+	@mkdir -p $(dir $@)
+	$(CC) $(OPT) $^ -o $@ $(PKG_LIBS) -lm
 
 $(BENCH_OUT)/imgcmp: $(BUILD)/obj/bench/imgcmp.o
 	@mkdir -p $(dir $@)
@@ -50,4 +55,4 @@ bench: all bench-tools
 	BUILD=$(BUILD) sh bench/run.sh
 
 -include $(BUILD)/obj/bench/rays.d $(BUILD)/obj/bench/imgcmp.d $(BUILD)/obj/bench/alloc_count.d \
-	$(BUILD)/obj/bench/breakdown.d
+	$(BUILD)/obj/bench/breakdown.d $(BUILD)/obj/bench/png_choice.d

@@ -48,11 +48,13 @@ typedef const uint8_t *(*png_row_fn)(void *ctx, int y, uint8_t *scratch);
  * render is the encoder, and for a rendered frame libpng's defaults
  * (zlib level 6, each row's filter chosen by trying all five) cost more
  * than a fast render of it. Measured on the default scene at 1920 x 1080
- * (docs/benchmarks.md, "The whole process"): the Up filter alone (each
- * byte minus the one above; smooth shading makes it mostly small
- * numbers) with zlib's level 1 and its run-length strategy gives a file
- * a third smaller than no filter at level 3 (libpng's "fast" simplified
- * writer, used before) in less time. */
+ * and the textured bench scene (bench/png_choice.c, in make bench): the
+ * Sub filter alone (each byte minus the one a pixel to its left; smooth
+ * shading makes it mostly small numbers, in runs) with zlib's level 1 and
+ * its run-length strategy gives files 12 to 38 % smaller than no filter
+ * at level 3 (libpng's "fast" simplified writer, used before) in a fifth
+ * to a third less time; libpng's defaults are smaller still but take six
+ * times as long. */
 static bool png_rows_encode(FILE *f, const char *path, int width, int height, int channels,
 			    png_row_fn row, void *ctx, struct srt_error *err)
 {
@@ -82,7 +84,7 @@ static bool png_rows_encode(FILE *f, const char *path, int width, int height, in
 	/* the 8-bit values are sRGB-encoded (or a mask, which any curve leaves
 	 * as it is); the sRGB chunk alone, as libpng's simplified writer tags */
 	png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
-	png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+	png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
 	png_set_compression_level(png, 1);
 	png_set_compression_strategy(png, Z_RLE);
 	png_write_info(png, info);
