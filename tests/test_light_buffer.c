@@ -5,6 +5,7 @@
  * segment is in the cell's list; rays it cannot vouch for, cells a mesh
  * may cross and scenes beyond its budget go to the hierarchy; and on the
  * thesis's scene it answers every shadow ray with a short list. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -116,13 +117,14 @@ static bool shadow_ray_of(const struct srt_scene *s, struct vec3 eye, struct vec
 static bool lists_every_crossing(const struct srt_scene *s, const struct ray *sr,
 				 const struct light_buffer_entry *list, uint32_t n)
 {
+	double length = sr->tmax * v3_len(sr->dir);
 	for (size_t i = 0; i < s->nshapes; i++) {
 		struct tri_hit th;
 		if (!shape_prim_intersect(&s->shapes[i], 0, sr, NULL, &th))
 			continue;
 		bool found = false;
 		for (uint32_t j = 0; j < n; j++)
-			found |= list[j].shape == i && !(list[j].near > sr->tmax);
+			found |= list[j].shape == i && !(list[j].near > length);
 		if (!found)
 			return false;
 	}
@@ -290,6 +292,86 @@ static void the_thesis_scene_is_answered_with_short_lists(void)
 	CHECK(vouched > 0 && (double)listed / (double)vouched < 2.5);
 	srt_scene_destroy(s);
 }
+/* ---- the buffer against the hierarchy on rays chosen to break it ---- */
+
+static struct vec3 light_pos(const struct srt_scene *s, size_t k)
+{
+	const struct srt_light *L = &s->lights[k];
+	return v3(L->position.x, L->position.y, L->position.z);
+}
+
+/* A segment from o to light k, aimed as the tracer aims its shadow rays. */
+static struct ray to_light(const struct srt_scene *s, size_t k, struct vec3 o)
+{
+	struct vec3 to = v3_sub(light_pos(s, k), o);
+	double dist = v3_len(to);
+	return (struct ray){o, v3_scale(to, 1.0 / dist), 0.0, dist};
+}
+
+struct tally {
+	long rays, vouched, shadowed, mismatch, missing;
+};
+
+/* One ray to light k: the buffer's answer must be the hierarchy's, and,
+ * where the buffer vouches for the ray, the walk's too and its list must
+ * hold every shape the segment crosses. (Where it does not, it is the
+ * hierarchy's by construction; the hierarchy and the walk can part on
+ * rays from 1e16 times a shape's size away, where the sphere test is
+ * rounding noise and the boxes cull differently: not the buffer's.) */
+static void tally_ray(const struct srt_scene *s, size_t k, const struct ray *r, struct tally *c,
+		      const char *what)
+{
+	c->rays++;
+	uint32_t n;
+	const struct light_buffer_entry *list = light_buffer_cell(s->light_buffer, k, r, &n);
+	if (list) {
+		c->vouched++;
+		c->missing += !lists_every_crossing(s, r, list, n);
+	}
+	struct rgb lb = scene_shadow_light(s, k, r, QUERY_BVH, NULL);
+	struct rgb bvh = scene_shadow(s, r, QUERY_BVH, NULL);
+	struct rgb lin = scene_shadow(s, r, QUERY_LINEAR, NULL);
+	if (!same_rgb(lb, bvh) || (list && !same_rgb(lb, lin))) {
+		if (c->mismatch < 3)
+			printf("    %s: buffer %g, hierarchy %g, walk %g: o (%.17g, %.17g, %.17g) "
+			       "d (%.17g, %.17g, %.17g) t [%.17g, %.17g] light %zu\n",
+			       what, lb.r, bvh.r, lin.r, r->origin.x, r->origin.y, r->origin.z,
+			       r->dir.x, r->dir.y, r->dir.z, r->tmin, r->tmax, k);
+		c->mismatch++;
+	}
+	c->shadowed += lin.r < 1.0;
+}
+
+/* A direction of any length, the distance scaled to match (the segment
+ * unchanged): the near bound is against the segment's length t |d|, not
+ * t, or a shape nearer than |d| t but farther than t from the light is
+ * skipped (d of length 2: half the shapes on the way). */
+static void directions_of_any_length_keep_the_answers(void)
+{
+	struct test_rng g = {7};
+	struct tally c = {0};
+	for (int sc = 0; sc < 3; sc++) {
+		struct srt_scene *s = random_scene(&g);
+		if (!s)
+			return;
+		for (int i = 0; i < 3000; i++) {
+			size_t k = (size_t)(test_rand(&g) * s->nlights);
+			struct ray r = to_light(s, k, in_box(&g, 9.0));
+			double f = i % 3 == 0   ? 2.0
+				   : i % 3 == 1 ? 0.5
+						: ldexp(1 + test_rand(&g), (int)(6 * test_rand(&g)) - 3);
+			r.dir = v3_scale(r.dir, f);
+			r.tmax /= f;
+			tally_ray(s, k, &r, &c, "direction of length f");
+		}
+		srt_scene_destroy(s);
+	}
+	printf("    %ld rays, %ld from the buffer, %ld shadowed\n", c.rays, c.vouched, c.shadowed);
+	CHECK(c.vouched > c.rays * 3 / 4);
+	CHECK(c.shadowed > c.rays / 10);
+	CHECK(c.missing == 0);
+	CHECK(c.mismatch == 0);
+}
 
 const struct test_case tests_light_buffer[] = {
 	{"answers_are_the_hierarchys_bit_for_bit", answers_are_the_hierarchys_bit_for_bit},
@@ -298,5 +380,6 @@ const struct test_case tests_light_buffer[] = {
 	 what_it_cannot_vouch_for_goes_to_the_hierarchy},
 	{"the_thesis_scene_is_answered_with_short_lists",
 	 the_thesis_scene_is_answered_with_short_lists},
+	{"directions_of_any_length_keep_the_answers", directions_of_any_length_keep_the_answers},
 	{NULL, NULL},
 };

@@ -79,8 +79,9 @@ bool light_buffer_build(const struct shape *shapes, size_t nshapes, const struct
 void light_buffer_destroy(struct light_buffer *lb);
 
 /* The shapes a shadow ray r (from near a surface to point light light,
- * r->tmax its distance) may cross: *n of them, in increasing order of
- * shape, those whose near exceeds r->tmax (1 + 2^-40) excepted; NULL
+ * its end r->origin + r->tmax r->dir at the light) may cross: *n of
+ * them, in increasing order of shape; the caller skips those whose near
+ * exceeds the segment's length r->tmax |r->dir| (render/query.c); NULL
  * when the hierarchy must answer (see above). Inline: it runs for every
  * shadow ray to a point light. */
 static inline const struct light_buffer_entry *light_buffer_cell(const struct light_buffer *lb, size_t light,
