@@ -373,6 +373,31 @@ static void directions_of_any_length_keep_the_answers(void)
 	CHECK(c.mismatch == 0);
 }
 
+/* A scene of meshes alone lists no shape anywhere; the cells no triangle
+ * can reach still answer (an empty list, not "ask the hierarchy"). */
+static void a_scene_of_meshes_alone_has_empty_cells(void)
+{
+	struct srt_error err = {.code = SRT_OK};
+	struct srt_scene *s = srt_scene_create(&err);
+	struct mesh *m = mesh_create(3, 1, false, false, false, false);
+	m->pos[0] = v3(-1, 5, -1), m->pos[1] = v3(1, 5, -1), m->pos[2] = v3(0, 5, 1);
+	m->tri[0][0] = 0, m->tri[0][1] = 1, m->tri[0][2] = 2;
+	scene_add_mesh(s, m, -1, NULL, &err);
+	struct srt_light L = {.position = {0, 10, 0}, .color = {1, 1, 1}, .intensity = 1};
+	srt_scene_add_light(s, &L, &err);
+	if (!CHECK(srt_scene_commit(s, &err)) || !CHECK(s->light_buffer != NULL)) {
+		srt_scene_destroy(s);
+		return;
+	}
+	uint32_t n = 7;
+	struct ray side = {v3(10, 10, 0), v3(-1, 0, 0), 0.0, 10.0};
+	CHECK(light_buffer_cell(s->light_buffer, 0, &side, &n) != NULL && n == 0);
+	struct ray down = {v3(0, 1, 0), v3(0, 1, 0), 0.0, 9.0};
+	CHECK(light_buffer_cell(s->light_buffer, 0, &down, &n) == NULL);
+	CHECK(same_rgb(scene_shadow_light(s, 0, &down, QUERY_BVH, NULL), rgb(0, 0, 0)));
+	srt_scene_destroy(s);
+}
+
 const struct test_case tests_light_buffer[] = {
 	{"answers_are_the_hierarchys_bit_for_bit", answers_are_the_hierarchys_bit_for_bit},
 	{"glass_behind_glass_filters_in_one_order", glass_behind_glass_filters_in_one_order},
@@ -381,5 +406,6 @@ const struct test_case tests_light_buffer[] = {
 	{"the_thesis_scene_is_answered_with_short_lists",
 	 the_thesis_scene_is_answered_with_short_lists},
 	{"directions_of_any_length_keep_the_answers", directions_of_any_length_keep_the_answers},
+	{"a_scene_of_meshes_alone_has_empty_cells", a_scene_of_meshes_alone_has_empty_cells},
 	{NULL, NULL},
 };

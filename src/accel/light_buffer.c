@@ -179,9 +179,14 @@ bool light_buffer_build(const struct shape *shapes, size_t nshapes, const struct
 		lb->eta = 1e-6 * extent;
 		lb->pos = malloc(nlights * sizeof *lb->pos);
 		lb->cells = malloc(nlights * CELLS * sizeof *lb->cells);
+		/* allocated even if no cell lists a shape (a scene of meshes):
+		 * an empty cell's list is then still a pointer, not NULL, which
+		 * light_buffer_cell returns for "ask the hierarchy" */
+		lb->cap_list = 256;
+		lb->list = malloc(lb->cap_list * sizeof *lb->list);
 	}
 	uint32_t *near = malloc(nshapes * sizeof *near);
-	bool ok = lb && bs && near && lb->pos && lb->cells;
+	bool ok = lb && bs && near && lb->pos && lb->cells && lb->list;
 	for (size_t k = 0; ok && k < nlights; k++) {
 		lb->pos[k] = pos[k];
 		for (size_t i = 0; i < nshapes; i++)
