@@ -308,6 +308,15 @@ static struct ray to_light(const struct srt_scene *s, size_t k, struct vec3 o)
 	return (struct ray){o, v3_scale(to, 1.0 / dist), 0.0, dist};
 }
 
+/* The buffer's, the hierarchy's and the linear walk's answers, one bit
+ * pattern. */
+static bool three_agree(const struct srt_scene *s, size_t k, const struct ray *r)
+{
+	struct rgb lb = scene_shadow_light(s, k, r, QUERY_BVH, NULL);
+	return same_rgb(lb, scene_shadow(s, r, QUERY_BVH, NULL)) &&
+	       same_rgb(lb, scene_shadow(s, r, QUERY_LINEAR, NULL));
+}
+
 struct tally {
 	long rays, vouched, shadowed, mismatch, missing;
 };
@@ -398,6 +407,38 @@ static void a_scene_of_meshes_alone_has_empty_cells(void)
 	srt_scene_destroy(s);
 }
 
+/* An origin a subnormal distance from its light: the buffer does not
+ * take the cell of an infinite face coordinate (an int conversion of inf
+ * or NaN, undefined: -fsanitize=float-cast-overflow reports it) but asks
+ * the hierarchy, whose answer it then is. */
+static void an_origin_on_top_of_the_light_asks_the_hierarchy(void)
+{
+	struct srt_error err = {.code = SRT_OK};
+	struct srt_scene *s = srt_scene_create(&err);
+	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1.0, -1, NULL, &err);
+	srt_scene_add_sphere(s, (struct srt_vec3){1e-300, 10, 0}, 1e-300, -1, NULL, &err);
+	struct srt_light L = {.position = {0, 10, 0}, .color = {1, 1, 1}, .intensity = 1};
+	srt_scene_add_light(s, &L, &err);
+	if (!CHECK(srt_scene_commit(s, &err)) || !CHECK(s->light_buffer != NULL)) {
+		srt_scene_destroy(s);
+		return;
+	}
+	const double gaps[] = {0x1p-1074, 1e-310, 0x1p-1021, 0x1p-1001};
+	for (size_t i = 0; i < sizeof gaps / sizeof *gaps; i++) {
+		/* the origin gaps[i] beside the light, the direction towards it */
+		struct ray r = {v3(gaps[i], 10, 0), v3(-1, 0, 0), 0.0, gaps[i]};
+		uint32_t n = 99;
+		CHECK(light_buffer_cell(s->light_buffer, 0, &r, &n) == NULL);
+		CHECK(three_agree(s, 0, &r));
+	}
+	/* from 2^-1000 on, the cube's cells answer, and the same */
+	struct ray r = {v3(0x1p-1000, 10, 0), v3(-1, 0, 0), 0.0, 0x1p-1000};
+	uint32_t n = 99;
+	CHECK(light_buffer_cell(s->light_buffer, 0, &r, &n) != NULL && n == 1);
+	CHECK(three_agree(s, 0, &r));
+	srt_scene_destroy(s);
+}
+
 const struct test_case tests_light_buffer[] = {
 	{"answers_are_the_hierarchys_bit_for_bit", answers_are_the_hierarchys_bit_for_bit},
 	{"glass_behind_glass_filters_in_one_order", glass_behind_glass_filters_in_one_order},
@@ -407,5 +448,7 @@ const struct test_case tests_light_buffer[] = {
 	 the_thesis_scene_is_answered_with_short_lists},
 	{"directions_of_any_length_keep_the_answers", directions_of_any_length_keep_the_answers},
 	{"a_scene_of_meshes_alone_has_empty_cells", a_scene_of_meshes_alone_has_empty_cells},
+	{"an_origin_on_top_of_the_light_asks_the_hierarchy",
+	 an_origin_on_top_of_the_light_asks_the_hierarchy},
 	{NULL, NULL},
 };

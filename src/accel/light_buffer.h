@@ -111,8 +111,11 @@ static inline const struct light_buffer_entry *light_buffer_cell(const struct li
 		qm = qy, qa = qz, qb = qx, f = 2;
 	else
 		qm = qz, qa = qx, qb = qy, f = 4;
+	/* an origin within 2^-1000 of the light (or on it, or NaN) asks the
+	 * hierarchy: below 2^-1020, S / 2 / big would be +inf and the cell's
+	 * index the conversion of inf or NaN to int, undefined behaviour */
 	double big = fabs(qm);
-	if (!(big > 0.0))
+	if (!(big >= 0x1p-1000))
 		return NULL;
 	f += qm < 0.0;
 	double k = 0.5 * LIGHT_BUFFER_SIDE / big; /* u in [-1, 1] to [0, S] */
