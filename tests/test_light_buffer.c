@@ -4,7 +4,12 @@
  * of the hierarchy and of the linear walk; every shape that crosses a
  * segment is in the cell's list; rays it cannot vouch for, cells a mesh
  * may cross and scenes beyond its budget go to the hierarchy; and on the
- * thesis's scene it answers every shadow ray with a short list. */
+ * thesis's scene it answers every shadow ray with a short list. Then rays
+ * chosen to break it: directions of any length, scenes from 1e-300 to
+ * 1e148 across, origins from afar, along cube edges and cell boundaries,
+ * shapes tangent to those and boards edge-on to the light, the budget's
+ * edges and recommits, NaN and infinite extents, segments ending at the
+ * near bound and beside their light. */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -439,6 +444,411 @@ static void an_origin_on_top_of_the_light_asks_the_hierarchy(void)
 	srt_scene_destroy(s);
 }
 
+/* A random scene of nsph spheres and nbrd boards (turned anyhow, or a
+ * quarter turn about an axis: flat boxes) in [-5, 5]^3 scaled by sc and
+ * moved by off, and 6 lights in [-8, 8]^3 likewise: one at a sphere's
+ * centre, one on its surface, one at a board's centre (edge-on to it),
+ * one in a board's plane beside it. */
+static struct srt_scene *scaled_scene(struct test_rng *g, double sc, struct vec3 off, int nsph,
+				      int nbrd, bool quarter_turns)
+{
+	struct srt_error err = {.code = SRT_OK};
+	struct srt_scene *s = srt_scene_create(&err);
+	struct srt_material glass = srt_material_default();
+	glass.transparency = 0.7;
+	glass.color = (struct srt_color){0.9, 0.6, 0.3};
+	int mg = srt_scene_add_material(s, &glass, &err);
+	struct vec3 sphere = v3(0, 0, 0), board = v3(0, 0, 0);
+	double radius = 0.0;
+	for (int i = 0; i < nsph; i++) {
+		struct vec3 c = v3_add(off, v3_scale(in_box(g, 5.0), sc));
+		double r = sc * (0.1 + 1.4 * test_rand(g));
+		if (i == 0)
+			sphere = c, radius = r;
+		srt_scene_add_sphere(s, sv(c), r, i % 3 ? -1 : mg, NULL, &err);
+	}
+	for (int i = 0; i < nbrd; i++) {
+		struct srt_pivot p = srt_pivot_identity();
+		struct vec3 c = v3_add(off, v3_scale(in_box(g, 5.0), sc));
+		if (i == 0)
+			board = c;
+		p.translate = sv(c);
+		p.rotate_deg = quarter_turns ? (struct srt_vec3){i % 3 == 1 ? 90 : 0, 0, i % 3 == 2 ? 90 : 0}
+					     : sv(in_box(g, 180.0));
+		p.scale = sc * (0.5 + test_rand(g));
+		srt_scene_add_board(s, 1 + 4 * test_rand(g), 1 + 4 * test_rand(g), i % 2 ? -1 : mg,
+				    &p, &err);
+	}
+	const struct vec3 at[] = {sphere, v3_add(sphere, v3(radius, 0, 0)), board,
+				  v3_add(board, v3(sc * 20 * test_rand(g), 0, 0))};
+	for (int k = 0; k < 6; k++) {
+		struct vec3 p = k < 4 ? at[k] : v3_add(off, v3_scale(in_box(g, 8.0), sc));
+		struct srt_light L = {.position = sv(p), .color = {1, 1, 1}, .intensity = 10};
+		srt_scene_add_light(s, &L, &err);
+	}
+	if (!CHECK(err.code == SRT_OK) || !CHECK(srt_scene_commit(s, &err))) {
+		srt_scene_destroy(s);
+		return NULL;
+	}
+	return s;
+}
+
+/* Scenes from 1e-300 to 1e148 across, at the origin and away from it;
+ * shadow rays from surfaces, from anywhere, from 1 to 1e7 times the scene
+ * away and from just inside the buffer's bound on |o| + t (3e11 times its
+ * eta: spheres 1e6 times their size away, and at 1e148, products of
+ * coordinates beyond the doubles' range), along cube edges, corners and
+ * cell boundaries (dyadic offsets from the light: exact), ending a hair
+ * either side of the light, and starting anywhere along the segment. */
+static void scales_and_offsets_keep_the_answers(void)
+{
+	struct test_rng g = {31337};
+	const double scales[] = {1e-300, 1e-150, 1e-20, 1e-3, 1.0, 1e3, 1e20, 1e100, 1e140, 1e148};
+	struct tally c = {0};
+	for (size_t i = 0; i < sizeof scales / sizeof *scales; i++)
+		for (int moved = 0; moved < 2; moved++) {
+			double sc = scales[i];
+			struct vec3 off = moved ? v3_scale(v3(1, -2, 3), 7 * sc) : v3(0, 0, 0);
+			struct srt_scene *s = scaled_scene(&g, sc, off, 25, 8, i % 2);
+			if (!s)
+				return;
+			double eta = s->light_buffer ? s->light_buffer->eta : 0.0;
+			for (int j = 0; j < 300; j++) {
+				struct vec3 eye = v3_add(off, v3_scale(in_box(&g, 9.0), sc));
+				struct vec3 d = unit_dir(&g);
+				for (size_t k = 0; k < s->nlights; k++) {
+					struct vec3 L = light_pos(s, k);
+					struct ray r;
+					if (shadow_ray_of(s, eye, d, k, &r))
+						tally_ray(s, k, &r, &c, "from a surface");
+					r = to_light(s, k, eye);
+					tally_ray(s, k, &r, &c, "from anywhere");
+					struct ray moved_end = r;
+					moved_end.tmax += (2 * test_rand(&g) - 1) * eta;
+					tally_ray(s, k, &moved_end, &c, "its end moved");
+					moved_end = r;
+					moved_end.tmin = r.tmax * test_rand(&g);
+					tally_ray(s, k, &moved_end, &c, "a later start");
+					double far = sc * pow(10.0, 7 * test_rand(&g));
+					r = to_light(s, k, v3_madd(off, unit_dir(&g), far));
+					tally_ray(s, k, &r, &c, "from far");
+					if (eta > 0.0) {
+						r = to_light(s, k, v3_madd(L, unit_dir(&g), 3e11 * eta));
+						tally_ray(s, k, &r, &c, "from the bound");
+					}
+					double q[3];
+					for (int a = 0; a < 3; a++) {
+						int m = (int)(5 * test_rand(&g));
+						q[a] = m == 0 ? 1.0 : m == 1 ? -1.0 : m == 2 ? 0.0
+						     : m == 3 ? -1.0 + 2.0 * (int)(33 * test_rand(&g)) / 32
+							      : 2 * test_rand(&g) - 1;
+					}
+					q[(int)(3 * test_rand(&g))] = test_rand(&g) < 0.5 ? 1.0 : -1.0;
+					double D = sc * ldexp(1.0, (int)(8 * test_rand(&g)) - 2);
+					r = to_light(s, k, v3_add(L, v3(D * q[0], D * q[1], D * q[2])));
+					tally_ray(s, k, &r, &c, "along an edge or boundary");
+				}
+			}
+			srt_scene_destroy(s);
+		}
+	printf("    %ld rays, %ld from the buffer, %ld shadowed\n", c.rays, c.vouched, c.shadowed);
+	CHECK(c.vouched > c.rays / 2);
+	CHECK(c.shadowed > c.rays / 4);
+	CHECK(c.missing == 0);
+	CHECK(c.mismatch == 0);
+}
+
+/* Shapes laid against the cube's cell boundaries as the light sees them:
+ * spheres tangent to a boundary plane q_a = u q_m (u = -1 + 2i/32) from
+ * either side, boards edge-on to the light (their plane through it, on a
+ * boundary plane: u = 0 and the cube's edges), and rays exactly in those
+ * planes and along cube edges and corners (dyadic, so q = o - L is exact
+ * and the face coordinate is the boundary itself). */
+static void shapes_on_cell_boundaries_and_edge_on_boards(void)
+{
+	struct test_rng g = {4096};
+	struct tally c = {0};
+	for (int sc = 0; sc < 8; sc++) {
+		struct srt_error err = {.code = SRT_OK};
+		struct srt_scene *s = srt_scene_create(&err);
+		struct srt_material glass = srt_material_default();
+		glass.transparency = 0.5;
+		int mg = srt_scene_add_material(s, &glass, &err);
+		struct vec3 L = v3(0.5, -0.25, 0.125);
+		for (int i = 0; i < 40; i++) {
+			/* a direction on a boundary plane of face +-m, then the
+			 * sphere beside it, tangent to the plane */
+			int m = (int)(3 * test_rand(&g)), a = (m + 1) % 3, b = (m + 2) % 3;
+			double sg = test_rand(&g) < 0.5 ? -1.0 : 1.0;
+			double u = -1.0 + 2.0 * (int)(33 * test_rand(&g)) / 32;
+			double v = 2 * test_rand(&g) - 1, D = 1 + 6 * test_rand(&g), r = 0.05 + 0.4 * test_rand(&g);
+			double q[3];
+			q[m] = sg * D, q[a] = u * D, q[b] = v * D;
+			/* the plane's unit normal: (e_a - u sg e_m) / sqrt(1 + u^2) */
+			double nl = sqrt(1 + u * u), side = test_rand(&g) < 0.5 ? -1.0 : 1.0;
+			double nrm[3] = {0, 0, 0};
+			nrm[a] = side / nl, nrm[m] = -side * u * sg / nl;
+			struct vec3 cen = v3(L.x + q[0] + r * nrm[0], L.y + q[1] + r * nrm[1],
+					     L.z + q[2] + r * nrm[2]);
+			srt_scene_add_sphere(s, sv(cen), r, i % 2 ? mg : -1, NULL, &err);
+		}
+		for (int i = 0; i < 6; i++) {
+			/* boards in the planes x = L.x, y = L.y, z = L.z, off to a side */
+			struct srt_pivot p = srt_pivot_identity();
+			int ax = i % 3;
+			p.rotate_deg = (struct srt_vec3){ax == 1 ? 90.0 : 0.0, 0.0, ax == 0 ? 90.0 : 0.0};
+			double off = (i < 3 ? 1 : -1) * (2 + 2 * test_rand(&g));
+			struct vec3 t = L;
+			if (ax == 0) /* normal x after the z turn: board in x = L.x */
+				t.y += off;
+			else if (ax == 1) /* normal z: z = L.z */
+				t.x += off;
+			else /* normal y: y = L.y */
+				t.z += off;
+			p.translate = sv(t);
+			srt_scene_add_board(s, 1 + 2 * test_rand(&g), 1 + 2 * test_rand(&g), i % 2 ? mg : -1,
+					    &p, &err);
+		}
+		struct srt_light Ls = {.position = sv(L), .color = {1, 1, 1}, .intensity = 1};
+		srt_scene_add_light(s, &Ls, &err);
+		if (!CHECK(err.code == SRT_OK) || !CHECK(srt_scene_commit(s, &err))) {
+			srt_scene_destroy(s);
+			return;
+		}
+		for (int i = 0; i < 20000; i++) {
+			double q[3];
+			int m = (int)(3 * test_rand(&g));
+			for (int k = 0; k < 3; k++) {
+				int kind = (int)(4 * test_rand(&g));
+				q[k] = kind == 0 ? -1.0 + 2.0 * (int)(33 * test_rand(&g)) / 32
+				       : kind == 1 ? 0.0
+				       : kind == 2 ? (test_rand(&g) < 0.5 ? 1.0 : -1.0)
+						   : 2 * test_rand(&g) - 1;
+			}
+			q[m] = test_rand(&g) < 0.5 ? 1.0 : -1.0;
+			double D = ldexp(1.0, (int)(5 * test_rand(&g)) - 1) * (1 + (int)(8 * test_rand(&g)));
+			struct vec3 o = v3(L.x + D * q[0], L.y + D * q[1], L.z + D * q[2]);
+			struct ray r = to_light(s, 0, o);
+			tally_ray(s, 0, &r, &c, "boundary");
+		}
+		srt_scene_destroy(s);
+	}
+	printf("    %ld rays, %ld from the buffer, %ld shadowed\n", c.rays, c.vouched, c.shadowed);
+	CHECK(c.vouched > c.rays / 2);
+	CHECK(c.shadowed > c.rays / 20);
+	CHECK(c.missing == 0);
+	CHECK(c.mismatch == 0);
+}
+
+/* Rays of NaN, infinite, inverted and empty extents, from r. */
+static void odd_rays(const struct srt_scene *s, size_t k, const struct ray *r, int i,
+		     struct tally *c)
+{
+	const double odd[] = {NAN, INFINITY, -INFINITY, -0.0, 0.0, DBL_MIN, 1e300};
+	struct ray o = *r;
+	double v = odd[i / 8 % 7];
+	switch (i % 8) {
+	case 0: o.tmax = v; break;
+	case 1: o.tmin = v; break;
+	case 2: o.tmin = r->tmax, o.tmax = r->tmin; break;
+	case 3: o.origin.x = v; break;
+	case 4: o.dir.y = v; break;
+	case 5: o.tmin = o.tmax; break;
+	case 6: o.tmin = nextafter(o.tmax, 0.0); break;
+	default: o.dir = v3(0, 0, 0); o.origin = v3_add(o.origin, v3_scale(r->dir, r->tmax)); break;
+	}
+	tally_ray(s, k, &o, c, "odd");
+}
+
+/* The budget's edges: 256 shapes and 64 lights have a buffer, one more
+ * shape or light none; a recommit after adding a light and an object
+ * rebuilds it for the new scene; a column of 40 glass spheres is more
+ * than a list (16) and the hierarchy's shadow set (32) hold; and odd
+ * rays. Each answered as the hierarchy and the walk do. */
+static void budget_edges_recommits_and_odd_rays(void)
+{
+	struct test_rng g = {64256};
+	struct srt_error err = {.code = SRT_OK};
+	struct srt_material glass = srt_material_default();
+	glass.transparency = 0.9, glass.color = (struct srt_color){0.99, 0.97, 0.95};
+	struct tally c = {0};
+	for (int variant = 0; variant < 3; variant++) {
+		struct srt_scene *s = srt_scene_create(&err);
+		int mg = srt_scene_add_material(s, &glass, &err);
+		int nsh = variant == 2 ? 48 : LIGHT_BUFFER_MAX_SHAPES;
+		int nli = variant == 1 ? LIGHT_BUFFER_MAX_LIGHTS : 2;
+		for (int i = 0; i < 40; i++)
+			srt_scene_add_sphere(s, (struct srt_vec3){0, 0.25 * i, 0}, 0.1, mg, NULL, &err);
+		for (int i = 40; i < nsh; i++) { /* clear of the column */
+			struct vec3 p = in_box(&g, 20.0);
+			p.x = 3.0 + fabs(p.x);
+			srt_scene_add_sphere(s, sv(p), 0.2 + test_rand(&g), i % 4 ? -1 : mg, NULL,
+					     &err);
+		}
+		struct srt_light L = {.position = {0, 11, 0}, .color = {1, 1, 1}, .intensity = 1};
+		srt_scene_add_light(s, &L, &err);
+		for (int k = 1; k < nli; k++) {
+			L.position = sv(in_box(&g, 25.0));
+			srt_scene_add_light(s, &L, &err);
+		}
+		for (int round = 0; round < 2; round++) {
+			if (!CHECK(err.code == SRT_OK) || !CHECK(srt_scene_commit(s, &err)))
+				break;
+			bool within = s->nshapes <= LIGHT_BUFFER_MAX_SHAPES &&
+				      s->nlights <= LIGHT_BUFFER_MAX_LIGHTS;
+			CHECK((s->light_buffer != NULL) == within);
+			CHECK(!s->light_buffer || s->light_buffer->nlights == s->nlights);
+			/* down the glass column */
+			struct ray col = {v3(0, -1, 0), v3(0, 1, 0), 0.0, 12.0};
+			uint32_t n;
+			CHECK(light_buffer_cell(s->light_buffer, 0, &col, &n) == NULL);
+			tally_ray(s, 0, &col, &c, "column");
+			struct rgb t = scene_shadow_light(s, 0, &col, QUERY_BVH, NULL);
+			/* 40 filters, until the added sphere closes the column */
+			CHECK_NEAR(t.r, variant != 1 && round == 1 ? 0.0 : pow(0.9 * 0.99, 40), 1e-12);
+			for (int i = 0; i < 4000; i++) {
+				size_t k = (size_t)(test_rand(&g) * s->nlights);
+				struct ray r = to_light(s, k, in_box(&g, 25.0));
+				tally_ray(s, k, &r, &c, "budget");
+				odd_rays(s, k, &r, i, &c);
+			}
+			/* one more: a shape (beyond the budget, or a blocker in
+			 * the smaller scene) or a light */
+			if (variant == 1) {
+				L.position = (struct srt_vec3){1, 2, 3};
+				srt_scene_add_light(s, &L, &err);
+			} else {
+				srt_scene_add_sphere(s, (struct srt_vec3){0, 10.5, 0}, 0.2, -1, NULL, &err);
+			}
+		}
+		/* the smaller scene's new sphere now stops the column */
+		if (variant == 2) {
+			struct ray col = {v3(0, -1, 0), v3(0, 1, 0), 0.0, 12.0};
+			CHECK(same_rgb(scene_shadow_light(s, 0, &col, QUERY_BVH, NULL), rgb(0, 0, 0)));
+			uint32_t n;
+			CHECK(light_buffer_cell(s->light_buffer, 0, &col, &n) == NULL);
+			struct ray beside = to_light(s, 0, v3(0.1, 10, 0)); /* through the new one */
+			CHECK(light_buffer_cell(s->light_buffer, 0, &beside, &n) != NULL && n >= 1);
+			CHECK(same_rgb(scene_shadow_light(s, 0, &beside, QUERY_BVH, NULL), rgb(0, 0, 0)));
+			tally_ray(s, 0, &beside, &c, "recommitted");
+		}
+		srt_scene_destroy(s);
+	}
+	printf("    %ld rays, %ld from the buffer\n", c.rays, c.vouched);
+	CHECK(c.vouched > 1000);
+	CHECK(c.missing == 0);
+	CHECK(c.mismatch == 0);
+}
+
+/* The point of shape sh nearest to L (a sphere's, or a board's: L's
+ * projection onto its plane, clamped to the rectangle). */
+static struct vec3 nearest_point(const struct shape *sh, struct vec3 L)
+{
+	if (sh->kind == SHAPE_SPHERE) {
+		struct vec3 c = sh->w.sphere.center, to = v3_sub(L, c);
+		return v3_madd(c, to, sh->w.sphere.radius / v3_len(to));
+	}
+	const struct board_geom *b = &sh->w.board;
+	struct vec3 d = v3_sub(L, b->c);
+	double a = v3_dot(d, b->u) / v3_dot(b->u, b->u), w = v3_dot(d, b->w) / v3_dot(b->w, b->w);
+	a = a < -1 ? -1 : a > 1 ? 1 : a;
+	w = w < -1 ? -1 : w > 1 ? 1 : w;
+	return v3_add(b->c, v3_add(v3_scale(b->u, a), v3_scale(b->w, w)));
+}
+
+/* The near bound's edge: shadow rays that cross a shape a hair from its
+ * point nearest the light, so that their length is within rounding of
+ * the light's distance to the shape (what a near rounded up, or taken
+ * without the segment's stray end, would cull): from just behind that
+ * point (the crossing), on it, and just before it. */
+static void shadows_at_the_near_bound(void)
+{
+	struct test_rng g = {1234};
+	struct tally c = {0};
+	long crossed = 0;
+	for (int sc = 0; sc < 4; sc++) {
+		struct srt_scene *s = random_scene(&g);
+		if (!s)
+			return;
+		for (size_t k = 0; k < s->nlights; k++) {
+			struct vec3 L = light_pos(s, k);
+			for (size_t i = 0; i < s->nshapes; i++) {
+				struct vec3 p = nearest_point(&s->shapes[i], L);
+				struct vec3 away = v3_sub(p, L);
+				double dist = v3_len(away);
+				if (!(dist > 1e-3))
+					continue; /* the light inside or on the shape */
+				away = v3_scale(away, 1.0 / dist);
+				const double gaps[] = {1e-6, 1e-9, 1e-12, 1e-15, 0.0, -1e-15, -1e-12, -1e-9};
+				for (size_t j = 0; j < sizeof gaps / sizeof *gaps; j++) {
+					struct vec3 o = v3_madd(p, away, gaps[j] * dist);
+					/* and sideways a little, off the exact normal */
+					if (j % 2)
+						o = v3_add(o, v3_scale(in_box(&g, 1e-7), dist));
+					struct ray r = to_light(s, k, o);
+					/* ending at the light, or as far short of it
+					 * as the buffer lets a segment end */
+					if (j % 4 >= 2)
+						r.tmax -= 0.49 * s->light_buffer->eta * test_rand(&g);
+					struct tri_hit th;
+					crossed += shape_prim_intersect(&s->shapes[i], 0, &r, NULL, &th);
+					tally_ray(s, k, &r, &c, "near");
+				}
+			}
+		}
+		srt_scene_destroy(s);
+	}
+	printf("    %ld rays, %ld from the buffer, %ld crossing their shape\n", c.rays, c.vouched,
+	       crossed);
+	CHECK(c.vouched > c.rays * 9 / 10);
+	CHECK(crossed > c.rays / 4);
+	CHECK(c.missing == 0);
+	CHECK(c.mismatch == 0);
+}
+
+/* A segment whose end strays from its light by more than the bounds'
+ * widening: the shape it ends in lies in another face's cells entirely
+ * (off the light's +y side, the segment coming along -x), so only the
+ * hierarchy can answer it. Ends within eta / 2 of it are the buffer's. */
+static void a_segment_ending_beside_its_light_is_not_the_buffers(void)
+{
+	struct srt_error err = {.code = SRT_OK};
+	struct srt_scene *s = srt_scene_create(&err);
+	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1.0, -1, NULL, &err);
+	struct srt_light L = {.position = {0, 10, 0}, .color = {1, 1, 1}, .intensity = 1};
+	srt_scene_add_light(s, &L, &err);
+	if (!CHECK(srt_scene_commit(s, &err)) || !CHECK(s->light_buffer != NULL)) {
+		srt_scene_destroy(s);
+		return;
+	}
+	double eta = s->light_buffer->eta; /* 1e-5: the scene's extent is 10 */
+	CHECK_NEAR(eta, 1e-5, 1e-20);
+	srt_scene_destroy(s);
+	struct tally c = {0};
+	const double strays[] = {0.45, 0.55, 1.0, 2.0, 4.0, 8.0};
+	for (size_t i = 0; i < sizeof strays / sizeof *strays; i++) {
+		s = srt_scene_create(&err);
+		srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1.0, -1, NULL, &err);
+		/* a sphere of radius eta / 4 where the segment ends, strays[i]
+		 * eta above the light */
+		double y = 10 + strays[i] * eta;
+		srt_scene_add_sphere(s, (struct srt_vec3){0, y, 0}, 0.25 * eta, -1, NULL, &err);
+		srt_scene_add_light(s, &L, &err);
+		if (!CHECK(srt_scene_commit(s, &err))) {
+			srt_scene_destroy(s);
+			return;
+		}
+		struct ray r = {v3(5, y, 0), v3(-1, 0, 0), 0.0, 5.0};
+		uint32_t n;
+		const struct light_buffer_entry *list = light_buffer_cell(s->light_buffer, 0, &r, &n);
+		CHECK((list != NULL) == (strays[i] < 0.5));
+		tally_ray(s, 0, &r, &c, "stray");
+		CHECK(same_rgb(scene_shadow_light(s, 0, &r, QUERY_BVH, NULL), rgb(0, 0, 0)));
+		srt_scene_destroy(s);
+	}
+	CHECK(c.mismatch == 0 && c.missing == 0);
+}
+
 const struct test_case tests_light_buffer[] = {
 	{"answers_are_the_hierarchys_bit_for_bit", answers_are_the_hierarchys_bit_for_bit},
 	{"glass_behind_glass_filters_in_one_order", glass_behind_glass_filters_in_one_order},
@@ -450,5 +860,12 @@ const struct test_case tests_light_buffer[] = {
 	{"a_scene_of_meshes_alone_has_empty_cells", a_scene_of_meshes_alone_has_empty_cells},
 	{"an_origin_on_top_of_the_light_asks_the_hierarchy",
 	 an_origin_on_top_of_the_light_asks_the_hierarchy},
+	{"scales_and_offsets_keep_the_answers", scales_and_offsets_keep_the_answers},
+	{"shapes_on_cell_boundaries_and_edge_on_boards",
+	 shapes_on_cell_boundaries_and_edge_on_boards},
+	{"budget_edges_recommits_and_odd_rays", budget_edges_recommits_and_odd_rays},
+	{"shadows_at_the_near_bound", shadows_at_the_near_bound},
+	{"a_segment_ending_beside_its_light_is_not_the_buffers",
+	 a_segment_ending_beside_its_light_is_not_the_buffers},
 	{NULL, NULL},
 };
