@@ -160,16 +160,20 @@ struct rgb scene_shadow_light(const struct srt_scene *s, size_t light, const str
 	set.s = s;
 	set.n = 0;
 	set.overflow = false;
-	/* how far from the light the segment reaches (light_buffer_entry's
+	/* How far from the light the segment reaches (light_buffer_entry's
 	 * near): at most its length t |d|, which is at most t max(1, |d|^2)
 	 * for a direction of any length (no square root), widened for the
-	 * rounding of both */
-	double len2 = v3_dot(r->dir, r->dir);
-	double reach = r->tmax * (len2 > 1.0 ? len2 : 1.0) * (1.0 + 0x1p-40);
+	 * rounding of both. Only a shape beyond t (1 + 2^-40), the unit
+	 * direction's reach, asks for the length. */
+	double reach = r->tmax * (1.0 + 0x1p-40);
 	for (uint32_t i = 0; i < n; i++) {
 		struct tri_hit th;
-		if (list[i].near > reach ||
-		    !shape_prim_intersect(&s->shapes[list[i].shape], 0, r, NULL, &th))
+		if (list[i].near > reach) {
+			double len2 = v3_dot(r->dir, r->dir);
+			if (list[i].near > reach * (len2 > 1.0 ? len2 : 1.0))
+				continue;
+		}
+		if (!shape_prim_intersect(&s->shapes[list[i].shape], 0, r, NULL, &th))
 			continue;
 		struct hit h = {.t = th.t, .object = (int)list[i].shape, .prim = 0,
 				.alpha = th.alpha, .beta = th.beta};
