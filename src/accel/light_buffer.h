@@ -85,10 +85,11 @@ bool light_buffer_build(const struct shape *shapes, size_t nshapes, const struct
 			struct srt_error *err);
 void light_buffer_destroy(struct light_buffer *lb);
 
-/* The shapes a shadow ray r (from near a surface to light light, r->tmax
- * its distance to the light's centre or to a point of its surface) may
- * cross: *n of them, in increasing order of
- * shape, those whose near exceeds r->tmax (1 + 2^-40) excepted; NULL
+/* The shapes a shadow ray r (from near a surface to light light, its end
+ * r->origin + r->tmax r->dir at the light's centre or at a point of its
+ * surface) may cross: *n of them, in increasing order of shape; the
+ * caller skips those whose near exceeds the segment's length r->tmax
+ * |r->dir| (render/query.c); NULL
  * when the hierarchy must answer (see above). Inline: it runs for every
  * shadow ray to a point light. */
 static inline const struct light_buffer_entry *light_buffer_cell(const struct light_buffer *lb, size_t light,
@@ -99,8 +100,9 @@ static inline const struct light_buffer_entry *light_buffer_cell(const struct li
 	struct vec3 L = lb->pos[light], o = r->origin, d = r->dir;
 	double t = r->tmax;
 	/* the segment's end e against the light: |e - L| <= 0.9 w, with
-	 * room for the rounding of e itself (a few ulps of |o| + t, which the
-	 * second test keeps under 1e-3 eta); NaN fails both */
+	 * room for the rounding of e itself: a few ulps of |o| and of |t d|,
+	 * which is within w of |L - o|; the second test keeps |o| (and t)
+	 * under 1e12 eta, and |L| is under 1e6 eta. NaN fails both. */
 	double ex = o.x + t * d.x - L.x, ey = o.y + t * d.y - L.y, ez = o.z + t * d.z - L.z;
 	double lim = 0.9 * lb->widen[light];
 	if (!(ex * ex + ey * ey + ez * ez <= lim * lim &&
@@ -118,8 +120,11 @@ static inline const struct light_buffer_entry *light_buffer_cell(const struct li
 		qm = qy, qa = qz, qb = qx, f = 2;
 	else
 		qm = qz, qa = qx, qb = qy, f = 4;
+	/* an origin within 2^-1000 of the light (or on it, or NaN) asks the
+	 * hierarchy: below 2^-1020, S / 2 / big would be +inf and the cell's
+	 * index the conversion of inf or NaN to int, undefined behaviour */
 	double big = fabs(qm);
-	if (!(big > 0.0))
+	if (!(big >= 0x1p-1000))
 		return NULL;
 	f += qm < 0.0;
 	double k = 0.5 * LIGHT_BUFFER_SIDE / big; /* u in [-1, 1] to [0, S] */
