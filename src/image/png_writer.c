@@ -17,17 +17,22 @@ bool image_png_fits(int width, int height, int channels)
 	return (double)width * height * channels <= (double)0xFFFFFFFFu;
 }
 
+/* What png_rows_encode keeps on the heap: libpng's message, and the row
+ * being made. On the heap, not in the function's own variables: those
+ * that change between setjmp and longjmp are indeterminate after it
+ * (C11 7.13.2.1) unless volatile. */
+struct png_work {
+	char message[200];
+	uint8_t row[]; /* width * channels */
+};
+
 /* libpng reports through these: an error must not return (libpng's
  * manual, "Error handling"), so it jumps back to png_rows_encode with the
  * message kept; a warning is dropped, as the library never prints. */
-struct png_failure {
-	char message[200];
-};
-
 static void png_on_error(png_structp png, png_const_charp msg)
 {
-	struct png_failure *pf = png_get_error_ptr(png);
-	snprintf(pf->message, sizeof pf->message, "%s", msg ? msg : "libpng error");
+	struct png_work *wk = png_get_error_ptr(png);
+	snprintf(wk->message, sizeof wk->message, "%s", msg ? msg : "libpng error");
 	png_longjmp(png, 1);
 }
 
@@ -61,21 +66,22 @@ static bool png_rows_encode(FILE *f, const char *path, int width, int height, in
 	if (!image_png_fits(width, height, channels))
 		return error_fail(err, SRT_ERR_INVALID, "%s: %d x %d is too large for a PNG",
 				path, width, height);
-	struct png_failure pf = {.message = ""};
-	uint8_t *volatile scratch = malloc((size_t)width * channels);
-	png_structp png = scratch ? png_create_write_struct(PNG_LIBPNG_VER_STRING, &pf,
-							    png_on_error, png_on_warning)
-				  : NULL;
+	struct png_work *wk = malloc(sizeof *wk + (size_t)width * channels);
+	png_structp png = wk ? png_create_write_struct(PNG_LIBPNG_VER_STRING, wk, png_on_error,
+						       png_on_warning)
+			     : NULL;
 	png_infop info = png ? png_create_info_struct(png) : NULL;
 	if (!info) {
 		png_destroy_write_struct(png ? &png : NULL, NULL);
-		free(scratch);
+		free(wk);
 		return error_fail(err, SRT_ERR_NOMEM, "%s: out of memory encoding PNG", path);
 	}
+	wk->message[0] = '\0';
 	if (setjmp(png_jmpbuf(png))) {
 		png_destroy_write_struct(&png, &info);
-		free(scratch);
-		return error_fail(err, SRT_ERR_IO, "%s: cannot write PNG: %s", path, pf.message);
+		bool ok = error_fail(err, SRT_ERR_IO, "%s: cannot write PNG: %s", path, wk->message);
+		free(wk);
+		return ok;
 	}
 	png_init_io(png, f);
 	png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8,
@@ -89,10 +95,10 @@ static bool png_rows_encode(FILE *f, const char *path, int width, int height, in
 	png_set_compression_strategy(png, Z_RLE);
 	png_write_info(png, info);
 	for (int y = 0; y < height; y++)
-		png_write_row(png, row(ctx, y, scratch));
+		png_write_row(png, row(ctx, y, wk->row));
 	png_write_end(png, NULL);
 	png_destroy_write_struct(&png, &info);
-	free(scratch);
+	free(wk);
 	return true;
 }
 
