@@ -224,9 +224,11 @@ floor "default scene: POV-Ray / sewerrt, 1 thread" \
 	"$([ -n "$pov1" ] && [ -n "$ours1" ] && ratio "$pov1" "$ours1")" ">=" 8 &&
 	profile "default scene, 1 thread" "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/profile.png"
 # shellcheck disable=SC2086
+profiled_n=0
 floor "default scene: POV-Ray / sewerrt, $NT threads" \
 	"$([ -n "$povn" ] && [ -n "$oursn" ] && ratio "$povn" "$oursn")" ">=" 8 &&
-	profile "default scene, $NT threads" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/profile.png"
+	profile "default scene, $NT threads" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/profile.png" &&
+	profiled_n=1
 
 # ---- the whole process, phase by phase ----------------------------------------
 
@@ -322,7 +324,8 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 	fi
 fi
 # shellcheck disable=SC2086
-floor "scaling (render): $NT threads / 1 thread" "$scale" ">=" 1.9 &&
+# (one profile of the all-threads run, for whichever of its floors missed)
+floor "scaling (render): $NT threads / 1 thread" "$scale" ">=" 1.9 && [ $profiled_n = 0 ] &&
 	profile "default scene, $NT threads" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/profile.png"
 
 # ---- BVH against the thesis's linear walk (when the build has --accel) ----
