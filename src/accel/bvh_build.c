@@ -14,21 +14,20 @@
 #include "core/big_alloc.h"
 #include "core/error.h"
 
+/* Threads a build runs at most at once: the root's four subtrees, and
+ * the fill of the references over the processors. */
+#define BVH_THREADS_MAX 16
+
 /* One build (or one subtree of a parallel build): the shapes, the shared
  * reference array, the arrays it fills. */
 struct builder {
 	const struct shape *shapes;
 	struct bref *refs;
+	size_t end; /* the end of this build's share of refs */
 	struct bvh *bvh;
 	bool ok;
 };
 
-static struct box prim_box(const struct shape *shapes, uint32_t object, uint32_t prim)
-{
-	struct box b = box_empty();
-	shape_prim_bounds(&shapes[object], prim, b.lo, b.hi);
-	return b;
-}
 
 
 /* Grows a 32-byte aligned array to exactly cap elements. */
@@ -55,6 +54,42 @@ static bool grow_aligned(void **arr, size_t *cap, size_t n, size_t elem)
 		return true;
 	size_t nc = *cap + *cap / 2 + 16;
 	return nc <= SIZE_MAX / elem && resize(arr, n, cap, nc, elem);
+}
+
+/* Room up front for the usual counts of n primitives, tris of them
+ * triangles: about tris / 3 blocks (most in float, the meshes read from
+ * files), n / 6 nodes; fit trims what is left over. */
+static void presize(struct bvh *b, size_t n, size_t tris)
+{
+	b->cap_tris4f = tris / 3 + 1;
+	b->cap_tris4 = tris / 24 + 1;
+	b->cap_nodes = n / 6 + 1;
+	b->trisf = big_alloc(b->cap_tris4f * sizeof *b->trisf);
+	b->tris = big_alloc(b->cap_tris4 * sizeof *b->tris);
+	b->nodes = big_alloc(b->cap_nodes * sizeof *b->nodes);
+}
+
+/* Shrinks an array to n elements when it holds more than an eighth
+ * spare: the guesses of presize would otherwise stay held. */
+static bool shrink(void **arr, size_t n, size_t *cap, size_t elem)
+{
+	if (*cap - n <= *cap / 8)
+		return true;
+	void *p = big_alloc((n ? n : 1) * elem);
+	if (!p)
+		return false;
+	memcpy(p, *arr, n * elem);
+	free(*arr);
+	*arr = p;
+	*cap = n ? n : 1;
+	return true;
+}
+
+static bool fit(struct bvh *b)
+{
+	return shrink((void **)&b->nodes, b->nnodes, &b->cap_nodes, sizeof *b->nodes) &&
+	       shrink((void **)&b->tris, b->ntris4, &b->cap_tris4, sizeof *b->tris) &&
+	       shrink((void **)&b->trisf, b->ntris4f, &b->cap_tris4f, sizeof *b->trisf);
 }
 
 static size_t count(const struct range *r)
@@ -104,53 +139,72 @@ static uint32_t make_leaf(struct builder *bd, const struct range *r)
 		return BVH_LEAF | BVH_GENERIC | (uint32_t)first << 2 |
 		       (uint32_t)(count(r) - 1);
 	}
+	/* Leaves come depth first, over consecutive ranges of refs: the
+	 * index rows of the next few references' triangles are fetched now,
+	 * for the leaves after this one. The mesh's rows and vertices are in
+	 * file order, the references in space: these loads missed the cache
+	 * (three quarters of make_leaf's time, one after the other). */
+	for (size_t i = r->end; i < r->end + 2 * BVH_WIDTH && i < bd->end; i++) {
+		const struct shape *sh = &shapes[ref_object(&bd->refs[i])];
+		if (shape_has_triangles(sh))
+			__builtin_prefetch(sh->w.mesh->tri[ref_prim(&bd->refs[i])]);
+	}
+	/* the block in double first; kept in float when that is exact */
+	double v[3][3][BVH_WIDTH];
+	uint32_t object[BVH_WIDTH], prim[BVH_WIDTH];
+	bool exact = true;
+	struct vec3 p[BVH_WIDTH][3];
+	/* all four triangles' corners fetched before any is used, so that
+	 * their loads overlap */
+	for (int lane = 0; lane < BVH_WIDTH; lane++) {
+		size_t i = r->begin + (size_t)lane;
+		if (i >= r->end)
+			continue;
+		object[lane] = ref_object(&bd->refs[i]);
+		prim[lane] = ref_prim(&bd->refs[i]);
+		shape_triangle(&shapes[object[lane]], prim[lane], p[lane]);
+	}
+	for (int lane = 0; lane < BVH_WIDTH; lane++) {
+		size_t i = r->begin + (size_t)lane;
+		if (i >= r->end) {
+			for (int k = 0; k < 3; k++)
+				v[0][k][lane] = v[1][k][lane] = v[2][k][lane] = NAN;
+			object[lane] = prim[lane] = UINT32_MAX;
+			continue;
+		}
+		for (int k = 0; k < 3; k++) {
+			struct vec3 *pk = &p[lane][k];
+			v[k][0][lane] = pk->x;
+			v[k][1][lane] = pk->y;
+			v[k][2][lane] = pk->z;
+			for (int a = 0; a < 3; a++)
+				exact &= bvh_float_exact(v[k][a][lane]);
+		}
+	}
+	if (exact) {
+		if (!grow_aligned((void **)&b->trisf, &b->cap_tris4f, b->ntris4f,
+				  sizeof *b->trisf)) {
+			bd->ok = false;
+			return 0;
+		}
+		struct bvh_tri4f *q = &b->trisf[b->ntris4f];
+		for (int k = 0; k < 3; k++)
+			for (int a = 0; a < 3; a++)
+				for (int lane = 0; lane < BVH_WIDTH; lane++)
+					q->v[k][a][lane] = (float)v[k][a][lane];
+		memcpy(q->object, object, sizeof object);
+		memcpy(q->prim, prim, sizeof prim);
+		return BVH_LEAF | BVH_FLOAT | (uint32_t)b->ntris4f++;
+	}
 	if (!grow_aligned((void **)&b->tris, &b->cap_tris4, b->ntris4, sizeof *b->tris)) {
 		bd->ok = false;
 		return 0;
 	}
 	struct bvh_tri4 *q = &b->tris[b->ntris4];
-	for (int lane = 0; lane < BVH_WIDTH; lane++) {
-		size_t i = r->begin + (size_t)lane;
-		if (i >= r->end) {
-			for (int v = 0; v < 3; v++)
-				for (int k = 0; k < 3; k++)
-					q->v[v][k][lane] = NAN;
-			q->object[lane] = q->prim[lane] = UINT32_MAX;
-			continue;
-		}
-		uint32_t obj = ref_object(&bd->refs[i]), prim = ref_prim(&bd->refs[i]);
-		struct vec3 p[3];
-		shape_triangle(&shapes[obj], prim, p);
-		for (int v = 0; v < 3; v++) {
-			q->v[v][0][lane] = p[v].x;
-			q->v[v][1][lane] = p[v].y;
-			q->v[v][2][lane] = p[v].z;
-		}
-		q->object[lane] = obj;
-		q->prim[lane] = prim;
-	}
+	memcpy(q->v, v, sizeof v);
+	memcpy(q->object, object, sizeof object);
+	memcpy(q->prim, prim, sizeof prim);
 	return BVH_LEAF | (uint32_t)b->ntris4++;
-}
-
-/* The float at or below x (-inf below float's range), and at or above. */
-static float float_down(double x)
-{
-	if (!(x >= -FLT_MAX))
-		return -INFINITY;
-	if (x >= FLT_MAX)
-		return FLT_MAX;
-	float f = (float)x;
-	return (double)f > x ? nextafterf(f, -INFINITY) : f;
-}
-
-static float float_up(double x)
-{
-	if (!(x <= FLT_MAX))
-		return INFINITY;
-	if (x <= -FLT_MAX)
-		return -FLT_MAX;
-	float f = (float)x;
-	return (double)f < x ? nextafterf(f, INFINITY) : f;
 }
 
 /* A child's box in lane k, widened by 2^-40 of its largest coordinate
@@ -160,9 +214,12 @@ static float float_up(double x)
  * (bvh_kernels.h). */
 static void set_child_box(struct bvh_node *n, int k, const struct box *b)
 {
-	double m = 0.0;
-	for (int a = 0; a < 3; a++)
-		m = fmax(m, fmax(fabs(b->lo[a]), fabs(b->hi[a])));
+	double m = 0.0; /* the largest magnitude (the bounds are not NaN) */
+	for (int a = 0; a < 3; a++) {
+		double l = fabs(b->lo[a]), h = fabs(b->hi[a]);
+		m = l > m ? l : m;
+		m = h > m ? h : m;
+	}
 	double pad = m * 0x1p-40;
 	for (int a = 0; a < 3; a++) {
 		n->lo[a][k] = float_down(b->lo[a] - pad);
@@ -237,59 +294,118 @@ static uint32_t build_node(struct builder *bd, const struct range *r)
 
 /* ---- the root's subtrees on threads of their own */
 
+/* Runs fn on each of the n items (elem bytes apart from items), on
+ * threads of their own but the first, which runs here (as does any
+ * whose thread cannot be had); returns when all are done. */
+static void run_all(void *(*fn)(void *), void *items, size_t elem, int n)
+{
+	pthread_t th[BVH_THREADS_MAX];
+	bool threaded[BVH_THREADS_MAX] = {false};
+	for (int k = 1; k < n; k++)
+		threaded[k] = pthread_create(&th[k], NULL, fn, (char *)items + (size_t)k * elem) == 0;
+	fn(items);
+	for (int k = 1; k < n; k++) {
+		if (threaded[k])
+			pthread_join(th[k], NULL);
+		else
+			fn((char *)items + (size_t)k * elem);
+	}
+}
+
 struct subtree {
 	struct builder bd; /* its own node and leaf arrays (bd.bvh) */
 	struct bvh part;
 	struct range r;
 	uint32_t ref;
-	pthread_t thread;
-	bool used, threaded;
+	bool used;
+	/* for merge_run: the whole tree, the offsets of the part in it, and
+	 * which of the root's children the part is */
+	struct bvh *into;
+	size_t node_off, tri_off, trif_off, prim_off;
+	int child;
 };
 
 static void *subtree_run(void *arg)
 {
 	struct subtree *st = arg;
+	if (!st->used)
+		return NULL;
 	struct bvh *p = &st->part;
 	size_t n = count(&st->r);
-	p->cap_tris4 = n / 3 + 1; /* as bvh_build guesses */
-	p->cap_nodes = n / 6 + 1;
-	p->tris = big_alloc(p->cap_tris4 * sizeof *p->tris);
-	p->nodes = big_alloc(p->cap_nodes * sizeof *p->nodes);
-	if (!p->tris || !p->nodes)
+	presize(p, n, n);
+	if (!p->tris || !p->trisf || !p->nodes)
 		st->bd.ok = false;
 	else
 		st->ref = build_node(&st->bd, &st->r);
 	return NULL;
 }
 
+/* The offsets of a part's arrays in b. */
+struct offsets {
+	size_t node, tri, trif, prim;
+};
+
 /* A child reference of a part moved by the offsets of its arrays in b. */
-static uint32_t relocate(uint32_t ref, size_t node_off, size_t tri_off, size_t prim_off)
+static uint32_t relocate(uint32_t ref, const struct offsets *o)
 {
 	if (!(ref & BVH_LEAF))
-		return ref + (uint32_t)node_off;
+		return ref + (uint32_t)o->node;
 	if (!(ref & BVH_GENERIC))
-		return ref + (uint32_t)tri_off;
+		return ref + (uint32_t)(ref & BVH_FLOAT ? o->trif : o->tri);
+	size_t prim_off = o->prim;
 	uint32_t first = (ref & ~(BVH_LEAF | BVH_GENERIC)) >> 2;
 	return BVH_LEAF | BVH_GENERIC | (first + (uint32_t)prim_off) << 2 | (ref & 3u);
 }
 
 
+/* Copies one part into the whole tree at its offsets, its references
+ * moved; the parts' copies run side by side. */
+static void *merge_run(void *arg)
+{
+	struct subtree *st = arg;
+	if (!st->used)
+		return NULL;
+	const struct bvh *p = &st->part;
+	struct bvh *b = st->into;
+	struct offsets o = {st->node_off, st->tri_off, st->trif_off, st->prim_off};
+	memcpy(b->nodes + o.node, p->nodes, p->nnodes * sizeof *p->nodes);
+	if (p->ntris4)
+		memcpy(b->tris + o.tri, p->tris, p->ntris4 * sizeof *p->tris);
+	if (p->ntris4f)
+		memcpy(b->trisf + o.trif, p->trisf, p->ntris4f * sizeof *p->trisf);
+	if (p->nprims)
+		memcpy(b->prims + o.prim, p->prims, p->nprims * sizeof *p->prims);
+	for (size_t i = o.node; i < o.node + p->nnodes; i++)
+		for (uint32_t j = 0; j < b->nodes[i].nchild; j++)
+			b->nodes[i].child[j] = relocate(b->nodes[i].child[j], &o);
+	b->nodes[0].child[st->child] = relocate(st->ref, &o);
+	return NULL;
+}
+
 /* Appends the parts' arrays to b in order, their references moved. */
 static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 {
 	struct bvh *b = bd->bvh;
-	size_t nodes = b->nnodes, tris = b->ntris4, prims = b->nprims;
+	size_t nodes = b->nnodes, tris = b->ntris4, trisf = b->ntris4f, prims = b->nprims;
 	for (int k = 0; k < n; k++) {
 		if (!st[k].used)
 			continue;
 		if (!st[k].bd.ok)
 			return false;
+		st[k].into = b;
+		st[k].child = k;
+		st[k].node_off = nodes;
+		st[k].tri_off = tris;
+		st[k].trif_off = trisf;
+		st[k].prim_off = prims;
 		nodes += st[k].part.nnodes;
 		tris += st[k].part.ntris4;
+		trisf += st[k].part.ntris4f;
 		prims += st[k].part.nprims;
 	}
 	if (!resize((void **)&b->nodes, b->nnodes, &b->cap_nodes, nodes, sizeof *b->nodes) ||
-	    !resize((void **)&b->tris, b->ntris4, &b->cap_tris4, tris, sizeof *b->tris))
+	    !resize((void **)&b->tris, b->ntris4, &b->cap_tris4, tris, sizeof *b->tris) ||
+	    !resize((void **)&b->trisf, b->ntris4f, &b->cap_tris4f, trisf, sizeof *b->trisf))
 		return false;
 	if (prims > b->cap_prims) {
 		void *q = realloc(b->prims, prims * sizeof *b->prims);
@@ -298,35 +414,49 @@ static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 		b->prims = q;
 		b->cap_prims = prims;
 	}
-	for (int k = 0; k < n; k++) {
-		const struct bvh *p = &st[k].part;
-		if (!st[k].used)
-			continue;
-		size_t node_off = b->nnodes, tri_off = b->ntris4, prim_off = b->nprims;
-		memcpy(b->nodes + node_off, p->nodes, p->nnodes * sizeof *p->nodes);
-		memcpy(b->tris + tri_off, p->tris, p->ntris4 * sizeof *p->tris);
-		if (p->nprims)
-			memcpy(b->prims + prim_off, p->prims, p->nprims * sizeof *p->prims);
-		b->nnodes += p->nnodes;
-		b->ntris4 += p->ntris4;
-		b->nprims += p->nprims;
-		for (size_t i = node_off; i < b->nnodes; i++)
-			for (uint32_t j = 0; j < b->nodes[i].nchild; j++)
-				b->nodes[i].child[j] = relocate(b->nodes[i].child[j], node_off,
-								tri_off, prim_off);
-		b->nodes[0].child[k] = relocate(st[k].ref, node_off, tri_off, prim_off);
-	}
+	run_all(merge_run, st, sizeof *st, n);
+	b->nnodes = nodes;
+	b->ntris4 = tris;
+	b->ntris4f = trisf;
+	b->nprims = prims;
 	return true;
 }
 
-/* The root made here; its subtrees built in parallel (each child range
- * touches only its own part of refs), then appended to b. The tree is the
- * one build_node would make, laid out subtree by subtree. */
+/* One half of the root's first split, split again (unless a leaf). */
+struct half {
+	struct builder *bd;
+	struct range r, c[2];
+	int n;
+};
+
+static void *half_run(void *arg)
+{
+	struct half *h = arg;
+	h->n = 1;
+	h->c[0] = h->r;
+	if (!is_leaf(h->bd, &h->r)) {
+		sah_split(h->bd->refs, h->bd->bvh->simd, &h->r, &h->c[0], &h->c[1]);
+		h->n = 2;
+	}
+	return NULL;
+}
+
+/* The root made here: the whole split in two, each half split in two
+ * again side by side (each touches only its own part of refs), the four
+ * subtrees built in parallel, then appended to b, laid out subtree by
+ * subtree. (build_node would split the larger of the halves' halves
+ * last; splitting both halves lets the second level run in parallel.) */
 static void build_root_parallel(struct builder *bd, const struct range *all)
 {
 	struct bvh *b = bd->bvh;
+	struct half h[2] = {{.bd = bd}, {.bd = bd}};
+	sah_split(bd->refs, b->simd, all, &h[0].r, &h[1].r);
+	run_all(half_run, h, sizeof *h, 2);
 	struct range c[BVH_WIDTH];
-	int n = split_children(bd, all, c);
+	int n = 0;
+	for (int k = 0; k < 2; k++)
+		for (int j = 0; j < h[k].n; j++)
+			c[n++] = h[k].c[j];
 	size_t idx;
 	if (!alloc_node(bd, &idx))
 		return;
@@ -342,20 +472,17 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 		}
 		st[k].used = true;
 		st[k].part.simd = b->simd;
-		st[k].bd = (struct builder){bd->shapes, bd->refs, &st[k].part, true};
+		st[k].bd = (struct builder){bd->shapes, bd->refs, c[k].end, &st[k].part, true};
 		st[k].r = c[k];
-		st[k].threaded = pthread_create(&st[k].thread, NULL, subtree_run, &st[k]) == 0;
-		if (!st[k].threaded) /* no thread to be had: build it here */
-			subtree_run(&st[k]);
 	}
-	for (int k = 0; k < n; k++)
-		if (st[k].threaded)
-			pthread_join(st[k].thread, NULL);
+	if (bd->ok)
+		run_all(subtree_run, st, sizeof *st, n);
 	if (bd->ok && !merge(bd, st, n))
 		bd->ok = false;
 	for (int k = 0; k < n; k++) {
 		free(st[k].part.nodes);
 		free(st[k].part.tris);
+		free(st[k].part.trisf);
 		free(st[k].part.prims);
 	}
 }
@@ -363,6 +490,48 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 /* Threads for the subtrees: only for big scenes, where the build takes
  * long enough to pay for them. */
 #define PARALLEL_MIN 65536
+
+/* A share of the reference array to fill: refs[begin .. end), and the
+ * bounds of its boxes and centroids. */
+struct fill {
+	const struct shape *shapes;
+	size_t nshapes;
+	struct bref *refs;
+	size_t begin, end;
+	struct box box, cbox;
+};
+
+static void *fill_run(void *arg)
+{
+	struct fill *f = arg;
+	/* the shape and primitive of refs[begin] */
+	size_t i = 0, first = 0;
+	while (i < f->nshapes && first + shape_prim_count(&f->shapes[i]) <= f->begin)
+		first += shape_prim_count(&f->shapes[i++]);
+	double c[3];
+	for (size_t at = f->begin; at < f->end; i++, first = at) {
+		size_t k = shape_prim_count(&f->shapes[i]);
+		for (size_t p = at - first; p < k && at < f->end; p++) {
+			struct bref *r = &f->refs[at++];
+			double lo[3], hi[3];
+			shape_prim_bounds(&f->shapes[i], (uint32_t)p, lo, hi);
+			ref_set(r, lo, hi, (uint32_t)i, (uint32_t)p);
+			struct box b = ref_box(r);
+			centroid(&b, c);
+			box_grow_box(&f->box, &b);
+			box_grow_point(&f->cbox, c);
+		}
+	}
+	return NULL;
+}
+
+/* The threads filling the reference array: the processors, up to
+ * BVH_THREADS_MAX. */
+static int fill_threads(void)
+{
+	long n = sysconf(_SC_NPROCESSORS_ONLN);
+	return n < 1 ? 1 : n > BVH_THREADS_MAX ? BVH_THREADS_MAX : (int)n;
+}
 
 bool bvh_simd_available(void)
 {
@@ -377,7 +546,7 @@ bool bvh_simd_available(void)
 struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_error *err)
 {
 	struct bvh *b = calloc(1, sizeof *b);
-	struct builder bd = {shapes, NULL, b, true};
+	struct builder bd = {shapes, NULL, 0, b, true};
 	if (!b)
 		goto nomem;
 	const char *no_simd = getenv("SEWERRT_NO_SIMD");
@@ -397,35 +566,32 @@ struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_err
 		}
 	}
 	b->nprimitives = n;
+	bd.end = n;
 	if (n == 0)
 		return b;
 	bd.refs = big_alloc(n * sizeof *bd.refs);
 	if (!bd.refs)
 		goto nomem;
 	bool parallel = n >= PARALLEL_MIN && sysconf(_SC_NPROCESSORS_ONLN) > 1;
-	/* room for the usual counts up front: about n / 3 blocks, n / 6 nodes
-	 * (the root alone when the subtrees come in parts) */
-	b->cap_tris4 = parallel ? 1 : b->ntriangles / 3 + 1;
-	b->cap_nodes = parallel ? 1 : n / 6 + 1;
-	b->tris = big_alloc(b->cap_tris4 * sizeof *b->tris);
-	b->nodes = big_alloc(b->cap_nodes * sizeof *b->nodes);
-	if (!b->tris || !b->nodes)
+	/* the root alone here when the subtrees come in parts */
+	if (parallel)
+		presize(b, 1, 1);
+	else
+		presize(b, n, b->ntriangles);
+	if (!b->tris || !b->trisf || !b->nodes)
 		goto nomem;
 
 	struct range all = {0, n, box_empty(), box_empty(), 0};
-	size_t at = 0;
-	double c[3];
-	for (size_t i = 0; i < nshapes; i++) {
-		size_t k = shape_prim_count(&shapes[i]);
-		for (size_t p = 0; p < k; p++) {
-			struct bref *r = &bd.refs[at++];
-			r->b = prim_box(shapes, (uint32_t)i, (uint32_t)p);
-			r->b.lo[3] = (double)i;
-			r->b.hi[3] = (double)p;
-			centroid(&r->b, c);
-			box_grow_box(&all.box, &r->b);
-			box_grow_point(&all.cbox, c);
-		}
+	struct fill fill[BVH_THREADS_MAX];
+	int nfill = parallel ? fill_threads() : 1;
+	for (int k = 0; k < nfill; k++)
+		fill[k] = (struct fill){shapes, nshapes, bd.refs, n * (size_t)k / (size_t)nfill,
+					n * (size_t)(k + 1) / (size_t)nfill, box_empty(),
+					box_empty()};
+	run_all(fill_run, fill, sizeof *fill, nfill);
+	for (int k = 0; k < nfill; k++) {
+		box_grow_box(&all.box, &fill[k].box);
+		box_grow_box(&all.cbox, &fill[k].cbox);
 	}
 	if (is_leaf(&bd, &all)) { /* the root is always a node */
 		size_t idx;
@@ -440,7 +606,7 @@ struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_err
 	} else {
 		build_node(&bd, &all);
 	}
-	if (!bd.ok)
+	if (!bd.ok || !fit(b))
 		goto nomem;
 	free(bd.refs);
 	return b;
@@ -457,6 +623,7 @@ void bvh_destroy(struct bvh *b)
 		return;
 	free(b->nodes);
 	free(b->tris);
+	free(b->trisf);
 	free(b->prims);
 	free(b);
 }
@@ -465,6 +632,6 @@ size_t bvh_memory_bytes(const struct bvh *b)
 {
 	if (!b)
 		return 0;
-	return sizeof *b + b->cap_nodes * sizeof *b->nodes +
-	       b->cap_tris4 * sizeof *b->tris + b->cap_prims * sizeof *b->prims;
+	return sizeof *b + b->cap_nodes * sizeof *b->nodes + b->cap_tris4 * sizeof *b->tris +
+	       b->cap_tris4f * sizeof *b->trisf + b->cap_prims * sizeof *b->prims;
 }

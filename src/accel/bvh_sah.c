@@ -53,11 +53,20 @@ partition_avx2(struct bref *refs, const struct range *in, int axis, size_t split
 	__m256d inf = _mm256_set1_pd(INFINITY), ninf = _mm256_set1_pd(-INFINITY);
 	__m256d llo = inf, lhi = ninf, lclo = inf, lchi = ninf;
 	__m256d rlo = inf, rhi = ninf, rclo = inf, rchi = ninf;
+	/* bin_of(c) < split, for split in 1 .. nb - 1, is !(f >= split) for
+	 * f = (c - lo) scale: f NaN or <= 0 is bin 0, and else the bin is
+	 * below split exactly when f is (the clamp to nb - 1 is at or above
+	 * split). The centroid's lane axis is bin_of's centroid, f its f. */
+	__m256d vlo = _mm256_set1_pd(lo), vsc = _mm256_set1_pd(scale);
+	__m256d vsplit = _mm256_set1_pd((double)split);
+	(void)nb;
 	while (i < j) {
-		__m256d blo = _mm256_load_pd(refs[i].b.lo), bhi = _mm256_load_pd(refs[i].b.hi);
+		__m256d blo = _mm256_cvtps_pd(_mm_load_ps(refs[i].lo)),
+			bhi = _mm256_cvtps_pd(_mm_load_ps(refs[i].hi));
 		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, blo), _mm256_mul_pd(half, bhi));
-		bool left = axis >= 0 ? bin_of(0.5 * refs[i].b.lo[axis] + 0.5 * refs[i].b.hi[axis],
-					      lo, scale, nb) < split
+		__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, vlo), vsc);
+		bool left = axis >= 0 ? !(_mm256_movemask_pd(_mm256_cmp_pd(f, vsplit, _CMP_GE_OQ)) >>
+					  axis & 1)
 				      : i < mid;
 		if (left) {
 			llo = _mm256_min_pd(blo, llo);
@@ -106,10 +115,11 @@ static void partition(struct bref *refs, bool simd, const struct range *in, int 
 	l->box = r->box = l->cbox = r->cbox = box_empty();
 	double c[3];
 	while (i < j) {
-		centroid(&refs[i].b, c);
+		struct box b = ref_box(&refs[i]);
+		centroid(&b, c);
 		bool left = axis >= 0 ? bin_of(c[axis], lo, scale, nb) < split : i < mid;
 		if (left) {
-			box_grow_box(&l->box, &refs[i].b);
+			box_grow_box(&l->box, &b);
 			box_grow_point(&l->cbox, c);
 			i++;
 		} else {
@@ -117,7 +127,7 @@ static void partition(struct bref *refs, bool simd, const struct range *in, int 
 			struct bref t = refs[i];
 			refs[i] = refs[j];
 			refs[j] = t;
-			box_grow_box(&r->box, &refs[j].b);
+			box_grow_box(&r->box, &b);
 			box_grow_point(&r->cbox, c);
 		}
 	}
@@ -138,7 +148,8 @@ static void bin_refs(const struct bref *refs, const struct range *in, const doub
 {
 	double c[3];
 	for (size_t i = in->begin; i < in->end; i++) {
-		const struct box *b = &refs[i].b;
+		struct box rb = ref_box(&refs[i]);
+		const struct box *b = &rb;
 		centroid(b, c);
 		for (int k = 0; k < 3; k++) {
 			if (!use[k])
@@ -165,22 +176,99 @@ __attribute__((target("avx2"))) static void bin_refs_avx2(const struct bref *ref
 	__m256d sc = _mm256_setr_pd(use[0] ? scale[0] : 0.0, use[1] ? scale[1] : 0.0,
 				    use[2] ? scale[2] : 0.0, 0.0);
 	__m256d zero = _mm256_setzero_pd(), top = _mm256_set1_pd(nb - 1);
+	/* an axis out of use has scale 0 and fills its bin 0, which the
+	 * sweep never reads: no test of use in the loop */
 	for (size_t i = in->begin; i < in->end; i++) {
-		__m256d lo = _mm256_load_pd(refs[i].b.lo), hi = _mm256_load_pd(refs[i].b.hi);
+		__m256d lo = _mm256_cvtps_pd(_mm_load_ps(refs[i].lo)),
+			hi = _mm256_cvtps_pd(_mm_load_ps(refs[i].hi));
 		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, lo), _mm256_mul_pd(half, hi));
 		__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, cmin), sc);
 		/* max(f, 0) is 0 for NaN (the second operand), as bin_of */
 		f = _mm256_min_pd(_mm256_max_pd(f, zero), top);
-		int idx[4];
-		_mm_storeu_si128((__m128i *)idx, _mm256_cvttpd_epi32(f));
-		for (int k = 0; k < 3; k++) {
-			if (!use[k])
-				continue;
-			struct bin *bn = &bins[k][idx[k]];
-			_mm256_store_pd(bn->b.lo, _mm256_min_pd(lo, _mm256_load_pd(bn->b.lo)));
-			_mm256_store_pd(bn->b.hi, _mm256_max_pd(hi, _mm256_load_pd(bn->b.hi)));
-			bn->n++;
-		}
+		__m128i idx = _mm256_cvttpd_epi32(f);
+		struct bin *b0 = &bins[0][_mm_cvtsi128_si32(idx)];
+		struct bin *b1 = &bins[1][_mm_extract_epi32(idx, 1)];
+		struct bin *b2 = &bins[2][_mm_extract_epi32(idx, 2)];
+		_mm256_store_pd(b0->b.lo, _mm256_min_pd(lo, _mm256_load_pd(b0->b.lo)));
+		_mm256_store_pd(b0->b.hi, _mm256_max_pd(hi, _mm256_load_pd(b0->b.hi)));
+		b0->n++;
+		_mm256_store_pd(b1->b.lo, _mm256_min_pd(lo, _mm256_load_pd(b1->b.lo)));
+		_mm256_store_pd(b1->b.hi, _mm256_max_pd(hi, _mm256_load_pd(b1->b.hi)));
+		b1->n++;
+		_mm256_store_pd(b2->b.lo, _mm256_min_pd(lo, _mm256_load_pd(b2->b.lo)));
+		_mm256_store_pd(b2->b.hi, _mm256_max_pd(hi, _mm256_load_pd(b2->b.hi)));
+		b2->n++;
+	}
+}
+#endif
+
+/* The SAH cost of splitting in's bins of axis k before bin i, for i = 1
+ * .. nb - 1 in cost[i] (INFINITY where a side is empty): area times leaf
+ * blocks on each side, the areas scaled by as. */
+static void sweep(const struct bin *bins, int nb, double as, double cost[NBINS])
+{
+	/* right[i]: cost share of bins i .. nb - 1 */
+	double right_cost[NBINS];
+	struct box acc = box_empty();
+	size_t n = 0;
+	for (int i = nb - 1; i > 0; i--) {
+		box_grow_box(&acc, &bins[i].b);
+		n += bins[i].n;
+		right_cost[i] = n ? half_area(&acc, as) * blocks(n) : -1.0;
+	}
+	acc = box_empty();
+	n = 0;
+	for (int i = 1; i < nb; i++) {
+		box_grow_box(&acc, &bins[i - 1].b);
+		n += bins[i - 1].n;
+		cost[i] = !n || right_cost[i] < 0.0
+				  ? INFINITY
+				  : half_area(&acc, as) * blocks(n) + right_cost[i];
+	}
+}
+
+#ifdef BVH_BUILD_AVX2
+/* half_area of the box lo, hi (lanes x, y, z; the fourth ignored) in
+ * registers: the same operations in the same order. */
+__attribute__((target("avx2"))) static inline double half_area_avx2(__m256d lo, __m256d hi,
+								  __m256d s)
+{
+	__m256d d = _mm256_mul_pd(_mm256_sub_pd(hi, lo), s);
+	double dx = _mm256_cvtsd_f64(d);
+	if (!(dx >= 0.0)) /* an empty box */
+		return 0.0;
+	/* (dx dy, dy dz, dz dx, 0), then (dx dy + dy dz) + dz dx */
+	__m256d e = _mm256_mul_pd(d, _mm256_permute4x64_pd(d, _MM_SHUFFLE(3, 0, 2, 1)));
+	__m128d e01 = _mm256_castpd256_pd128(e), e2 = _mm256_extractf128_pd(e, 1);
+	return _mm_cvtsd_f64(_mm_add_sd(_mm_add_sd(e01, _mm_unpackhi_pd(e01, e01)), e2));
+}
+
+/* sweep with the growing boxes in registers (the portable one keeps them
+ * in memory); the same costs bit for bit. */
+__attribute__((target("avx2"))) static void sweep_avx2(const struct bin *bins, int nb,
+						      double as, double cost[NBINS])
+{
+	double right_cost[NBINS];
+	__m256d s = _mm256_set1_pd(as);
+	__m256d inf = _mm256_set1_pd(INFINITY), ninf = _mm256_set1_pd(-INFINITY);
+	__m256d lo = inf, hi = ninf;
+	size_t n = 0;
+	for (int i = nb - 1; i > 0; i--) {
+		lo = _mm256_min_pd(_mm256_load_pd(bins[i].b.lo), lo);
+		hi = _mm256_max_pd(_mm256_load_pd(bins[i].b.hi), hi);
+		n += bins[i].n;
+		right_cost[i] = n ? half_area_avx2(lo, hi, s) * blocks(n) : -1.0;
+	}
+	lo = inf;
+	hi = ninf;
+	n = 0;
+	for (int i = 1; i < nb; i++) {
+		lo = _mm256_min_pd(_mm256_load_pd(bins[i - 1].b.lo), lo);
+		hi = _mm256_max_pd(_mm256_load_pd(bins[i - 1].b.hi), hi);
+		n += bins[i - 1].n;
+		cost[i] = !n || right_cost[i] < 0.0
+				  ? INFINITY
+				  : half_area_avx2(lo, hi, s) * blocks(n) + right_cost[i];
 	}
 }
 #endif
@@ -219,23 +307,15 @@ void sah_split(struct bref *refs, bool simd, const struct range *in, struct rang
 	for (int k = 0; k < 3; k++) {
 		if (!use[k])
 			continue;
-		/* right[i]: cost share of bins i .. nb - 1 */
-		double right_cost[NBINS];
-		struct box acc = box_empty();
-		size_t n = 0;
-		for (int i = nb - 1; i > 0; i--) {
-			box_grow_box(&acc, &bins[k][i].b);
-			n += bins[k][i].n;
-			right_cost[i] = n ? half_area(&acc, as) * blocks(n) : -1.0;
-		}
-		acc = box_empty();
-		n = 0;
+		double costs[NBINS];
+#ifdef BVH_BUILD_AVX2
+		if (simd)
+			sweep_avx2(bins[k], nb, as, costs);
+		else
+#endif
+			sweep(bins[k], nb, as, costs);
 		for (int i = 1; i < nb; i++) {
-			box_grow_box(&acc, &bins[k][i - 1].b);
-			n += bins[k][i - 1].n;
-			if (!n || right_cost[i] < 0.0)
-				continue;
-			double cost = half_area(&acc, as) * blocks(n) + right_cost[i];
+			double cost = costs[i];
 			if (cost < best_cost) {
 				best_cost = cost;
 				best_axis = k;
