@@ -154,6 +154,17 @@ versus_pov() {
 	fi
 }
 
+# part NAME: are NAME's rows (textured, growth, dataset, mpi) to be run?
+# BENCH_SKIP lists those not to, and each gives a skipped row saying so.
+part() {
+	case " ${BENCH_SKIP:-} " in
+	*" $1 "*)
+		skip "$1 rows" "BENCH_SKIP=\"$BENCH_SKIP\""
+		return 1 ;;
+	esac
+	return 0
+}
+
 # supports OPTION...: does this sewerrt build take these options?
 supports() {
 	"$SRT" "$@" --width 16 --height 16 --threads 1 -o "$OUT/probe.png" >"$LOGS/probe.log" 2>&1
@@ -372,11 +383,11 @@ floor "adaptive: PSNR vs full sampling (dB)" "$apsnr" ">=" 38
 
 # ---- a textured scene and area lights, against POV-Ray ----------------------
 
-. "$HERE/textured.sh"
+part textured && . "$HERE/textured.sh"
 
 # ---- how the cost grows with objects and lights ------------------------------
 
-. "$HERE/growth.sh"
+part growth && . "$HERE/growth.sh"
 
 # ---- ray throughput and builds on meshes, against Embree -------------------
 
@@ -474,11 +485,11 @@ esac
 
 # ---- a dataset: many frames in one process ----------------------------------
 
-. "$HERE/dataset.sh"
+part dataset && . "$HERE/dataset.sh"
 
 # ---- across processes: sewerrt-mpi ---------------------------------------------
 
-. "$HERE/mpi.sh"
+part mpi && . "$HERE/mpi.sh"
 
 # ---- the report ----------------------------------------------------------------
 
