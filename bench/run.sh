@@ -154,6 +154,17 @@ versus_pov() {
 	fi
 }
 
+# part NAME: are NAME's rows (textured, growth, dataset, mpi) to be run?
+# BENCH_SKIP lists those not to, and each gives a skipped row saying so.
+part() {
+	case " ${BENCH_SKIP:-} " in
+	*" $1 "*)
+		skip "$1 rows" "BENCH_SKIP=\"$BENCH_SKIP\""
+		return 1 ;;
+	esac
+	return 0
+}
+
 # supports OPTION...: does this sewerrt build take these options?
 supports() {
 	"$SRT" "$@" --width 16 --height 16 --threads 1 -o "$OUT/probe.png" >"$LOGS/probe.log" 2>&1
@@ -195,7 +206,7 @@ if [ -z "$POV" ]; then
 	sh tools/install-deps.sh --for "make bench" deps/bench.txt >"$LOGS/install.log" 2>&1 || true
 	POV=$(command -v povray 2>/dev/null || true)
 fi
-pov1="" povn="" psnr=""
+pov1="" povn="" psnr="" default_psnr=""
 if [ -z "$POV" ]; then
 	skip "default scene vs POV-Ray" "povray is not installed (Debian package povray; $(last_err "$LOGS/install.log"))"
 else
@@ -208,6 +219,7 @@ else
 		fail "default scene, POV-Ray, $NT threads" "$(grep -i error "$LOGS/povn.log" | head -n 1)"; povn=""; }
 	if [ -n "$pov1" ] && [ -n "$ours1" ]; then
 		versus_pov "default scene" "$OUT/ours.png" "$OUT/pov.png" "$OUT/diff_pov.png"
+		default_psnr=$psnr
 	fi
 	[ -n "$ours1" ] && [ -n "$pov1" ] &&
 		row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "$pov1" "$(ratio "$pov1" "$ours1")x" "$povver, whole process, median; ratio = POV / sewerrt"
@@ -215,10 +227,19 @@ else
 		row "default scene ${W}x$H depth $DEPTH, $NT threads (s)" "$oursn" "$povn" "$(ratio "$povn" "$oursn")x" "whole process, median"
 fi
 [ -z "$POV" ] && [ -n "$ours1" ] && row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "" "" "whole process, median"
+# Issue 11's floors: 8 times POV-Ray's whole process on one thread and on
+# all, with the pictures agreeing to 50 dB.
+floor "default scene: sewerrt vs POV-Ray image, PSNR (dB)" "$default_psnr" ">=" 50
 # shellcheck disable=SC2086
 floor "default scene: POV-Ray / sewerrt, 1 thread" \
-	"$([ -n "$pov1" ] && [ -n "$ours1" ] && ratio "$pov1" "$ours1")" ">=" 4 &&
+	"$([ -n "$pov1" ] && [ -n "$ours1" ] && ratio "$pov1" "$ours1")" ">=" 8 &&
 	profile "default scene, 1 thread" "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/profile.png"
+# shellcheck disable=SC2086
+profiled_n=0
+floor "default scene: POV-Ray / sewerrt, $NT threads" \
+	"$([ -n "$povn" ] && [ -n "$oursn" ] && ratio "$povn" "$oursn")" ">=" 8 &&
+	profile "default scene, $NT threads" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/profile.png" &&
+	profiled_n=1
 
 # ---- the whole process, phase by phase ----------------------------------------
 
@@ -263,6 +284,30 @@ else
 	skip "breakdown" "$OUT/breakdown is not built (make bench builds it)"
 fi
 
+# The PNG encoder's settings on the frame just rendered (bench/png_choice.c):
+# libpng's fast writer (sewerrt's before), libpng's defaults, and filters
+# and zlib settings around sewerrt's; each encoding is decoded and checked.
+if [ -x "$OUT/png_choice" ] && [ -f "$OUT/ours.png" ]; then
+	if "$OUT/png_choice" "$OUT/ours.png" "$REPEAT" >"$LOGS/png_choice.log" 2>&1; then
+		for set in fast default none_1 sub_rle up_1 up_rle; do
+			case $set in
+			fast) what="libpng's fast writer (no filter, zlib 3: sewerrt's before)" ;;
+			default) what="libpng's defaults (adaptive filter, zlib 6)" ;;
+			none_1) what="no filter, zlib 1" ;;
+			sub_rle) what="Sub filter, zlib 1, run-length (sewerrt's)" ;;
+			up_1) what="Up filter, zlib 1" ;;
+			up_rle) what="Up filter, zlib 1, run-length" ;;
+			esac
+			row "PNG of the ${W}x$H frame: $what (s)" "$(key "$LOGS/png_choice.log" "${set}_s")" "" "" \
+				"$(key "$LOGS/png_choice.log" "${set}_bytes") bytes; encoder alone, to memory, median of $REPEAT; decoded back and compared"
+		done
+	else
+		fail "PNG settings" "$(last_err "$LOGS/png_choice.log")"
+	fi
+else
+	skip "PNG settings" "$OUT/png_choice is not built, or no frame was rendered"
+fi
+
 # ---- scaling ---------------------------------------------------------------
 
 scale=""
@@ -290,7 +335,8 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 	fi
 fi
 # shellcheck disable=SC2086
-floor "scaling (render): $NT threads / 1 thread" "$scale" ">=" 1.8 &&
+# (one profile of the all-threads run, for whichever of its floors missed)
+floor "scaling (render): $NT threads / 1 thread" "$scale" ">=" 1.9 && [ $profiled_n = 0 ] &&
 	profile "default scene, $NT threads" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/profile.png"
 
 # ---- BVH against the thesis's linear walk (when the build has --accel) ----
@@ -337,11 +383,11 @@ floor "adaptive: PSNR vs full sampling (dB)" "$apsnr" ">=" 38
 
 # ---- a textured scene and area lights, against POV-Ray ----------------------
 
-. "$HERE/textured.sh"
+part textured && . "$HERE/textured.sh"
 
 # ---- how the cost grows with objects and lights ------------------------------
 
-. "$HERE/growth.sh"
+part growth && . "$HERE/growth.sh"
 
 # ---- ray throughput and builds on meshes, against Embree -------------------
 
@@ -431,10 +477,12 @@ for mesh in $MESHES; do
 	if [ "$mesh" = dragon ]; then
 		floor "dragon: primary packets, sewerrt / rtcIntersect16 per thread" "$(r packet16_mrays_1)" ">=" 0.8
 		missed=0
-		floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "$(r primary_mrays_1)" ">=" 0.5 && missed=1
-		floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "$(r shadow_mrays_1)" ">=" 0.5 && missed=1
+		floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "$(r primary_mrays_1)" ">=" 0.9 && missed=1
+		floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "$(r shadow_mrays_1)" ">=" 0.9 && missed=1
 		# no BVH built: its build time is not a BVH build time
-		floor "dragon: BVH build, sewerrt / Embree medium" "$([ $no_accel = 0 ] && rb build_s)" "<=" 3 && missed=1
+		floor "dragon: BVH build, sewerrt / Embree medium" "$([ $no_accel = 0 ] && rb build_s)" "<=" 1.2 && missed=1
+		floor "dragon: acceleration memory (bytes/triangle)" \
+			"$([ $no_accel = 0 ] && key "$ours" accel_bytes_per_tri)" "<=" 80 && missed=1
 		[ $missed = 1 ] && profile "dragon: sewerrt build and rays, 1 thread" "$OUT/rays" "$ply" \
 			"$OUT/profile.rays" --side "$SIDE" --repeat 1 --build-repeat 1 --threads 1
 	fi
@@ -442,19 +490,20 @@ done
 case " $MESHES " in
 *" dragon "*) ;;
 *)
-	floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "" ">=" 0.5
-	floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "" ">=" 0.5
-	floor "dragon: BVH build, sewerrt / Embree medium" "" "<=" 3
-	floor "dragon: primary packets, sewerrt / rtcIntersect16 per thread" "" ">=" 0.8 ;;
+	floor "dragon: primary rays, sewerrt / rtcIntersect1 per thread" "" ">=" 0.9
+	floor "dragon: shadow rays, sewerrt / rtcOccluded1 per thread" "" ">=" 0.9
+	floor "dragon: primary packets, sewerrt / rtcIntersect16 per thread" "" ">=" 0.8
+	floor "dragon: BVH build, sewerrt / Embree medium" "" "<=" 1.2
+	floor "dragon: acceleration memory (bytes/triangle)" "" "<=" 80 ;;
 esac
 
 # ---- a dataset: many frames in one process ----------------------------------
 
-. "$HERE/dataset.sh"
+part dataset && . "$HERE/dataset.sh"
 
 # ---- across processes: sewerrt-mpi ---------------------------------------------
 
-. "$HERE/mpi.sh"
+part mpi && . "$HERE/mpi.sh"
 
 # ---- the report ----------------------------------------------------------------
 

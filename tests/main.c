@@ -19,6 +19,7 @@
 	X(mesh)       \
 	X(bvh)        \
 	X(packet)     \
+	X(light_buffer) \
 	X(json)       \
 	X(tracer)     \
 	X(area_light) \
