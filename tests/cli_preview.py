@@ -427,20 +427,23 @@ def models_and_laws(tmp):
 
 
 def samples_and_cancel(tmp):
-    # 640 x 128 (10 x 2 tiles) at 16 samples a pixel: the last pass takes
+    # 640 x 128 (10 x 2 tiles) at 48 samples a pixel: the last pass takes
     # a while, after a full-size pass of one sample. A key during it
     # cancels it and starts the next view from its coarse pass: after as
     # long as the tiles in flight take, a fifth of the whole pass here at
-    # most (two workers, 20 tiles), not after the rest of it.
-    size = ['--width', '640', '--height', '128', '--samples', '16']
+    # most (two workers, 20 tiles), not after the rest of it. (Closing the
+    # window also pays the process's exit, about 0.4 s under ASan, leak
+    # check included: the pass must stay long beside it, and at 16 samples
+    # it had become too fast for that, 0.75 s.)
+    size = ['--width', '640', '--height', '128', '--samples', '48']
     win = Window(tmp, size)
     try:
         win.wait_for(r'^preview: view 1: pass 4 of 5 shown \(640 x 128, 1 sample a pixel\)$')
         start = time.monotonic()
         line = win.wait_for(r'^preview: view 1 complete in .* s: (.*)').group(0)
         whole = time.monotonic() - start
-        check('pass 5 of 5 shown (640 x 128, 16 samples a pixel)' in win.text(), win.text())
-        win.shows(read_png(render(tmp, 'samples16', options_of(line), size)), '16 samples')
+        check('pass 5 of 5 shown (640 x 128, 48 samples a pixel)' in win.text(), win.text())
+        win.shows(read_png(render(tmp, 'samples48', options_of(line), size)), '48 samples')
         win.key('Right')
         win.wait_for(r'^preview: view 2: pass 4 of 5 shown')
         start = time.monotonic()
