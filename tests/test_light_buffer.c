@@ -136,10 +136,45 @@ static bool lists_every_crossing(const struct srt_scene *s, const struct ray *sr
 	return true;
 }
 
+struct tally {
+	long rays, vouched, shadowed, through, mismatch, missing;
+};
+
+/* One ray to light k: the buffer's answer must be the hierarchy's, and,
+ * where the buffer vouches for the ray, the walk's too and its list must
+ * hold every shape the segment crosses. (Where it does not, it is the
+ * hierarchy's by construction; the hierarchy and the walk can part on
+ * rays from 1e16 times a shape's size away, where the sphere test is
+ * rounding noise and the boxes cull differently: not the buffer's.) */
+static void tally_ray(const struct srt_scene *s, size_t k, const struct ray *r, struct tally *c,
+		      const char *what)
+{
+	c->rays++;
+	uint32_t n;
+	const struct light_buffer_entry *list = light_buffer_cell(s->light_buffer, k, r, &n);
+	if (list) {
+		c->vouched++;
+		c->missing += !lists_every_crossing(s, r, list, n);
+	}
+	struct rgb lb = scene_shadow_light(s, k, r, QUERY_BVH, NULL);
+	struct rgb bvh = scene_shadow(s, r, QUERY_BVH, NULL);
+	struct rgb lin = scene_shadow(s, r, QUERY_LINEAR, NULL);
+	if (!same_rgb(lb, bvh) || (list && !same_rgb(lb, lin))) {
+		if (c->mismatch < 3)
+			printf("    %s: buffer %g, hierarchy %g, walk %g: o (%.17g, %.17g, %.17g) "
+			       "d (%.17g, %.17g, %.17g) t [%.17g, %.17g] light %zu\n",
+			       what, lb.r, bvh.r, lin.r, r->origin.x, r->origin.y, r->origin.z,
+			       r->dir.x, r->dir.y, r->dir.z, r->tmin, r->tmax, k);
+		c->mismatch++;
+	}
+	c->shadowed += lin.r < 1.0;
+	c->through += lb.r > 0.0 && lb.r < 1.0; /* filtered by glass */
+}
+
 static void answers_are_the_hierarchys_bit_for_bit(void)
 {
 	struct test_rng g = {1986};
-	long rays = 0, vouched = 0, mismatch = 0, missing = 0, through = 0;
+	struct tally c = {0};
 	for (int sc = 0; sc < 6; sc++) {
 		struct srt_scene *s = random_scene(&g);
 		if (!s)
@@ -160,30 +195,18 @@ static void answers_are_the_hierarchys_bit_for_bit(void)
 				} else if (!shadow_ray_of(s, eye, d, k, &sr)) {
 					continue;
 				}
-				rays++;
-				uint32_t n;
-				const struct light_buffer_entry *list =
-					light_buffer_cell(s->light_buffer, k, &sr, &n);
-				if (list) {
-					vouched++;
-					missing += !lists_every_crossing(s, &sr, list, n);
-				}
-				struct rgb lb = scene_shadow_light(s, k, &sr, QUERY_BVH, NULL);
-				struct rgb bvh = scene_shadow(s, &sr, QUERY_BVH, NULL);
-				struct rgb lin = scene_shadow(s, &sr, QUERY_LINEAR, NULL);
-				mismatch += !same_rgb(lb, bvh) || !same_rgb(lb, lin);
-				through += lb.r > 0.0 && lb.r < 1.0; /* filtered by glass */
+				tally_ray(s, k, &sr, &c, "random");
 			}
 		}
 		srt_scene_destroy(s);
 	}
-	printf("    %ld shadow rays, %ld from the light buffer, %ld through glass\n", rays,
-	       vouched, through);
-	CHECK(rays > 20000);
-	CHECK(vouched > rays / 2); /* the buffer's own path is what is tested */
-	CHECK(through > 100);
-	CHECK(missing == 0);
-	CHECK(mismatch == 0);
+	printf("    %ld shadow rays, %ld from the light buffer, %ld through glass\n", c.rays,
+	       c.vouched, c.through);
+	CHECK(c.rays > 20000);
+	CHECK(c.vouched > c.rays / 2); /* the buffer's own path is what is tested */
+	CHECK(c.through > 100);
+	CHECK(c.missing == 0);
+	CHECK(c.mismatch == 0);
 }
 
 /* Area lights: segments from surfaces to points of a sphere light's
@@ -193,7 +216,7 @@ static void answers_are_the_hierarchys_bit_for_bit(void)
 static void area_light_samples_get_the_hierarchys_answer(void)
 {
 	struct test_rng g = {1987};
-	long rays = 0, vouched = 0, mismatch = 0, missing = 0;
+	struct tally tl = {0};
 	for (int sc = 0; sc < 4; sc++) {
 		struct srt_scene *s = random_scene(&g);
 		if (!s)
@@ -240,26 +263,16 @@ static void area_light_samples_get_the_hierarchys_answer(void)
 				struct vec3 o = ray_offset_origin(sf.point, ng, l, eps);
 				struct vec3 end = v3_madd(sf.point, l, dist);
 				struct ray sr = {o, l, 0.0, dist - ray_offset_eps(end, o)};
-				rays++;
-				uint32_t n;
-				const struct light_buffer_entry *list =
-					light_buffer_cell(s->light_buffer, k, &sr, &n);
-				if (list) {
-					vouched++;
-					missing += !lists_every_crossing(s, &sr, list, n);
-				}
-				struct rgb lb = scene_shadow_light(s, k, &sr, QUERY_BVH, NULL);
-				mismatch += !same_rgb(lb, scene_shadow(s, &sr, QUERY_BVH, NULL)) ||
-					    !same_rgb(lb, scene_shadow(s, &sr, QUERY_LINEAR, NULL));
+				tally_ray(s, k, &sr, &tl, "area");
 			}
 		}
 		srt_scene_destroy(s);
 	}
-	printf("    %ld area-light shadow rays, %ld from the light buffer\n", rays, vouched);
-	CHECK(rays > 10000);
-	CHECK(vouched > rays / 2);
-	CHECK(missing == 0);
-	CHECK(mismatch == 0);
+	printf("    %ld area-light shadow rays, %ld from the light buffer\n", tl.rays, tl.vouched);
+	CHECK(tl.rays > 10000);
+	CHECK(tl.vouched > tl.rays / 2);
+	CHECK(tl.missing == 0);
+	CHECK(tl.mismatch == 0);
 }
 
 /* Two glass spheres on one shadow ray: the product of their filters is
@@ -396,40 +409,6 @@ static bool three_agree(const struct srt_scene *s, size_t k, const struct ray *r
 	struct rgb lb = scene_shadow_light(s, k, r, QUERY_BVH, NULL);
 	return same_rgb(lb, scene_shadow(s, r, QUERY_BVH, NULL)) &&
 	       same_rgb(lb, scene_shadow(s, r, QUERY_LINEAR, NULL));
-}
-
-struct tally {
-	long rays, vouched, shadowed, mismatch, missing;
-};
-
-/* One ray to light k: the buffer's answer must be the hierarchy's, and,
- * where the buffer vouches for the ray, the walk's too and its list must
- * hold every shape the segment crosses. (Where it does not, it is the
- * hierarchy's by construction; the hierarchy and the walk can part on
- * rays from 1e16 times a shape's size away, where the sphere test is
- * rounding noise and the boxes cull differently: not the buffer's.) */
-static void tally_ray(const struct srt_scene *s, size_t k, const struct ray *r, struct tally *c,
-		      const char *what)
-{
-	c->rays++;
-	uint32_t n;
-	const struct light_buffer_entry *list = light_buffer_cell(s->light_buffer, k, r, &n);
-	if (list) {
-		c->vouched++;
-		c->missing += !lists_every_crossing(s, r, list, n);
-	}
-	struct rgb lb = scene_shadow_light(s, k, r, QUERY_BVH, NULL);
-	struct rgb bvh = scene_shadow(s, r, QUERY_BVH, NULL);
-	struct rgb lin = scene_shadow(s, r, QUERY_LINEAR, NULL);
-	if (!same_rgb(lb, bvh) || (list && !same_rgb(lb, lin))) {
-		if (c->mismatch < 3)
-			printf("    %s: buffer %g, hierarchy %g, walk %g: o (%.17g, %.17g, %.17g) "
-			       "d (%.17g, %.17g, %.17g) t [%.17g, %.17g] light %zu\n",
-			       what, lb.r, bvh.r, lin.r, r->origin.x, r->origin.y, r->origin.z,
-			       r->dir.x, r->dir.y, r->dir.z, r->tmin, r->tmax, k);
-		c->mismatch++;
-	}
-	c->shadowed += lin.r < 1.0;
 }
 
 /* A direction of any length, the distance scaled to match (the segment
