@@ -1,13 +1,14 @@
 /* The light buffer of Haines and Greenberg ("The Light Buffer: A
- * Shadow-Testing Accelerator", IEEE CG&A 6(9), 1986): for each point
- * light, a cube of directions around it, each face cut into cells, each
+ * Shadow-Testing Accelerator", IEEE CG&A 6(9), 1986): for each light, a
+ * cube of directions around its centre, each face cut into cells, each
  * cell listing the shapes that can cross a segment whose direction from
- * the light lies in the cell. A shadow ray towards a point light then
- * tests its cell's few shapes, most often none, instead of walking the
- * hierarchy; in scenes of few objects and point lights (the thesis's) that
- * walk was a quarter of the render.
+ * the light lies in the cell. A shadow ray towards the light (to a point
+ * light, or to a sample of an area light) then tests its cell's few
+ * shapes, most often none, instead of walking the hierarchy; in scenes of
+ * few objects and point lights (the thesis's) that walk was a quarter of
+ * the render.
  *
- * Exact: a cell lists every shape whose bounds, widened by eta (below),
+ * Exact: a cell lists every shape whose bounds, widened by w (below),
  * meet the cell's pyramid of directions widened by LIGHT_BUFFER_MARGIN, so
  * a shape missing from the list cannot cross the segment; the listed ones
  * get the same primitive test the hierarchy's leaves do. Only spheres and
@@ -91,7 +92,7 @@ void light_buffer_destroy(struct light_buffer *lb);
  * caller skips those whose near exceeds the segment's length r->tmax
  * |r->dir| (render/query.c); NULL
  * when the hierarchy must answer (see above). Inline: it runs for every
- * shadow ray to a point light. */
+ * shadow ray. */
 static inline const struct light_buffer_entry *light_buffer_cell(const struct light_buffer *lb, size_t light,
 						const struct ray *r, uint32_t *n)
 {
