@@ -194,8 +194,20 @@ if supports --accel bvh; then
 	ACCEL="--accel bvh"
 fi
 SCENE_ARGS="--width $W --height $H --depth $DEPTH $ACCEL"
+
+# The CPUs are not always equally fast (on this shared VM one has been a
+# third slower than the other, and their speeds drift within minutes): the
+# 1-thread runs of sewerrt and POV-Ray are both pinned to one CPU
+# (BENCH_PIN_CPU, by default the last), so that neither draws the slower
+# core by chance. The scaling rows below measure the CPUs themselves.
+PIN="" PIN_CPU=${BENCH_PIN_CPU:-$((NT - 1))}
+if [ "$NT" -ge 2 ] && command -v taskset >/dev/null 2>&1 &&
+	taskset -c "$PIN_CPU" true 2>/dev/null; then
+	PIN="taskset -c $PIN_CPU"
+	say "1-thread runs of sewerrt and POV-Ray pinned to CPU $PIN_CPU ($PIN)"
+fi
 # shellcheck disable=SC2086
-ours1=$(timed "$REPEAT" "$LOGS/ours1.log" "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/ours.png") || {
+ours1=$(timed "$REPEAT" "$LOGS/ours1.log" $PIN "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/ours.png") || {
 	fail "default scene, sewerrt, 1 thread" "$(last_err "$LOGS/ours1.log")"; ours1=""; }
 # shellcheck disable=SC2086
 oursn=$(timed "$REPEAT" "$LOGS/oursn.log" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/ours_n.png") || {
@@ -213,7 +225,8 @@ else
 	povver=$("$POV" --version 2>&1 | sed -n 's/^\(POV-Ray [0-9][0-9.]*[0-9]\).*/\1/p' | head -n 1)
 	# -D: no display; -A: no anti-aliasing; +WT: work threads (3.7)
 	set -- +W"$W" +H"$H" -A -D +FN File_Gamma=sRGB "$HERE/thesis.pov"
-	pov1=$(timed "$POV_REPEAT" "$LOGS/pov1.log" "$POV" "$@" +WT1 +O"$OUT/pov.png") || {
+	# shellcheck disable=SC2086
+	pov1=$(timed "$POV_REPEAT" "$LOGS/pov1.log" $PIN "$POV" "$@" +WT1 +O"$OUT/pov.png") || {
 		fail "default scene, POV-Ray, 1 thread" "$(grep -i error "$LOGS/pov1.log" | head -n 1)"; pov1=""; }
 	povn=$(timed "$POV_REPEAT" "$LOGS/povn.log" "$POV" "$@" +WT"$NT" +O"$OUT/pov_n.png") || {
 		fail "default scene, POV-Ray, $NT threads" "$(grep -i error "$LOGS/povn.log" | head -n 1)"; povn=""; }
@@ -222,7 +235,7 @@ else
 		default_psnr=$psnr
 	fi
 	[ -n "$ours1" ] && [ -n "$pov1" ] &&
-		row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "$pov1" "$(ratio "$pov1" "$ours1")x" "$povver, whole process, median; ratio = POV / sewerrt"
+		row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "$pov1" "$(ratio "$pov1" "$ours1")x" "$povver, whole process, median; ratio = POV / sewerrt${PIN:+; both $PIN}"
 	[ -n "$oursn" ] && [ -n "$povn" ] &&
 		row "default scene ${W}x$H depth $DEPTH, $NT threads (s)" "$oursn" "$povn" "$(ratio "$povn" "$oursn")x" "whole process, median"
 fi
@@ -316,16 +329,70 @@ if [ "$NT" -lt 2 ]; then
 elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 	row "scaling, whole process, 1 -> $NT threads" "$(ratio "$ours1" "$oursn")x" "" "" \
 		"whole-process time 1 thread / $NT threads (start-up, set-up and the PNG stay serial)"
-	# shellcheck disable=SC2086
-	r1=$(render_time "$REPEAT" "$LOGS/render1.log" "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/ours.png") || r1=""
-	# shellcheck disable=SC2086
-	rn=$(render_time "$REPEAT" "$LOGS/rendern.log" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/ours_n.png") || rn=""
-	if [ -n "$r1" ] && [ -n "$rn" ]; then
+	# Interleaved, so that the machine's drift falls on every
+	# configuration alike: each round renders 1 thread pinned to each CPU
+	# in turn (with taskset), then all threads; medians of REPEAT rounds of
+	# the render times the program reports. The floor's ratio is the
+	# pinned CPU's 1-thread time over all threads'. The CPUs' capacity
+	# together, 1 / (1/t_0 + 1/t_1 + ...), is what an ideal split of the
+	# render over them would take: all threads' time against it is how well
+	# the render divides, whatever the CPUs' speeds.
+	k=0 rn_all="" ok=1
+	c=0
+	while [ "$c" -lt "$NT" ]; do eval "pin_all_$c=''"; c=$((c + 1)); done
+	while [ "$ok" = 1 ] && [ "$k" -lt "$REPEAT" ]; do
+		c=0
+		while [ "$ok" = 1 ] && [ "$c" -lt "$NT" ]; do
+			pre=""
+			[ -n "$PIN" ] && pre="taskset -c $c"
+			# shellcheck disable=SC2086
+			if t=$(render_time 1 "$LOGS/render1_$c.log" $pre "$SRT" $SCENE_ARGS --threads 1 \
+				-o "$OUT/ours.png"); then
+				eval "pin_all_$c=\"\$pin_all_$c $t\""
+			else
+				ok=0
+			fi
+			[ -n "$PIN" ] || break # unpinned: one 1-thread run a round
+			c=$((c + 1))
+		done
+		# shellcheck disable=SC2086
+		if [ "$ok" = 1 ] && t=$(render_time 1 "$LOGS/rendern.log" "$SRT" $SCENE_ARGS --threads "$NT" \
+			-o "$OUT/ours_n.png"); then
+			rn_all="$rn_all $t"
+		else
+			ok=0
+		fi
+		k=$((k + 1))
+	done
+	if [ "$ok" = 1 ]; then
+		# shellcheck disable=SC2086
+		rn=$(median $rn_all)
+		r1="" cpu_times=""
+		c=0
+		while [ "$c" -lt "$NT" ]; do
+			eval "ts=\$pin_all_$c"
+			if [ -n "$ts" ]; then
+				# shellcheck disable=SC2086
+				tc=$(median $ts)
+				cpu_times="$cpu_times $tc"
+				[ -n "$PIN" ] && row "scaling: 1 thread on CPU $c, render (s)" "$tc" "" "" \
+					"taskset -c $c; median of $REPEAT, interleaved with the others"
+				{ [ -z "$PIN" ] || [ "$c" = "$PIN_CPU" ]; } && r1=$tc
+			fi
+			c=$((c + 1))
+		done
 		scale=$(ratio "$r1" "$rn")
 		row "scaling, render, 1 -> $NT threads" "${scale}x" "" "" \
-			"render time (as the program reports it) $r1 s / $rn s, medians"
+			"render time (as the program reports it) $r1 s${PIN:+ ($PIN)} / $rn s, medians of $REPEAT interleaved rounds"
+		if [ -n "$PIN" ]; then
+			# shellcheck disable=SC2086
+			capacity=$(echo $cpu_times | awk '{ for (i = 1; i <= NF; i++) s += 1 / $i; printf "%.4f", 1 / s }')
+			row "scaling, render: $NT threads against the CPUs' capacity" \
+				"$(awk -v c="$capacity" -v r="$rn" 'BEGIN { printf "%.1f%%", 100 * c / r }')" "" "" \
+				"an ideal split over the pinned times ($cpu_times s) takes $capacity s; $NT threads took $rn s; the most CPU $PIN_CPU's 1 thread allows: $(ratio "$r1" "$capacity")x"
+		fi
 	else
-		fail "scaling, render" "no render time in $(last_err "$LOGS/render1.log")"
+		fail "scaling, render" "no render time in $(last_err "$LOGS/rendern.log")"
 	fi
 	if cmp=$("$OUT/imgcmp" "$OUT/ours.png" "$OUT/ours_n.png" 2>&1); then
 		case $cmp in
