@@ -218,26 +218,57 @@ if [ -z "$POV" ]; then
 	sh tools/install-deps.sh --for "make bench" deps/bench.txt >"$LOGS/install.log" 2>&1 || true
 	POV=$(command -v povray 2>/dev/null || true)
 fi
-pov1="" povn="" psnr="" default_psnr=""
+pov1="" povn="" psnr="" default_psnr="" ours1_pair="" oursn_pair=""
 if [ -z "$POV" ]; then
 	skip "default scene vs POV-Ray" "povray is not installed (Debian package povray; $(last_err "$LOGS/install.log"))"
 else
 	povver=$("$POV" --version 2>&1 | sed -n 's/^\(POV-Ray [0-9][0-9.]*[0-9]\).*/\1/p' | head -n 1)
 	# -D: no display; -A: no anti-aliasing; +WT: work threads (3.7)
 	set -- +W"$W" +H"$H" -A -D +FN File_Gamma=sRGB "$HERE/thesis.pov"
-	# shellcheck disable=SC2086
-	pov1=$(timed "$POV_REPEAT" "$LOGS/pov1.log" $PIN "$POV" "$@" +WT1 +O"$OUT/pov.png") || {
-		fail "default scene, POV-Ray, 1 thread" "$(grep -i error "$LOGS/pov1.log" | head -n 1)"; pov1=""; }
-	povn=$(timed "$POV_REPEAT" "$LOGS/povn.log" "$POV" "$@" +WT"$NT" +O"$OUT/pov_n.png") || {
-		fail "default scene, POV-Ray, $NT threads" "$(grep -i error "$LOGS/povn.log" | head -n 1)"; povn=""; }
+	# POV_REPEAT interleaved rounds, each sewerrt then POV-Ray on 1 thread
+	# and on all, so that the machine's drift (its speed moves by a quarter
+	# within the hour) falls on both alike; the ratios are of these rounds'
+	# medians (sewerrt's own rows above are BENCH_REPEAT runs in a row).
+	o1="" p1="" on="" pn="" k=0 pair_ok=1
+	while [ "$pair_ok" = 1 ] && [ "$k" -lt "$POV_REPEAT" ] && [ -n "$ours1" ] && [ -n "$oursn" ]; do
+		# shellcheck disable=SC2086
+		if t=$(timed 1 "$LOGS/ours1_pair.log" $PIN "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/ours.png"); then
+			o1="$o1 $t"
+		else
+			fail "default scene, sewerrt, 1 thread" "$(last_err "$LOGS/ours1_pair.log")"; pair_ok=0
+		fi
+		# shellcheck disable=SC2086
+		if [ "$pair_ok" = 1 ] && t=$(timed 1 "$LOGS/pov1.log" $PIN "$POV" "$@" +WT1 +O"$OUT/pov.png"); then
+			p1="$p1 $t"
+		elif [ "$pair_ok" = 1 ]; then
+			fail "default scene, POV-Ray, 1 thread" "$(grep -i error "$LOGS/pov1.log" | head -n 1)"; pair_ok=0
+		fi
+		# shellcheck disable=SC2086
+		if [ "$pair_ok" = 1 ] && t=$(timed 1 "$LOGS/oursn_pair.log" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/ours_n.png"); then
+			on="$on $t"
+		elif [ "$pair_ok" = 1 ]; then
+			fail "default scene, sewerrt, $NT threads" "$(last_err "$LOGS/oursn_pair.log")"; pair_ok=0
+		fi
+		if [ "$pair_ok" = 1 ] && t=$(timed 1 "$LOGS/povn.log" "$POV" "$@" +WT"$NT" +O"$OUT/pov_n.png"); then
+			pn="$pn $t"
+		elif [ "$pair_ok" = 1 ]; then
+			fail "default scene, POV-Ray, $NT threads" "$(grep -i error "$LOGS/povn.log" | head -n 1)"; pair_ok=0
+		fi
+		k=$((k + 1))
+	done
+	ours1_pair="" oursn_pair=""
+	if [ "$pair_ok" = 1 ] && [ -n "$p1" ]; then
+		# shellcheck disable=SC2086
+		pov1=$(median $p1) povn=$(median $pn) ours1_pair=$(median $o1) oursn_pair=$(median $on)
+	fi
 	if [ -n "$pov1" ] && [ -n "$ours1" ]; then
 		versus_pov "default scene" "$OUT/ours.png" "$OUT/pov.png" "$OUT/diff_pov.png"
 		default_psnr=$psnr
 	fi
-	[ -n "$ours1" ] && [ -n "$pov1" ] &&
-		row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "$pov1" "$(ratio "$pov1" "$ours1")x" "$povver, whole process, median; ratio = POV / sewerrt${PIN:+; both $PIN}"
-	[ -n "$oursn" ] && [ -n "$povn" ] &&
-		row "default scene ${W}x$H depth $DEPTH, $NT threads (s)" "$oursn" "$povn" "$(ratio "$povn" "$oursn")x" "whole process, median"
+	[ -n "$ours1_pair" ] && [ -n "$pov1" ] &&
+		row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1_pair" "$pov1" "$(ratio "$pov1" "$ours1_pair")x" "$povver, whole process, medians of $POV_REPEAT interleaved rounds; ratio = POV / sewerrt${PIN:+; both $PIN}"
+	[ -n "$oursn_pair" ] && [ -n "$povn" ] &&
+		row "default scene ${W}x$H depth $DEPTH, $NT threads (s)" "$oursn_pair" "$povn" "$(ratio "$povn" "$oursn_pair")x" "whole process, medians of the same rounds"
 fi
 [ -z "$POV" ] && [ -n "$ours1" ] && row "default scene ${W}x$H depth $DEPTH, 1 thread (s)" "$ours1" "" "" "whole process, median"
 # Issue 11's floors: 8 times POV-Ray's whole process on one thread and on
@@ -245,12 +276,12 @@ fi
 floor "default scene: sewerrt vs POV-Ray image, PSNR (dB)" "$default_psnr" ">=" 50
 # shellcheck disable=SC2086
 floor "default scene: POV-Ray / sewerrt, 1 thread" \
-	"$([ -n "$pov1" ] && [ -n "$ours1" ] && ratio "$pov1" "$ours1")" ">=" 8 &&
+	"$([ -n "$pov1" ] && [ -n "$ours1_pair" ] && ratio "$pov1" "$ours1_pair")" ">=" 8 &&
 	profile "default scene, 1 thread" "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/profile.png"
 # shellcheck disable=SC2086
 profiled_n=0
 floor "default scene: POV-Ray / sewerrt, $NT threads" \
-	"$([ -n "$povn" ] && [ -n "$oursn" ] && ratio "$povn" "$oursn")" ">=" 8 &&
+	"$([ -n "$povn" ] && [ -n "$oursn_pair" ] && ratio "$povn" "$oursn_pair")" ">=" 8 &&
 	profile "default scene, $NT threads" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/profile.png" &&
 	profiled_n=1
 
@@ -333,7 +364,8 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 	# configuration alike: each round renders 1 thread pinned to each CPU
 	# in turn (with taskset), then all threads; medians of REPEAT rounds of
 	# the render times the program reports. The floor's ratio is the
-	# pinned CPU's 1-thread time over all threads'. The CPUs' capacity
+	# fastest CPU's 1-thread time over all threads' (the hardest reading:
+	# which CPU is the faster changes within minutes here). The CPUs' capacity
 	# together, 1 / (1/t_0 + 1/t_1 + ...), is what an ideal split of the
 	# render over them would take: all threads' time against it is how well
 	# the render divides, whatever the CPUs' speeds.
@@ -367,7 +399,7 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 	if [ "$ok" = 1 ]; then
 		# shellcheck disable=SC2086
 		rn=$(median $rn_all)
-		r1="" cpu_times=""
+		r1="" fast="" cpu_times=""
 		c=0
 		while [ "$c" -lt "$NT" ]; do
 			eval "ts=\$pin_all_$c"
@@ -377,19 +409,21 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 				cpu_times="$cpu_times $tc"
 				[ -n "$PIN" ] && row "scaling: 1 thread on CPU $c, render (s)" "$tc" "" "" \
 					"taskset -c $c; median of $REPEAT, interleaved with the others"
-				{ [ -z "$PIN" ] || [ "$c" = "$PIN_CPU" ]; } && r1=$tc
+				if [ -z "$r1" ] || awk -v a="$tc" -v b="$r1" 'BEGIN { exit !(a < b) }'; then
+					r1=$tc fast=$c
+				fi
 			fi
 			c=$((c + 1))
 		done
 		scale=$(ratio "$r1" "$rn")
 		row "scaling, render, 1 -> $NT threads" "${scale}x" "" "" \
-			"render time (as the program reports it) $r1 s${PIN:+ ($PIN)} / $rn s, medians of $REPEAT interleaved rounds"
+			"render time (as the program reports it) $r1 s${PIN:+ (the fastest CPU, $fast)} / $rn s, medians of $REPEAT interleaved rounds"
 		if [ -n "$PIN" ]; then
 			# shellcheck disable=SC2086
 			capacity=$(echo $cpu_times | awk '{ for (i = 1; i <= NF; i++) s += 1 / $i; printf "%.4f", 1 / s }')
 			row "scaling, render: $NT threads against the CPUs' capacity" \
 				"$(awk -v c="$capacity" -v r="$rn" 'BEGIN { printf "%.1f%%", 100 * c / r }')" "" "" \
-				"an ideal split over the pinned times ($cpu_times s) takes $capacity s; $NT threads took $rn s; the most CPU $PIN_CPU's 1 thread allows: $(ratio "$r1" "$capacity")x"
+				"an ideal split over the pinned times ($cpu_times s) takes $capacity s; $NT threads took $rn s; the most these CPUs allow against the fastest: $(ratio "$r1" "$capacity")x"
 		fi
 	else
 		fail "scaling, render" "no render time in $(last_err "$LOGS/rendern.log")"
