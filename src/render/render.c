@@ -3,6 +3,7 @@
  * the pixel) and adaptive blocks lie on a grid fixed to the image, so the
  * image is the same bit for bit for any thread count. */
 #include <pthread.h>
+#include <sched.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,7 +37,49 @@ struct job {
 	atomic_bool cancelled;
 	bool cones; /* rays carry cones (tracer_needs_cones) */
 	bool packets; /* primary rays in blocks (render_block; packets_pay) */
+	/* the image's colour and mask planes first touched in 2 MB chunks
+	 * (touch_planes): handed out, and counted when done */
+	atomic_size_t touch_next, touch_done;
+	size_t touch_chunks;
 };
+
+/* The image's planes are fresh zero pages (image/image.c), which the
+ * kernel clears where they are first written. Written by the tiles, both
+ * workers fault the same 2 MB huge page at once (a page holds 89 rows of a
+ * 1080p image, a band of tiles) and one waits while the other's page is
+ * cleared: that cost 15 ms on one thread and 17 ms on two
+ * (docs/benchmarks.md). So, before any tile, the workers first touch the
+ * planes chunk by chunk, each chunk a different page, and wait until every
+ * chunk is done; a worker that never started leaves its chunks to the
+ * others. The store is a zero into zero memory: the image is unchanged.
+ * Only for a whole render in the default tile order: a render of some
+ * tiles (next_tile: MPI ranks, previews) touches only what it draws. */
+#define TOUCH_CHUNK ((size_t)2 << 20)
+#define TOUCH_PAGE 4096
+
+static void touch_planes(struct job *job)
+{
+	size_t rgb = (size_t)job->img->width * job->img->height * 3 * sizeof *job->img->rgb;
+	size_t rgb_chunks = (rgb + TOUCH_CHUNK - 1) / TOUCH_CHUNK;
+	for (;;) {
+		size_t c = atomic_fetch_add(&job->touch_next, 1);
+		if (c >= job->touch_chunks)
+			break;
+		volatile unsigned char *base = (unsigned char *)job->img->rgb;
+		size_t size = rgb;
+		if (c >= rgb_chunks) {
+			base = job->img->mask;
+			size = (size_t)job->img->width * job->img->height;
+			c -= rgb_chunks;
+		}
+		size_t end = (c + 1) * TOUCH_CHUNK < size ? (c + 1) * TOUCH_CHUNK : size;
+		for (size_t off = c * TOUCH_CHUNK; off < end; off += TOUCH_PAGE)
+			base[off] = 0;
+		atomic_fetch_add(&job->touch_done, 1);
+	}
+	while (atomic_load(&job->touch_done) < job->touch_chunks)
+		sched_yield();
+}
 
 /* Each worker on cache lines of its own: its counters change on every
  * ray, and sharing a line with another worker's made two threads barely
@@ -306,6 +349,7 @@ static void *render_tiles(void *arg)
 	struct worker *w = arg;
 	struct job *job = w->job;
 	int tile;
+	touch_planes(job);
 	while (!atomic_load(&job->cancelled) && (tile = take_tile(job)) >= 0) {
 		render_tile(w, tile);
 		if (job->settings->progress)
@@ -433,6 +477,11 @@ struct srt_image *srt_render(const struct srt_scene *scene, const struct srt_cam
 			  .cones = tracer_needs_cones(scene),
 			  .packets = packets_pay(scene, st)};
 	pthread_mutex_init(&job.lock, NULL);
+	if (!st->next_tile) {
+		size_t n = (size_t)st->width * st->height;
+		job.touch_chunks = (n * 3 * sizeof *img->rgb + TOUCH_CHUNK - 1) / TOUCH_CHUNK +
+				   (n + TOUCH_CHUNK - 1) / TOUCH_CHUNK;
+	}
 	job.tiles_x = (st->width + TILE - 1) / TILE;
 	job.tiles = job.tiles_x * ((st->height + TILE - 1) / TILE);
 	int n = thread_count(st);
