@@ -171,6 +171,16 @@ static void tally_ray(const struct srt_scene *s, size_t k, const struct ray *r, 
 	c->through += lb.r > 0.0 && lb.r < 1.0; /* filtered by glass */
 }
 
+/* A seeded test's report, and what each asserts of its tally: no answer
+ * unlike the hierarchy's, no crossing missing from its cell's list. */
+static void tally_done(const struct tally *c, const char *what)
+{
+	printf("    %s: %ld rays, %ld from the buffer, %ld shadowed, %ld through glass\n", what,
+	       c->rays, c->vouched, c->shadowed, c->through);
+	CHECK(c->missing == 0);
+	CHECK(c->mismatch == 0);
+}
+
 static void answers_are_the_hierarchys_bit_for_bit(void)
 {
 	struct test_rng g = {1986};
@@ -200,13 +210,10 @@ static void answers_are_the_hierarchys_bit_for_bit(void)
 		}
 		srt_scene_destroy(s);
 	}
-	printf("    %ld shadow rays, %ld from the light buffer, %ld through glass\n", c.rays,
-	       c.vouched, c.through);
 	CHECK(c.rays > 20000);
 	CHECK(c.vouched > c.rays / 2); /* the buffer's own path is what is tested */
 	CHECK(c.through > 100);
-	CHECK(c.missing == 0);
-	CHECK(c.mismatch == 0);
+	tally_done(&c, "answers are the hierarchys bit for bit");
 }
 
 /* Area lights: segments from surfaces to points of a sphere light's
@@ -268,11 +275,9 @@ static void area_light_samples_get_the_hierarchys_answer(void)
 		}
 		srt_scene_destroy(s);
 	}
-	printf("    %ld area-light shadow rays, %ld from the light buffer\n", tl.rays, tl.vouched);
 	CHECK(tl.rays > 10000);
 	CHECK(tl.vouched > tl.rays / 2);
-	CHECK(tl.missing == 0);
-	CHECK(tl.mismatch == 0);
+	tally_done(&tl, "area lights");
 }
 
 /* Two glass spheres on one shadow ray: the product of their filters is
@@ -435,11 +440,9 @@ static void directions_of_any_length_keep_the_answers(void)
 		}
 		srt_scene_destroy(s);
 	}
-	printf("    %ld rays, %ld from the buffer, %ld shadowed\n", c.rays, c.vouched, c.shadowed);
 	CHECK(c.vouched > c.rays * 3 / 4);
 	CHECK(c.shadowed > c.rays / 10);
-	CHECK(c.missing == 0);
-	CHECK(c.mismatch == 0);
+	tally_done(&c, "directions of any length keep the answers");
 }
 
 /* A scene of meshes alone lists no shape anywhere; the cells no triangle
@@ -606,11 +609,9 @@ static void scales_and_offsets_keep_the_answers(void)
 			}
 			srt_scene_destroy(s);
 		}
-	printf("    %ld rays, %ld from the buffer, %ld shadowed\n", c.rays, c.vouched, c.shadowed);
 	CHECK(c.vouched > c.rays / 2);
 	CHECK(c.shadowed > c.rays / 4);
-	CHECK(c.missing == 0);
-	CHECK(c.mismatch == 0);
+	tally_done(&c, "scales and offsets keep the answers");
 }
 
 /* Shapes laid against the cube's cell boundaries as the light sees them:
@@ -688,11 +689,9 @@ static void shapes_on_cell_boundaries_and_edge_on_boards(void)
 		}
 		srt_scene_destroy(s);
 	}
-	printf("    %ld rays, %ld from the buffer, %ld shadowed\n", c.rays, c.vouched, c.shadowed);
 	CHECK(c.vouched > c.rays / 2);
 	CHECK(c.shadowed > c.rays / 20);
-	CHECK(c.missing == 0);
-	CHECK(c.mismatch == 0);
+	tally_done(&c, "shapes on cell boundaries and edge on boards");
 }
 
 /* Rays of NaN, infinite, inverted and empty extents, from r. */
@@ -789,10 +788,8 @@ static void budget_edges_recommits_and_odd_rays(void)
 		}
 		srt_scene_destroy(s);
 	}
-	printf("    %ld rays, %ld from the buffer\n", c.rays, c.vouched);
 	CHECK(c.vouched > 1000);
-	CHECK(c.missing == 0);
-	CHECK(c.mismatch == 0);
+	tally_done(&c, "budget edges recommits and odd rays");
 }
 
 /* The point of shape sh nearest to L (a sphere's, or a board's: L's
@@ -853,12 +850,10 @@ static void shadows_at_the_near_bound(void)
 		}
 		srt_scene_destroy(s);
 	}
-	printf("    %ld rays, %ld from the buffer, %ld crossing their shape\n", c.rays, c.vouched,
-	       crossed);
+	printf("    %ld crossing their shape\n", crossed);
 	CHECK(c.vouched > c.rays * 9 / 10);
 	CHECK(crossed > c.rays / 4);
-	CHECK(c.missing == 0);
-	CHECK(c.mismatch == 0);
+	tally_done(&c, "shadows at the near bound");
 }
 
 /* A segment whose end strays from its light by more than the bounds'
@@ -902,7 +897,7 @@ static void a_segment_ending_beside_its_light_is_not_the_buffers(void)
 		CHECK(same_rgb(scene_shadow_light(s, 0, &r, QUERY_BVH, NULL), rgb(0, 0, 0)));
 		srt_scene_destroy(s);
 	}
-	CHECK(c.mismatch == 0 && c.missing == 0);
+	tally_done(&c, "a segment ending beside its light is not the buffers");
 }
 
 const struct test_case tests_light_buffer[] = {
