@@ -1,18 +1,11 @@
 /* `png_choice IMAGE.png REPEAT`: the PNG encoder's settings measured on a
  * rendered frame (make bench's PNG rows, bench/run.sh): the frame is read
  * once, then encoded to memory REPEAT times with each of libpng's
- * settings below, and each prints "NAME_s=median seconds" and
- * "NAME_bytes=size". The settings:
- *
- *   fast      libpng's simplified writer with PNG_IMAGE_FLAG_FAST (no
- *             filter, zlib level 3): what sewerrt used before issue 11
- *   default   libpng's defaults (zlib level 6, the filter chosen a row
- *             among all five)
- *   none_1    no filter, zlib level 1
- *   sub_rle   the Sub filter, zlib level 1, run-length strategy: sewerrt's
- *             (src/image/png_writer.c)
- *   up_1      the Up filter, zlib level 1
- *   up_rle    the Up filter, zlib level 1, run-length strategy
+ * settings below, and each prints "NAME_what=its description",
+ * "NAME_s=median seconds" and "NAME_bytes=size". The settings are the
+ * table in main: libpng's simplified writer with PNG_IMAGE_FLAG_FAST
+ * (what sewerrt used before issue 11), libpng's defaults, and the
+ * filters and zlib settings around sewerrt's own (src/image/png_writer.c).
  *
  * Every encoding is decoded again and compared with the frame, so a row
  * is never a setting that lost pixels. */
@@ -156,16 +149,18 @@ int main(int argc, char **argv)
 		fprintf(stderr, "png_choice: %s: %s\n", argv[1], pi.message);
 		return 1;
 	}
+	/* the settings, and what the bench's rows call them (bench/run.sh
+	 * reads both from the output: this table is their one list) */
 	static const struct {
-		const char *name;
+		const char *name, *what;
 		int filter, level, strategy; /* -1: libpng's default */
 	} set[] = {
-		{"fast", 0, 0, 0},
-		{"default", -1, -1, -1},
-		{"none_1", PNG_FILTER_NONE, 1, -1},
-		{"sub_rle", PNG_FILTER_SUB, 1, Z_RLE},
-		{"up_1", PNG_FILTER_UP, 1, -1},
-		{"up_rle", PNG_FILTER_UP, 1, Z_RLE},
+		{"fast", "libpng's fast writer (no filter, zlib 3: sewerrt's before)", 0, 0, 0},
+		{"default", "libpng's defaults (adaptive filter, zlib 6)", -1, -1, -1},
+		{"none_1", "no filter, zlib 1", PNG_FILTER_NONE, 1, -1},
+		{"sub_rle", "Sub filter, zlib 1, run-length (sewerrt's)", PNG_FILTER_SUB, 1, Z_RLE},
+		{"up_1", "Up filter, zlib 1", PNG_FILTER_UP, 1, -1},
+		{"up_rle", "Up filter, zlib 1, run-length", PNG_FILTER_UP, 1, Z_RLE},
 	};
 	struct sink s = {.cap = (size_t)w * h * 3 + 65536};
 	s.buf = malloc(s.cap);
@@ -190,7 +185,8 @@ int main(int argc, char **argv)
 			return 1;
 		}
 		qsort(t, (size_t)repeat, sizeof *t, cmp_double);
-		printf("%s_s=%.6f\n%s_bytes=%zu\n", set[k].name, t[repeat / 2], set[k].name, s.n);
+		printf("%s_what=%s\n%s_s=%.6f\n%s_bytes=%zu\n", set[k].name, set[k].what,
+		       set[k].name, t[repeat / 2], set[k].name, s.n);
 	}
 	free(t);
 	free(s.buf);

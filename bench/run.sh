@@ -330,18 +330,12 @@ fi
 
 # The PNG encoder's settings on the frame just rendered (bench/png_choice.c):
 # libpng's fast writer (sewerrt's before), libpng's defaults, and filters
-# and zlib settings around sewerrt's; each encoding is decoded and checked.
+# and zlib settings around sewerrt's, as its table lists and names them;
+# each encoding is decoded and checked.
 if [ -x "$OUT/png_choice" ] && [ -f "$OUT/ours.png" ]; then
 	if "$OUT/png_choice" "$OUT/ours.png" "$REPEAT" >"$LOGS/png_choice.log" 2>&1; then
-		for set in fast default none_1 sub_rle up_1 up_rle; do
-			case $set in
-			fast) what="libpng's fast writer (no filter, zlib 3: sewerrt's before)" ;;
-			default) what="libpng's defaults (adaptive filter, zlib 6)" ;;
-			none_1) what="no filter, zlib 1" ;;
-			sub_rle) what="Sub filter, zlib 1, run-length (sewerrt's)" ;;
-			up_1) what="Up filter, zlib 1" ;;
-			up_rle) what="Up filter, zlib 1, run-length" ;;
-			esac
+		for set in $(sed -n 's/_what=.*//p' "$LOGS/png_choice.log"); do
+			what=$(key "$LOGS/png_choice.log" "${set}_what")
 			row "PNG of the ${W}x$H frame: $what (s)" "$(key "$LOGS/png_choice.log" "${set}_s")" "" "" \
 				"$(key "$LOGS/png_choice.log" "${set}_bytes") bytes; encoder alone, to memory, median of $REPEAT; decoded back and compared"
 		done
