@@ -116,6 +116,21 @@ timed() {
 	median $times
 }
 
+# round VAR LOG WHAT CMD...: one timed run of CMD (timed), its time
+# appended to the list in $VAR; when it fails, a "failed: WHAT" row (POV-Ray's
+# error line, or the log's last) and status 1.
+round() {
+	var=$1 rlog=$2 what=$3
+	shift 3
+	if rt=$(timed 1 "$rlog" "$@"); then
+		eval "$var=\"\$$var $rt\""
+		return 0
+	fi
+	why=$(grep -i error "$rlog" | head -n 1)
+	fail "$what" "${why:-$(last_err "$rlog")}"
+	return 1
+}
+
 # render_time N LOG CMD...: runs the sewerrt command N times, prints the
 # median of the render time it reports (its summary line ends "..., T s"):
 # the renderer's own time, without start-up, scene set-up and the PNG.
@@ -232,28 +247,15 @@ else
 	o1="" p1="" on="" pn="" k=0 pair_ok=1
 	while [ "$pair_ok" = 1 ] && [ "$k" -lt "$POV_REPEAT" ] && [ -n "$ours1" ] && [ -n "$oursn" ]; do
 		# shellcheck disable=SC2086
-		if t=$(timed 1 "$LOGS/ours1_pair.log" $PIN "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/ours.png"); then
-			o1="$o1 $t"
-		else
-			fail "default scene, sewerrt, 1 thread" "$(last_err "$LOGS/ours1_pair.log")"; pair_ok=0
-		fi
-		# shellcheck disable=SC2086
-		if [ "$pair_ok" = 1 ] && t=$(timed 1 "$LOGS/pov1.log" $PIN "$POV" "$@" +WT1 +O"$OUT/pov.png"); then
-			p1="$p1 $t"
-		elif [ "$pair_ok" = 1 ]; then
-			fail "default scene, POV-Ray, 1 thread" "$(grep -i error "$LOGS/pov1.log" | head -n 1)"; pair_ok=0
-		fi
-		# shellcheck disable=SC2086
-		if [ "$pair_ok" = 1 ] && t=$(timed 1 "$LOGS/oursn_pair.log" "$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/ours_n.png"); then
-			on="$on $t"
-		elif [ "$pair_ok" = 1 ]; then
-			fail "default scene, sewerrt, $NT threads" "$(last_err "$LOGS/oursn_pair.log")"; pair_ok=0
-		fi
-		if [ "$pair_ok" = 1 ] && t=$(timed 1 "$LOGS/povn.log" "$POV" "$@" +WT"$NT" +O"$OUT/pov_n.png"); then
-			pn="$pn $t"
-		elif [ "$pair_ok" = 1 ]; then
-			fail "default scene, POV-Ray, $NT threads" "$(grep -i error "$LOGS/povn.log" | head -n 1)"; pair_ok=0
-		fi
+		round o1 "$LOGS/ours1_pair.log" "default scene, sewerrt, 1 thread" \
+			$PIN "$SRT" $SCENE_ARGS --threads 1 -o "$OUT/ours.png" &&
+			round p1 "$LOGS/pov1.log" "default scene, POV-Ray, 1 thread" \
+				$PIN "$POV" "$@" +WT1 +O"$OUT/pov.png" &&
+			round on "$LOGS/oursn_pair.log" "default scene, sewerrt, $NT threads" \
+				"$SRT" $SCENE_ARGS --threads "$NT" -o "$OUT/ours_n.png" &&
+			round pn "$LOGS/povn.log" "default scene, POV-Ray, $NT threads" \
+				"$POV" "$@" +WT"$NT" +O"$OUT/pov_n.png" ||
+			pair_ok=0
 		k=$((k + 1))
 	done
 	ours1_pair="" oursn_pair=""
