@@ -6,6 +6,7 @@
 #include "accel/light_buffer.h"
 #include "core/error.h"
 #include "scene/scene_impl.h"
+#include "shade/light.h"
 
 /* Frees the placed shapes and the hierarchy of an earlier commit. */
 static void uncommit(struct srt_scene *s)
@@ -65,11 +66,7 @@ bool srt_scene_commit(struct srt_scene *s, struct srt_error *err)
 	for (size_t k = 0; k < s->nlights; k++) {
 		const struct srt_light *L = &s->lights[k];
 		pos[k] = v3(L->position.x, L->position.y, L->position.z);
-		struct vec3 eu = v3(L->edge_u.x, L->edge_u.y, L->edge_u.z);
-		struct vec3 ev = v3(L->edge_v.x, L->edge_v.y, L->edge_v.z);
-		reach[k] = L->shape == SRT_LIGHT_SPHERE ? L->radius
-			   : L->shape == SRT_LIGHT_RECT ? 0.5 * (v3_len(eu) + v3_len(ev))
-							: 0.0;
+		reach[k] = light_reach(L);
 	}
 	bool ok = light_buffer_build(s->shapes, s->nshapes, pos, reach, s->nlights,
 				     &s->light_buffer, err);

@@ -65,6 +65,19 @@ static inline struct vec3 light_rect_normal(struct vec3 u, struct vec3 v)
 	return light_rect_normal_sin(u, v, NULL);
 }
 
+/* How far from its centre (position) a light's samples may lie: a
+ * sphere's radius; for a rectangle, half its two edges' lengths, which
+ * bound the distance of any point of it from its centre; 0 for a point.
+ * The light buffer widens the light's cells by it (accel/light_buffer.h). */
+static inline double light_reach(const struct srt_light *L)
+{
+	struct vec3 eu = v3(L->edge_u.x, L->edge_u.y, L->edge_u.z);
+	struct vec3 ev = v3(L->edge_v.x, L->edge_v.y, L->edge_v.z);
+	return L->shape == SRT_LIGHT_SPHERE ? L->radius
+	       : L->shape == SRT_LIGHT_RECT ? 0.5 * (v3_len(eu) + v3_len(ev))
+					    : 0.0;
+}
+
 /* What one light gives one shading point, set up once for its samples. */
 struct light_sampler {
 	enum srt_light_shape shape;
