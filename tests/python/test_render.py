@@ -182,13 +182,21 @@ def test_an_exception_in_progress_stops_the_render_and_is_raised(thesis):
         thesis.render(thesis.camera(256, 256), progress=broken)
 
 
-def test_ctrl_c_stops_a_render_at_its_next_tile(thesis):
+def interrupting_progress():
+    """A progress callback that sends SIGINT at its first call, and the
+    list of the calls it saw."""
     calls = []
 
     def interrupt(share, rays, seconds):
         calls.append(share)
         if len(calls) == 1:
             os.kill(os.getpid(), signal.SIGINT)
+
+    return calls, interrupt
+
+
+def test_ctrl_c_stops_a_render_at_its_next_tile(thesis):
+    calls, interrupt = interrupting_progress()
 
     with pytest.raises(KeyboardInterrupt):
         thesis.render(thesis.camera(512, 256), threads=1, progress=interrupt)
@@ -211,12 +219,7 @@ def test_ctrl_c_early_still_waits_for_the_render(thesis, monkeypatch):
         time.sleep(0.3)
 
     monkeypatch.setattr(threading.Thread, "start", lingering_start)
-    calls = []
-
-    def interrupt(share, rays, seconds):
-        calls.append(share)
-        if len(calls) == 1:
-            os.kill(os.getpid(), signal.SIGINT)
+    calls, interrupt = interrupting_progress()
 
     with pytest.raises(KeyboardInterrupt):
         thesis.render(thesis.camera(512, 256), threads=1, progress=interrupt)
