@@ -22,7 +22,13 @@ ifeq ($(SAN),thread)
 OPT     := -O1 -g -fsanitize=thread
 endif
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS))
-PKG_LIBS   = $(shell pkg-config --libs $(PKGS))
+PKG_LIBS   = $(shell pkg-config --libs $(filter-out assimp,$(PKGS)))
+# assimp is opened at run time by the first mesh import
+# (src/load/assimp_api.h), never linked: it and the C++ libraries it needs
+# were a quarter of the program's start-up. Its headers give the types;
+# the soname comes from the libassimp.so they belong to.
+ASSIMP_SONAME = $(shell objdump -p $(shell pkg-config --variable=libdir assimp)/libassimp.so \
+		  2>/dev/null | sed -n 's/^ *SONAME *//p')
 # OpenEXR through its C API alone (src/image/exr_writer.c): the core
 # library needs only zlib and libc, while `pkg-config --libs OpenEXR` adds
 # the C++ libraries (OpenEXR, OpenEXRUtil, Iex, IlmThread, Imath) that
@@ -38,7 +44,7 @@ SDL_CFLAGS = $(shell pkg-config --cflags sdl2)
 SDL_LIBS   = -ldl
 CPPFLAGS   = -Iinclude -Isrc -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS) $(EXR_CFLAGS)
 CFLAGS_ALL = $(WARN) $(OPT) -fvisibility=hidden -MMD -MP $(CFLAGS)
-LDLIBS_ALL = $(PKG_LIBS) $(EXR_LIBS) -lpthread -lm $(LDLIBS)
+LDLIBS_ALL = $(PKG_LIBS) $(EXR_LIBS) -ldl -lpthread -lm $(LDLIBS)
 
 # The version, written once in the public header; the shared library's
 # soname carries its major number (libsewerrt.so.0).
@@ -80,6 +86,7 @@ $(BUILD)/obj/%.o: %.c | deps
 # stay direct, so this costs the renderer nothing measurable
 # (docs/benchmarks.md).
 $(LIB_OBJ): PIC := -fPIC
+$(BUILD)/obj/src/load/assimp_api.o: CPPFLAGS += $(if $(ASSIMP_SONAME),-DASSIMP_SONAME='"$(ASSIMP_SONAME)"')
 
 # The library is one relocatable object whose hidden symbols are made
 # local, so only the srt_ API is visible to programs that link it. The

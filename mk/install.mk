@@ -68,7 +68,7 @@ $(BUILD)/sewerrt.pc: mk/sewerrt.pc.in FORCE
 	@mkdir -p $(BUILD)
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(call PC_DIR,$(LIBDIR))|' \
 	    -e 's|@INCLUDEDIR@|$(call PC_DIR,$(INCLUDEDIR))|' -e 's|@VERSION@|$(VERSION)|' \
-	    -e 's|@LIBS_PRIVATE@|$(EXR_LIBS) -lpthread -lm|' $< >$@.tmp
+	    -e 's|@LIBS_PRIVATE@|$(EXR_LIBS) -ldl -lpthread -lm|' $< >$@.tmp
 	mv $@.tmp $@
 
 # sewerrt-mpi too where MPI is there (mk/mpi.mk, read after this file:

@@ -362,6 +362,53 @@ grep -q "^dropped 3 mesh triangles no ray can see (1 of zero area, 2 repeated)$"
 end
 ok_render example_meshes "$ROOT/scenes/meshes.json"
 
+# assimp is opened by the first mesh import (src/load/assimp_api.h), not
+# linked: neither the program nor the library needs it to start, and a
+# scene of spheres renders with assimp absent
+begin assimp_not_linked
+for f in "$BIN" "${SEWERRT_BUILD:-$(dirname "$BIN")}/libsewerrt.so"; do
+	needed=$(readelf -d "$f" 2>&1) || bad "readelf -d $f: $needed"
+	case $needed in *"[libcjson.so"*) ;; *) bad "readelf -d $f lists no libcjson: $needed" ;; esac
+	case $needed in *libassimp*|*libstdc++*) bad "$f needs at start: $(echo "$needed" | grep -E 'assimp|stdc')" ;; esac
+done
+mkdir "$TMP/no-assimp"
+printf 'not a library\n' >"$TMP/no-assimp/libassimp.so.5"
+LD_LIBRARY_PATH=$TMP/no-assimp "$BIN" --width 32 --height 24 -o "$out/img.png" >"$stdout" 2>"$stderr" ||
+	bad "the built-in scene failed with a broken libassimp.so.5 on the path: $(cat "$stderr")"
+is_png "$out/img.png"
+end
+
+# a libassimp.so.5 that does not load, or lacks a function: one error naming
+# the scene's mesh and what is missing, nothing written
+begin assimp_unloadable
+saved_path=${LD_LIBRARY_PATH-}
+export LD_LIBRARY_PATH="$TMP/no-assimp"
+run 1 "$DATA/mesh_ok.json" --width 32 --height 24 -o "$out/img.png"
+LD_LIBRARY_PATH=$saved_path
+one_error_line
+says "mesh_ok.json:"
+says "cannot load assimp (libassimp.so.5): "
+says "$TMP/no-assimp/libassimp.so.5"
+nothing_written
+end
+
+begin assimp_function_missing
+mkdir "$TMP/part-assimp"
+printf 'const char *aiGetErrorString(void) { return "stand-in"; }\n' >"$TMP/part-assimp/a.c"
+if ! ${CC:-cc} -shared -fPIC -Wl,-soname,libassimp.so.5 -o "$TMP/part-assimp/libassimp.so.5" \
+	"$TMP/part-assimp/a.c" >"$stderr" 2>&1; then
+	bad "cc could not build the stand-in libassimp.so.5: $(head -n 3 "$stderr")"
+else
+	export LD_LIBRARY_PATH="$TMP/part-assimp"
+	run 1 "$DATA/mesh_ok.json" --width 32 --height 24 -o "$out/img.png"
+	LD_LIBRARY_PATH=$saved_path
+	one_error_line
+	says "mesh_ok.json:"
+	says "cannot load assimp: libassimp.so.5 has no aiImportFileExWithProperties"
+	nothing_written
+fi
+end
+
 # scenes/thesis.json is the built-in scene: the same image, byte for byte
 begin thesis_file_renders_like_built_in
 run 0 --width 64 --height 48 -o "$out/built-in.png"

@@ -38,6 +38,7 @@
 #include <assimp/scene.h>
 
 #include "core/error.h"
+#include "load/assimp_api.h"
 #include "load/file_check.h"
 #include "load/mesh_clean.h"
 #include "load/mesh_import.h"
@@ -322,13 +323,16 @@ void mesh_want_huge_pages(struct mesh *m)
 static struct mesh *import_assimp(const char *path, bool use_file_materials, bool in_child,
 				  struct mesh_import *out, struct srt_error *err)
 {
-	struct aiPropertyStore *props = aiCreatePropertyStore();
+	const struct assimp_api *A = assimp_api_load(path, err);
+	if (!A)
+		return NULL;
+	struct aiPropertyStore *props = A->CreatePropertyStore();
 	if (!props) {
 		error_fail(err, SRT_ERR_NOMEM, "%s: out of memory", path);
 		return NULL;
 	}
 	/* a bones-only file must not turn into a made-up bone mesh */
-	aiSetImportPropertyInteger(props, AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
+	A->SetImportPropertyInteger(props, AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
 
 	/* assimp logs only through log streams we never attach, so it
 	 * stays silent. A child process runs one thread: no lock there, as
@@ -336,18 +340,18 @@ static struct mesh *import_assimp(const char *path, bool use_file_materials, boo
 	char why[512];
 	if (!in_child)
 		pthread_mutex_lock(&import_lock);
-	const struct aiScene *ai = aiImportFileExWithProperties(path, READ_FLAGS, NULL, props);
+	const struct aiScene *ai = A->ImportFileExWithProperties(path, READ_FLAGS, NULL, props);
 	bool too_big = ai && !polygons_bounded(ai, path, err);
 	if (ai && !too_big) {
-		const struct aiScene *done = aiApplyPostProcessing(ai, import_flags(path));
+		const struct aiScene *done = A->ApplyPostProcessing(ai, import_flags(path));
 		if (!done) /* assimp has released the scene */
 			ai = NULL;
 	}
 	if (!ai)
-		copy_trimmed(why, sizeof why, aiGetErrorString());
+		copy_trimmed(why, sizeof why, A->GetErrorString());
 	if (!in_child)
 		pthread_mutex_unlock(&import_lock);
-	aiReleasePropertyStore(props);
+	A->ReleasePropertyStore(props);
 	if (!ai) {
 		if (strstr(why, "bad_alloc"))
 			error_fail(err, SRT_ERR_NOMEM, "%s: cannot read mesh: out of memory", path);
@@ -356,7 +360,7 @@ static struct mesh *import_assimp(const char *path, bool use_file_materials, boo
 		return NULL;
 	}
 	if (too_big) {
-		aiReleaseImport(ai);
+		A->ReleaseImport(ai);
 		return NULL;
 	}
 
@@ -402,11 +406,11 @@ static struct mesh *import_assimp(const char *path, bool use_file_materials, boo
 		if (!ok)
 			goto fail;
 	}
-	aiReleaseImport(ai);
+	A->ReleaseImport(ai);
 	return m;
 fail:
 	mesh_destroy(m);
-	aiReleaseImport(ai);
+	A->ReleaseImport(ai);
 	return NULL;
 }
 

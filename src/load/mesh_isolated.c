@@ -22,6 +22,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "load/assimp_api.h"
 #include "load/isolate.h"
 #include "load/mesh_import.h"
 #include "load/mesh_isolated.h"
@@ -249,7 +250,9 @@ bool mesh_import_file_limited(const char *path, bool use_file_materials,
 	*out = (struct mesh_import){0};
 	size_t size;
 	struct isolate_limits defaults;
-	if (!mesh_import_checks(path, &size, err))
+	/* assimp is loaded here, before the fork, so that the child
+	 * inherits it instead of running the dynamic loader itself */
+	if (!mesh_import_checks(path, &size, err) || !assimp_api_load(path, err))
 		return false;
 	if (!lim) {
 		if (!isolate_default_limits(size, &defaults, err))

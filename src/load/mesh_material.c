@@ -16,13 +16,15 @@
 #include <assimp/scene.h>
 
 #include "core/error.h"
+#include "load/assimp_api.h"
 #include "load/mesh_material.h"
 
 static bool get_color(const struct aiMaterial *am, const char *key, unsigned type,
 		      unsigned index, struct srt_color *out)
 {
+	const struct assimp_api *A = assimp_api_loaded();
 	struct aiColor4D c;
-	if (aiGetMaterialColor(am, key, type, index, &c) != AI_SUCCESS ||
+	if (A->GetMaterialColor(am, key, type, index, &c) != AI_SUCCESS ||
 	    !isfinite(c.r) || !isfinite(c.g) || !isfinite(c.b))
 		return false;
 	*out = (struct srt_color){fmax(c.r, 0.0), fmax(c.g, 0.0), fmax(c.b, 0.0)};
@@ -32,9 +34,10 @@ static bool get_color(const struct aiMaterial *am, const char *key, unsigned typ
 static bool get_float(const struct aiMaterial *am, const char *key, unsigned type,
 		      unsigned index, double *out)
 {
+	const struct assimp_api *A = assimp_api_loaded();
 	ai_real v;
 	unsigned int n = 1;
-	if (aiGetMaterialFloatArray(am, key, type, index, &v, &n) != AI_SUCCESS ||
+	if (A->GetMaterialFloatArray(am, key, type, index, &v, &n) != AI_SUCCESS ||
 	    n < 1 || !isfinite(v))
 		return false;
 	*out = v;
@@ -48,8 +51,9 @@ static double clamp01(double x)
 
 static bool is_stand_in(const struct aiMaterial *am)
 {
+	const struct assimp_api *A = assimp_api_loaded();
 	struct aiString name;
-	if (aiGetMaterialString(am, AI_MATKEY_NAME, &name) != AI_SUCCESS ||
+	if (A->GetMaterialString(am, AI_MATKEY_NAME, &name) != AI_SUCCESS ||
 	    name.length == 0)
 		return true;
 	return strcmp(name.data, AI_DEFAULT_MATERIAL_NAME) == 0;
@@ -101,8 +105,9 @@ static const enum aiTextureType colour_types[] = {aiTextureType_BASE_COLOR,
 
 static bool has_texture(const struct aiMaterial *am)
 {
+	const struct assimp_api *A = assimp_api_loaded();
 	for (size_t k = 0; k < sizeof colour_types / sizeof colour_types[0]; k++)
-		if (aiGetMaterialTextureCount(am, colour_types[k]) > 0)
+		if (A->GetMaterialTextureCount(am, colour_types[k]) > 0)
 			return true;
 	return false;
 }
@@ -162,15 +167,16 @@ static bool texture_from_ai(const struct aiScene *ai, const struct aiMaterial *a
 			    const char *path, struct mesh_texture_ref *ref,
 			    struct srt_error *err)
 {
+	const struct assimp_api *A = assimp_api_loaded();
 	struct aiString name;
 	*ref = (struct mesh_texture_ref){.kind = MESH_TEXTURE_NONE, .wrap = SRT_WRAP_REPEAT};
-	if (aiGetMaterialString(am, AI_MATKEY_NAME, &name) == AI_SUCCESS)
+	if (A->GetMaterialString(am, AI_MATKEY_NAME, &name) == AI_SUCCESS)
 		snprintf(ref->material, sizeof ref->material, "%.127s", name.data);
 	for (size_t k = 0; k < sizeof colour_types / sizeof colour_types[0]; k++) {
 		enum aiTextureType type = colour_types[k];
 		struct aiString file;
-		if (aiGetMaterialTextureCount(am, type) == 0 ||
-		    aiGetMaterialTexture(am, type, 0, &file, NULL, NULL, NULL, NULL, NULL, NULL) !=
+		if (A->GetMaterialTextureCount(am, type) == 0 ||
+		    A->GetMaterialTexture(am, type, 0, &file, NULL, NULL, NULL, NULL, NULL, NULL) !=
 			    AI_SUCCESS ||
 		    file.length == 0)
 			continue;
@@ -179,7 +185,7 @@ static bool texture_from_ai(const struct aiScene *ai, const struct aiMaterial *a
 		 * v another; docs/scene-format.md) */
 		int mode;
 		unsigned one = 1;
-		if (aiGetMaterialIntegerArray(am, _AI_MATKEY_MAPPINGMODE_U_BASE, type, 0, &mode,
+		if (A->GetMaterialIntegerArray(am, _AI_MATKEY_MAPPINGMODE_U_BASE, type, 0, &mode,
 					      &one) == AI_SUCCESS)
 			ref->wrap = wrap_of_ai(mode);
 		/* "*N": the file's N-th embedded image; a glTF image may go
@@ -251,6 +257,7 @@ static int add_material(struct mesh_materials *out, const struct srt_material *m
 bool mesh_material_uvs_present(const struct aiScene *ai, const char *path,
 			       struct srt_error *err)
 {
+	const struct assimp_api *A = assimp_api_loaded();
 	for (unsigned mi = 0; mi < ai->mNumMeshes; mi++) {
 		const struct aiMesh *am = ai->mMeshes[mi];
 		if (am->mTextureCoords[0] || !mesh_ai_triangles(am) ||
@@ -260,7 +267,7 @@ bool mesh_material_uvs_present(const struct aiScene *ai, const char *path,
 		if (is_stand_in(mat) || !has_texture(mat))
 			continue;
 		struct aiString name;
-		if (aiGetMaterialString(mat, AI_MATKEY_NAME, &name) != AI_SUCCESS)
+		if (A->GetMaterialString(mat, AI_MATKEY_NAME, &name) != AI_SUCCESS)
 			name.data[0] = '\0';
 		return error_fail(err, SRT_ERR_INVALID,
 				  "%s: mesh %u '%s': material \"%.127s\" has a texture, but the "
