@@ -11,7 +11,7 @@ SAN     ?=
 CC      ?= cc
 LD      ?= ld
 OBJCOPY ?= objcopy
-PKGS    := libcjson libpng assimp stb
+PKGS    := libcjson libpng zlib assimp stb
 
 WARN    := -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes
 OPT     := -O2 -g

@@ -136,7 +136,7 @@ libs=$(pkg-config --libs sewerrt 2>&1 | sed 's/ *$//') || bad "pkg-config --libs
 slibs=$(pkg-config --static --libs sewerrt 2>&1) || bad "pkg-config --static --libs: $slibs"
 case " $cflags " in *" -I$D$P/include "*) ;; *) bad "--cflags lacks -I$D$P/include: $cflags" ;; esac
 [ "$libs" = "-L$L -lsewerrt" ] || bad "--libs: '$libs', not '-L$L -lsewerrt'"
-for l in -lsewerrt -lcjson -lpng16 -lOpenEXRCore -ldl -lpthread -lm; do
+for l in -lsewerrt -lcjson -lpng16 -lz -lOpenEXRCore -ldl -lpthread -lm; do
 	case " $slibs " in *" $l"[-\ ]*) ;; *) bad "--static --libs lacks $l: $slibs" ;; esac
 done
 check "pkg-config reads sewerrt.pc: version $VERSION, -I and -L into the install, --static adds the archive's libraries"

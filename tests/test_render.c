@@ -8,6 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "image/image_impl.h"
 #include "sewerrt/sewerrt.h"
@@ -705,6 +706,127 @@ static void outputs_are_all_or_nothing(void)
 	srt_image_destroy(img);
 }
 
+/* The bytes of path, n of them; NULL when it cannot be read. */
+static uint8_t *file_bytes(const char *path, size_t *n)
+{
+	FILE *f = fopen(path, "rb");
+	uint8_t *buf = NULL;
+	if (f && fseek(f, 0, SEEK_END) == 0) {
+		long len = ftell(f);
+		buf = len > 0 ? malloc((size_t)len) : NULL;
+		rewind(f);
+		*n = buf ? fread(buf, 1, (size_t)len, f) : 0;
+		if (buf && *n != (size_t)len) {
+			free(buf);
+			buf = NULL;
+		}
+	}
+	if (f)
+		fclose(f);
+	return buf;
+}
+
+static uint32_t be32(const uint8_t *p)
+{
+	return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
+}
+
+/* The colour's and the mask's PNG of an image large enough for several
+ * parts (image/png_writer.c: parts of 1 MiB of filtered rows, each its
+ * own deflate stream, joined into one zlib stream): the same bytes on 1,
+ * 3 and 8 threads; libpng reads back every pixel as the sRGB encoding of
+ * the floats; and the stream's Adler-32 is checked by that reader (a
+ * file whose trailer alone is wrong, its chunk's CRC made right, is
+ * refused), so the check that the parts join is a real one. */
+static void png_parts_join_on_any_threads(void)
+{
+	enum { W = 700, H = 1500 }; /* rows of 2101 bytes: 499 a part, 4 parts */
+	struct srt_image *img = srt_image_create(W, H, NULL);
+	if (!CHECK(img != NULL))
+		return;
+	uint64_t z = 12345;
+	for (int y = 0; y < H; y++)
+		for (int x = 0; x < W; x++) {
+			z = z * 6364136223846793005u + 1442695040888963407u;
+			float *p = img->rgb + 3 * ((size_t)y * W + x);
+			/* smooth bands (runs) and noise (literals) */
+			bool noisy = (x / 50 + y / 70) % 3 == 0;
+			for (int k = 0; k < 3; k++)
+				p[k] = noisy ? (float)((z >> (16 + 8 * k)) & 0xffff) / 65535.0f
+					     : (float)(x + k * y) / (W + 2 * H);
+			img->mask[(size_t)y * W + x] = (uint8_t)((z >> 60) != 0);
+		}
+	char path[3][600], mask[600];
+	const int threads[3] = {1, 3, 8};
+	uint8_t *bytes[3] = {NULL, NULL, NULL};
+	size_t n[3] = {0, 0, 0};
+	for (int t = 0; t < 3; t++) {
+		snprintf(path[t], sizeof path[t], "%s/parts-%d.png", test_build_dir(), threads[t]);
+		img->threads = threads[t];
+		CHECK(srt_image_write(img, path[t], NULL));
+		bytes[t] = file_bytes(path[t], &n[t]);
+		CHECK(bytes[t] != NULL);
+	}
+	CHECK(bytes[1] && bytes[0] && n[1] == n[0] && !memcmp(bytes[1], bytes[0], n[0]));
+	CHECK(bytes[2] && bytes[0] && n[2] == n[0] && !memcmp(bytes[2], bytes[0], n[0]));
+	/* the chunks: IHDR, sRGB, four IDAT, IEND */
+	int idat = 0;
+	size_t last_idat = 0;
+	for (size_t at = 8; bytes[0] && at + 12 <= n[0];) {
+		uint32_t len = be32(bytes[0] + at);
+		if (!memcmp(bytes[0] + at + 4, "IDAT", 4)) {
+			idat++;
+			last_idat = at;
+		}
+		at += 12 + (size_t)len;
+	}
+	CHECK(idat == 4);
+	int w = 0, h = 0;
+	uint8_t *back = read_png_rgb(path[0], &w, &h);
+	if (CHECK(back != NULL && w == W && h == H)) {
+		size_t wrong = 0;
+		for (size_t k = 0; k < (size_t)3 * W * H; k++)
+			wrong += back[k] != image_srgb8(img->rgb[k]);
+		CHECK(wrong == 0);
+	}
+	free(back);
+	/* the mask's rows are 701 bytes: 2 parts */
+	snprintf(mask, sizeof mask, "%s/parts-mask.png", test_build_dir());
+	struct srt_output out = {.kind = SRT_OUTPUT_MASK, .path = mask};
+	CHECK(srt_image_write_outputs(img, &out, 1, NULL));
+	back = read_png_rgb(mask, &w, &h);
+	if (CHECK(back != NULL && w == W && h == H)) {
+		size_t wrong = 0;
+		for (size_t k = 0; k < (size_t)W * H; k++)
+			wrong += back[3 * k] != (img->mask[k] ? 255 : 0);
+		CHECK(wrong == 0);
+	}
+	free(back);
+	/* the last IDAT's final byte is the Adler-32's last: change it, and
+	 * the chunk's CRC to match, and the reader must refuse the file */
+	if (CHECK(last_idat > 0)) {
+		uint32_t len = be32(bytes[0] + last_idat);
+		uint8_t *data = bytes[0] + last_idat + 8;
+		data[len - 1] ^= 0x5a;
+		uLong crc = crc32(crc32(0L, Z_NULL, 0), bytes[0] + last_idat + 4, len + 4);
+		for (int b = 0; b < 4; b++)
+			data[len + b] = (uint8_t)(crc >> (24 - 8 * b));
+		FILE *f = fopen(path[1], "wb");
+		CHECK(f && fwrite(bytes[0], 1, n[0], f) == n[0]);
+		if (f)
+			fclose(f);
+		back = read_png_rgb(path[1], &w, &h);
+		CHECK(back == NULL);
+		free(back);
+	}
+	for (int t = 0; t < 3; t++) {
+		free(bytes[t]);
+		unlink(path[t]);
+	}
+	unlink(mask);
+	srt_image_destroy(img);
+}
+
 static void sizes_beyond_memory_or_png_are_refused(void)
 {
 	/* 65536^2 pixels at 13 bytes each are 52 GiB: more than any machine
@@ -850,6 +972,7 @@ const struct test_case tests_render[] = {
 	{"srgb_levels_match_the_transfer_function", srgb_levels_match_the_transfer_function},
 	{"srgb_frame_encoder_matches_the_levels", srgb_frame_encoder_matches_the_levels},
 	{"outputs_are_all_or_nothing", outputs_are_all_or_nothing},
+	{"png_parts_join_on_any_threads", png_parts_join_on_any_threads},
 	{"sizes_beyond_memory_or_png_are_refused", sizes_beyond_memory_or_png_are_refused},
 	{"plain_sphere_projected_area", plain_sphere_projected_area},
 	{"lit_board_exact_values", lit_board_exact_values},

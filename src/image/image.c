@@ -40,6 +40,7 @@ struct srt_image *srt_image_create(int width, int height, struct srt_error *err)
 	if (img) {
 		img->width = width;
 		img->height = height;
+		img->threads = 1;
 		img->rgb = image_buffer(n * 3 * sizeof *img->rgb);
 		img->mask = image_buffer(n);
 	}

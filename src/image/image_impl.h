@@ -21,6 +21,9 @@ struct srt_image {
 	float *normal;            /* 3 a pixel */
 	int32_t *object_id;       /* 1 a pixel */
 	double *position;         /* 3 a pixel */
+	/* threads its writers may use: the render's, 1 for an image made
+	 * otherwise (the PNG's bytes do not depend on it, png_writer.c) */
+	int threads;
 };
 
 /* A zeroed buffer for pixels (huge pages when large); free() frees it. */

@@ -3,7 +3,10 @@
  * 16-bit depth maps through its simplified API. */
 #include <math.h>
 #include <png.h>
+#include <pthread.h>
 #include <setjmp.h>
+#include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,13 +20,11 @@ bool image_png_fits(int width, int height, int channels)
 	return (double)width * height * channels <= (double)0xFFFFFFFFu;
 }
 
-/* What png_rows_encode keeps on the heap: libpng's message, and the row
- * being made. On the heap, not in the function's own variables: those
+/* What png_rows_encode keeps on the heap: libpng's message. On the heap, not in the function's own variables: those
  * that change between setjmp and longjmp are indeterminate after it
  * (C11 7.13.2.1) unless volatile. */
 struct png_work {
 	char message[200];
-	uint8_t row[]; /* width * channels */
 };
 
 /* libpng reports through these: an error must not return (libpng's
@@ -46,8 +47,166 @@ static void png_on_warning(png_structp png, png_const_charp msg)
  * (width * channels bytes) or pointing into the caller's own buffer. */
 typedef const uint8_t *(*png_row_fn)(void *ctx, int y, uint8_t *scratch);
 
+/* The image data (PNG's IDAT) is made in parts of about PNG_PART_BYTES of
+ * filtered rows, each part its own deflate stream, the way pigz splits a
+ * file: every part but the last ends with a sync flush (an empty stored
+ * block, which ends on a byte), so that the parts laid end to end are one
+ * zlib stream; the first part carries zlib's header, the others are raw
+ * deflate, and the stream's Adler-32 is combined from the parts' (zlib's
+ * adler32_combine). The parts do not depend on the thread count, so
+ * neither do the file's bytes: threads only encode several at once, the
+ * render's threads (srt_image's threads), so that the encoder no longer
+ * runs on one CPU while the others wait. Under the run-length strategy
+ * a match reaches one byte back at most, so a part loses nothing of its
+ * neighbour's data: the split costs its flush and block headers, a few
+ * bytes a part. */
+#define PNG_PART_BYTES ((size_t)1 << 20)
+
+struct png_part {
+	int y0, y1;   /* its rows */
+	uint8_t *out; /* its share of the zlib stream */
+	size_t cap;
+	size_t n;     /* bytes in out */
+	uLong adler;  /* Adler-32 of its filtered rows */
+	bool ok;
+};
+
+struct png_job {
+	int width, channels;
+	png_row_fn row;
+	void *ctx;
+	struct png_part *parts;
+	int nparts;
+	atomic_int next; /* the next part to take */
+};
+
+/* PNG's Sub filter (each byte less the one a pixel, bpp bytes, to its
+ * left) of row (len bytes) into out, after the filter's type byte. */
+static void filter_sub(const uint8_t *row, size_t len, int bpp, uint8_t *out)
+{
+	out[0] = PNG_FILTER_VALUE_SUB;
+	for (size_t i = 0; i < len; i++)
+		out[1 + i] = (uint8_t)(row[i] - (i >= (size_t)bpp ? row[i - bpp] : 0));
+}
+
+/* Runs deflate on what z holds with flush, growing p's buffer as needed. */
+static bool deflate_into(z_stream *z, struct png_part *p, int flush)
+{
+	for (;;) {
+		if (z->avail_out == 0) {
+			size_t used = p->cap, cap = 2 * p->cap;
+			uint8_t *o = cap <= UINT32_MAX ? realloc(p->out, cap) : NULL;
+			if (!o)
+				return false;
+			p->out = o;
+			p->cap = cap;
+			z->next_out = o + used;
+			z->avail_out = (uInt)(cap - used);
+		}
+		int rc = deflate(z, flush);
+		if (rc == Z_STREAM_ERROR)
+			return false;
+		if (rc == Z_STREAM_END)
+			return true;
+		/* all input taken and room left: a flush is then complete
+		 * (zlib's manual, deflate); Z_FINISH ends only at Z_STREAM_END */
+		if (flush != Z_FINISH && z->avail_in == 0 && z->avail_out > 0)
+			return true;
+	}
+}
+
+/* Part k of j: its rows made, filtered and compressed into p->out.
+ * scratch and filtered: width * channels and one more byte. */
+static bool encode_part(const struct png_job *j, int k, uint8_t *scratch, uint8_t *filtered)
+{
+	struct png_part *p = &j->parts[k];
+	size_t len = (size_t)j->width * j->channels;
+	z_stream z;
+	memset(&z, 0, sizeof z); /* zalloc, zfree, opaque: zlib's own */
+	if (deflateInit2(&z, 1, Z_DEFLATED, k == 0 ? 15 : -15, 8, Z_RLE) != Z_OK)
+		return false;
+	p->cap = deflateBound(&z, (uLong)((len + 1) * (size_t)(p->y1 - p->y0))) + 64;
+	p->out = malloc(p->cap);
+	bool ok = p->out != NULL;
+	z.next_out = p->out;
+	z.avail_out = (uInt)p->cap;
+	p->adler = adler32(0L, Z_NULL, 0);
+	for (int y = p->y0; ok && y < p->y1; y++) {
+		filter_sub(j->row(j->ctx, y, scratch), len, j->channels, filtered);
+		p->adler = adler32(p->adler, filtered, (uInt)(len + 1));
+		z.next_in = filtered;
+		z.avail_in = (uInt)(len + 1);
+		int flush = y + 1 < p->y1 ? Z_NO_FLUSH : k + 1 < j->nparts ? Z_SYNC_FLUSH : Z_FINISH;
+		ok = deflate_into(&z, p, flush);
+	}
+	p->n = ok ? (size_t)(z.next_out - p->out) : 0;
+	deflateEnd(&z);
+	return ok;
+}
+
+static void *encode_parts(void *arg)
+{
+	struct png_job *j = arg;
+	size_t len = (size_t)j->width * j->channels;
+	uint8_t *buf = malloc(2 * len + 1);
+	for (;;) {
+		int k = atomic_fetch_add(&j->next, 1);
+		if (k >= j->nparts)
+			break;
+		j->parts[k].ok = buf && encode_part(j, k, buf, buf + len);
+	}
+	free(buf);
+	return NULL;
+}
+
+/* Every part of j encoded, on up to threads threads; false when one
+ * failed (out of memory). The last part then ends with the stream's
+ * Adler-32. */
+static bool encode_all(struct png_job *j, int threads)
+{
+	int n = threads < j->nparts ? threads : j->nparts;
+	pthread_t *t = n > 1 ? malloc((size_t)(n - 1) * sizeof *t) : NULL;
+	int started = 0;
+	while (t && started < n - 1 && pthread_create(&t[started], NULL, encode_parts, j) == 0)
+		started++; /* fewer threads: the others take up the parts */
+	encode_parts(j);
+	for (int k = 0; k < started; k++)
+		pthread_join(t[k], NULL);
+	free(t);
+	uLong adler = j->parts[0].adler;
+	size_t len = (size_t)j->width * j->channels + 1;
+	for (int k = 0; k < j->nparts; k++) {
+		if (!j->parts[k].ok)
+			return false;
+		if (k > 0)
+			adler = adler32_combine(adler, j->parts[k].adler,
+						(z_off_t)(len * (size_t)(j->parts[k].y1 - j->parts[k].y0)));
+	}
+	if (j->nparts == 1)
+		return true; /* one zlib stream, its trailer written by zlib */
+	struct png_part *last = &j->parts[j->nparts - 1];
+	if (last->cap - last->n < 4) {
+		uint8_t *o = realloc(last->out, last->n + 4);
+		if (!o)
+			return false;
+		last->out = o;
+		last->cap = last->n + 4;
+	}
+	for (int b = 0; b < 4; b++) /* big-endian (RFC 1950) */
+		last->out[last->n++] = (uint8_t)(adler >> (24 - 8 * b));
+	return true;
+}
+
+static void free_parts(struct png_job *j)
+{
+	for (int k = 0; j->parts && k < j->nparts; k++)
+		free(j->parts[k].out);
+	free(j->parts);
+}
+
 /* Writes an 8-bit grey or RGB PNG, tagged sRGB, its rows given one at a
- * time by row (no whole-image 8-bit copy).
+ * time by row (no whole-image 8-bit copy), encoded on up to threads
+ * threads (above).
  *
  * The settings: what a user of a fast renderer waits for after the
  * render is the encoder, and for a rendered frame libpng's defaults
@@ -59,21 +218,34 @@ typedef const uint8_t *(*png_row_fn)(void *ctx, int y, uint8_t *scratch);
  * its run-length strategy gives files 12 to 38 % smaller than no filter
  * at level 3 (libpng's "fast" simplified writer, used before) in a fifth
  * to a third less time; libpng's defaults are smaller still but take six
- * times as long. */
+ * times as long. libpng writes the file's chunks; the image data is
+ * compressed here, in parts, and handed to it as IDAT chunks. */
 static bool png_rows_encode(FILE *f, const char *path, int width, int height, int channels,
-			    png_row_fn row, void *ctx, struct srt_error *err)
+			    int threads, png_row_fn row, void *ctx, struct srt_error *err)
 {
 	if (!image_png_fits(width, height, channels))
 		return error_fail(err, SRT_ERR_INVALID, "%s: %d x %d is too large for a PNG",
 				path, width, height);
-	struct png_work *wk = malloc(sizeof *wk + (size_t)width * channels);
-	png_structp png = wk ? png_create_write_struct(PNG_LIBPNG_VER_STRING, wk, png_on_error,
-						       png_on_warning)
-			     : NULL;
+	size_t len = (size_t)width * channels + 1;
+	int rows = len < PNG_PART_BYTES ? (int)(PNG_PART_BYTES / len) : 1;
+	struct png_job j = {.width = width, .channels = channels, .row = row, .ctx = ctx,
+			    .nparts = (height + rows - 1) / rows};
+	atomic_init(&j.next, 0);
+	j.parts = calloc((size_t)j.nparts, sizeof *j.parts);
+	for (int k = 0; j.parts && k < j.nparts; k++) {
+		j.parts[k].y0 = k * rows;
+		j.parts[k].y1 = k + 1 < j.nparts ? (k + 1) * rows : height;
+	}
+	struct png_work *wk = j.parts ? malloc(sizeof *wk) : NULL;
+	png_structp png = wk && encode_all(&j, threads)
+				  ? png_create_write_struct(PNG_LIBPNG_VER_STRING, wk, png_on_error,
+							    png_on_warning)
+				  : NULL;
 	png_infop info = png ? png_create_info_struct(png) : NULL;
 	if (!info) {
 		png_destroy_write_struct(png ? &png : NULL, NULL);
 		free(wk);
+		free_parts(&j);
 		return error_fail(err, SRT_ERR_NOMEM, "%s: out of memory encoding PNG", path);
 	}
 	wk->message[0] = '\0';
@@ -81,6 +253,7 @@ static bool png_rows_encode(FILE *f, const char *path, int width, int height, in
 		png_destroy_write_struct(&png, &info);
 		bool ok = error_fail(err, SRT_ERR_IO, "%s: cannot write PNG: %s", path, wk->message);
 		free(wk);
+		free_parts(&j);
 		return ok;
 	}
 	png_init_io(png, f);
@@ -90,15 +263,13 @@ static bool png_rows_encode(FILE *f, const char *path, int width, int height, in
 	/* the 8-bit values are sRGB-encoded (or a mask, which any curve leaves
 	 * as it is); the sRGB chunk alone, as libpng's simplified writer tags */
 	png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
-	png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-	png_set_compression_level(png, 1);
-	png_set_compression_strategy(png, Z_RLE);
 	png_write_info(png, info);
-	for (int y = 0; y < height; y++)
-		png_write_row(png, row(ctx, y, wk->row));
-	png_write_end(png, NULL);
+	for (int k = 0; k < j.nparts; k++)
+		png_write_chunk(png, (png_const_bytep) "IDAT", j.parts[k].out, j.parts[k].n);
+	png_write_chunk(png, (png_const_bytep) "IEND", NULL, 0);
 	png_destroy_write_struct(&png, &info);
 	free(wk);
+	free_parts(&j);
 	return true;
 }
 
@@ -118,7 +289,7 @@ bool image_png_encode(FILE *f, const char *path, int width, int height, int chan
 		      const uint8_t *buf, struct srt_error *err)
 {
 	struct png_buffer b = {.buf = buf, .stride = (size_t)width * channels};
-	return png_rows_encode(f, path, width, height, channels, buffer_row, &b, err);
+	return png_rows_encode(f, path, width, height, channels, 1, buffer_row, &b, err);
 }
 
 /* A row of the colour, sRGB-encoded, or of the mask as 0 / 255. */
@@ -143,14 +314,16 @@ static const uint8_t *mask_row(void *ctx, int y, uint8_t *scratch)
 bool image_write_png(const struct srt_image *img, FILE *f, const char *path,
 		     struct srt_error *err)
 {
-	return png_rows_encode(f, path, img->width, img->height, 3, colour_row, (void *)img,
+	return png_rows_encode(f, path, img->width, img->height, 3, img->threads, colour_row,
+			       (void *)img,
 			       err);
 }
 
 bool image_write_mask_png(const struct srt_image *img, FILE *f, const char *path,
 			  struct srt_error *err)
 {
-	return png_rows_encode(f, path, img->width, img->height, 1, mask_row, (void *)img,
+	return png_rows_encode(f, path, img->width, img->height, 1, img->threads, mask_row,
+			       (void *)img,
 			       err);
 }
 

@@ -485,6 +485,7 @@ struct srt_image *srt_render(const struct srt_scene *scene, const struct srt_cam
 	job.tiles_x = (st->width + TILE - 1) / TILE;
 	job.tiles = job.tiles_x * ((st->height + TILE - 1) / TILE);
 	int n = thread_count(st);
+	img->threads = n; /* the PNG encoder's too (image/png_writer.c) */
 	if (n > job.tiles)
 		n = job.tiles;
 	struct worker *w = aligned_alloc(_Alignof(struct worker), (size_t)n * sizeof *w);
