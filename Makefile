@@ -43,7 +43,13 @@ EXR_LIBS   = -lOpenEXRCore$(shell pkg-config --variable=libsuffix OpenEXR)
 SDL_CFLAGS = $(shell pkg-config --cflags sdl2)
 SDL_LIBS   = -ldl
 CPPFLAGS   = -Iinclude -Isrc -D_POSIX_C_SOURCE=200809L $(PKG_CFLAGS) $(EXR_CFLAGS)
-CFLAGS_ALL = $(WARN) $(OPT) -fvisibility=hidden -MMD -MP $(CFLAGS)
+# sqrt and the other math functions need not set errno: nothing reads it
+# after them, and with it GCC guards every sqrt with a test and a call to
+# libm for a negative argument. The results are the same bits (IEEE
+# square root either way); the default scene's render runs 1.7 % fewer
+# instructions (docs/benchmarks.md).
+FP_FLAGS   = -fno-math-errno
+CFLAGS_ALL = $(WARN) $(OPT) $(FP_FLAGS) -fvisibility=hidden -MMD -MP $(CFLAGS)
 LDLIBS_ALL = $(PKG_LIBS) $(EXR_LIBS) -ldl -lpthread -lm $(LDLIBS)
 
 # The version, written once in the public header; the shared library's
