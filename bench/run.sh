@@ -365,9 +365,16 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 	# together, 1 / (1/t_0 + 1/t_1 + ...), is what an ideal split of the
 	# render over them would take: all threads' time against it is how well
 	# the render divides, whatever the CPUs' speeds.
+	# Each round also renders 1 thread on every CPU at once, as separate
+	# processes, each pinned to its CPU: they share nothing in software
+	# (no memory, lock or cache line of the program's), so their times
+	# against the same CPU's alone are what the machine itself takes
+	# away when every CPU works (shared caches, memory, the host's
+	# scheduling of its virtual CPUs), and the ceiling they give is the
+	# most any threading could reach here.
 	k=0 rn_all="" ok=1
 	c=0
-	while [ "$c" -lt "$NT" ]; do eval "pin_all_$c=''"; c=$((c + 1)); done
+	while [ "$c" -lt "$NT" ]; do eval "pin_all_$c='' tog_all_$c=''"; c=$((c + 1)); done
 	while [ "$ok" = 1 ] && [ "$k" -lt "$REPEAT" ]; do
 		c=0
 		while [ "$ok" = 1 ] && [ "$c" -lt "$NT" ]; do
@@ -390,6 +397,21 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 		else
 			ok=0
 		fi
+		c=0
+		while [ "$ok" = 1 ] && [ -n "$PIN" ] && [ "$c" -lt "$NT" ]; do
+			# shellcheck disable=SC2086
+			(render_time 1 "$LOGS/together_$c.log" taskset -c "$c" "$SRT" $SCENE_ARGS \
+				--threads 1 -o "$OUT/together_$c.png" >"$LOGS/together_$c.t") &
+			c=$((c + 1))
+		done
+		wait
+		c=0
+		while [ "$ok" = 1 ] && [ -n "$PIN" ] && [ "$c" -lt "$NT" ]; do
+			t=$(cat "$LOGS/together_$c.t" 2>/dev/null)
+			[ -n "$t" ] || ok=0
+			eval "tog_all_$c=\"\$tog_all_$c $t\""
+			c=$((c + 1))
+		done
 		k=$((k + 1))
 	done
 	if [ "$ok" = 1 ]; then
@@ -420,6 +442,20 @@ elif [ -n "$ours1" ] && [ -n "$oursn" ]; then
 			row "scaling, render: $NT threads against the CPUs' capacity" \
 				"$(awk -v c="$capacity" -v r="$rn" 'BEGIN { printf "%.1f%%", 100 * c / r }')" "" "" \
 				"an ideal split over the pinned times ($cpu_times s) takes $capacity s; $NT threads took $rn s; the most these CPUs allow against the fastest: $(ratio "$r1" "$capacity")x"
+			tog_times="" c=0
+			while [ "$c" -lt "$NT" ]; do
+				eval "ts=\$tog_all_$c"
+				# shellcheck disable=SC2086
+				tc=$(median $ts)
+				tog_times="$tog_times $tc"
+				row "scaling: 1 thread on CPU $c while every CPU renders (s)" "$tc" "" "" \
+					"$NT separate 1-thread processes at once, each pinned; median of $REPEAT"
+				c=$((c + 1))
+			done
+			# shellcheck disable=SC2086
+			ceiling=$(echo $tog_times | awk -v f="$r1" '{ for (i = 1; i <= NF; i++) s += f / $i; printf "%.2f", s }')
+			row "scaling: the machine's ceiling, every CPU rendering at once" "${ceiling}x" "" "" \
+				"the fastest CPU alone ($r1 s) against the $NT processes' together ($tog_times s): what $NT threads could reach at most, as nothing of the program is shared between them"
 		fi
 	else
 		fail "scaling, render" "no render time in $(last_err "$LOGS/rendern.log")"
