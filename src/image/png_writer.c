@@ -85,8 +85,10 @@ struct png_job {
 static void filter_sub(const uint8_t *row, size_t len, int bpp, uint8_t *out)
 {
 	out[0] = PNG_FILTER_VALUE_SUB;
-	for (size_t i = 0; i < len; i++)
-		out[1 + i] = (uint8_t)(row[i] - (i >= (size_t)bpp ? row[i - bpp] : 0));
+	for (size_t i = 0; i < (size_t)bpp && i < len; i++)
+		out[1 + i] = row[i];
+	for (size_t i = (size_t)bpp; i < len; i++) /* a loop the compiler vectorises */
+		out[1 + i] = (uint8_t)(row[i] - row[i - bpp]);
 }
 
 /* Runs deflate on what z holds with flush, growing p's buffer as needed. */
