@@ -378,36 +378,39 @@ LD_LIBRARY_PATH=$TMP/no-assimp "$BIN" --width 32 --height 24 -o "$out/img.png" >
 is_png "$out/img.png"
 end
 
-# a libassimp.so.5 that does not load, or lacks a function: one error naming
-# the scene's mesh and what is missing, nothing written
-begin assimp_unloadable
-saved_path=${LD_LIBRARY_PATH-}
-export LD_LIBRARY_PATH="$TMP/no-assimp"
-run 1 "$DATA/mesh_ok.json" --width 32 --height 24 -o "$out/img.png"
-LD_LIBRARY_PATH=$saved_path
-one_error_line
-says "mesh_ok.json:"
-says "cannot load assimp (libassimp.so.5): "
-says "$TMP/no-assimp/libassimp.so.5"
-nothing_written
-end
-
-begin assimp_function_missing
-mkdir "$TMP/part-assimp"
-printf 'const char *aiGetErrorString(void) { return "stand-in"; }\n' >"$TMP/part-assimp/a.c"
-if ! ${CC:-cc} -shared -fPIC -Wl,-soname,libassimp.so.5 -o "$TMP/part-assimp/libassimp.so.5" \
-	"$TMP/part-assimp/a.c" >"$stderr" 2>&1; then
-	bad "cc could not build the stand-in libassimp.so.5: $(head -n 3 "$stderr")"
-else
-	export LD_LIBRARY_PATH="$TMP/part-assimp"
+# assimp_refused NAME DIR TEXT...: the mesh scene with DIR first on the
+# loader's path (a libassimp.so.5 there that does not load, or lacks a
+# function): one error naming the scene's mesh and each TEXT, nothing written
+assimp_refused() {
+	begin "$1"
+	saved_path=${LD_LIBRARY_PATH-}
+	export LD_LIBRARY_PATH="$2"
 	run 1 "$DATA/mesh_ok.json" --width 32 --height 24 -o "$out/img.png"
 	LD_LIBRARY_PATH=$saved_path
+	shift 2
 	one_error_line
 	says "mesh_ok.json:"
-	says "cannot load assimp: libassimp.so.5 has no aiImportFileExWithProperties"
+	for text in "$@"; do
+		says "$text"
+	done
 	nothing_written
+	end
+}
+
+assimp_refused assimp_unloadable "$TMP/no-assimp" \
+	"cannot load assimp (libassimp.so.5): " "$TMP/no-assimp/libassimp.so.5"
+
+mkdir "$TMP/part-assimp"
+printf 'const char *aiGetErrorString(void) { return "stand-in"; }\n' >"$TMP/part-assimp/a.c"
+if ${CC:-cc} -shared -fPIC -Wl,-soname,libassimp.so.5 -o "$TMP/part-assimp/libassimp.so.5" \
+	"$TMP/part-assimp/a.c" >"$TMP/part-assimp/cc.log" 2>&1; then
+	assimp_refused assimp_function_missing "$TMP/part-assimp" \
+		"cannot load assimp: libassimp.so.5 has no aiImportFileExWithProperties"
+else
+	begin assimp_function_missing
+	bad "cc could not build the stand-in libassimp.so.5: $(head -n 3 "$TMP/part-assimp/cc.log")"
+	end
 fi
-end
 
 # scenes/thesis.json is the built-in scene: the same image, byte for byte
 begin thesis_file_renders_like_built_in
