@@ -38,6 +38,9 @@ $(FUZZ_OUT)/obj/%.o: %.c | deps
 	$(FUZZ_CC) $(CPPFLAGS) $(WARN) $(FUZZ_OPT) -fsanitize=fuzzer-no-link \
 		-DFUZZ_MESH_DIR='"$(abspath $(FUZZ_DIR)/meshes)"' -MMD -MP -c $< -o $@
 
+# assimp's soname, as for the library's own objects (the Makefile)
+$(FUZZ_OUT)/obj/src/load/assimp_api.o: CPPFLAGS += $(if $(ASSIMP_SONAME),-DASSIMP_SONAME='"$(ASSIMP_SONAME)"')
+
 # The scene harnesses' mesh objects and image textures go through the
 # stand-ins of fuzz_stand_in.c (fuzz_common.h says why); the mesh harness
 # imports for real.

@@ -9,7 +9,9 @@
  * Usage: build or load a scene, srt_scene_commit() it, srt_render() it
  * through a camera, write the image.
  *
- * Threads: srt_render uses its own worker threads. Several renders of one
+ * Threads: srt_render uses its own worker threads, and writing a rendered
+ * image's PNG (srt_image_write, srt_write_outputs) up to as many as its
+ * render used (srt_render_settings.threads). Several renders of one
  * committed scene may run at once; changing or committing a scene while a
  * render of it runs is not allowed. Distinct handles are independent.
  */

@@ -1,6 +1,7 @@
-/* PNG through libpng. 8-bit images go through its low-level writer, row
- * by row, with the settings chosen for a renderer's output (below); the
- * 16-bit depth maps through its simplified API. */
+/* PNG through libpng. 8-bit images: libpng writes the chunks, their image
+ * data compressed here in parts on several threads, with the settings
+ * chosen for a renderer's output (below); the 16-bit depth maps through
+ * its simplified API. */
 #include <math.h>
 #include <png.h>
 #include <pthread.h>
@@ -10,7 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <zlib.h> /* Z_RLE: zlib1g-dev comes with libpng-dev */
+#include <zlib.h> /* the parts' deflate and Adler-32 (deps/build.txt) */
 
 #include "core/error.h"
 #include "image/image_impl.h"
@@ -20,9 +21,9 @@ bool image_png_fits(int width, int height, int channels)
 	return (double)width * height * channels <= (double)0xFFFFFFFFu;
 }
 
-/* What png_rows_encode keeps on the heap: libpng's message. On the heap, not in the function's own variables: those
- * that change between setjmp and longjmp are indeterminate after it
- * (C11 7.13.2.1) unless volatile. */
+/* What png_rows_encode keeps on the heap: libpng's message. On the heap,
+ * not in the function's own variables: those that change between setjmp
+ * and longjmp are indeterminate after it (C11 7.13.2.1) unless volatile. */
 struct png_work {
 	char message[200];
 };
