@@ -7,6 +7,7 @@
 #include "core/clock.h"
 #include "core/error.h"
 #include "dataset/writer.h"
+#include "image/image_impl.h"
 
 void pending_clear(struct pending *p)
 {
@@ -28,6 +29,9 @@ static void *writer_main(void *arg)
 		struct pending *p = w->job;
 		bool skip = w->failed; /* after a failure, nothing more */
 		pthread_mutex_unlock(&w->lock);
+		/* written beside the next frame's render, which has the CPUs:
+		 * the PNG encoder on this thread alone (image/png_writer.c) */
+		p->img->threads = 1;
 		struct srt_error e = {0};
 		double t0 = clock_seconds();
 		/* the run removed the folders' stale temporaries once, at its start:
