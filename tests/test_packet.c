@@ -136,6 +136,14 @@ static int compare_packets(struct srt_scene *s, struct test_rng *g, int npackets
 		struct ray r[BVH_PACKET_MAX], q[BVH_PACKET_MAX];
 		struct hit h[BVH_PACKET_MAX], hq[BVH_PACKET_MAX];
 		make_packet(g, o, d, p % 4 != 3, n, r);
+		int axis = (int)(test_rand(g) * 3);
+		for (int i = 0; i < n && (p % 8 == 1 || p % 8 == 5); i++) {
+			double *c = axis == 0 ? &r[i].dir.x : axis == 1 ? &r[i].dir.y : &r[i].dir.z;
+			if (p % 8 == 5) /* a zero component of either sign: 1/d is +-DBL_MAX */
+				*c = test_rand(g) < 0.5 ? 0.0 : -0.0;
+			else /* a component about zero: the rays' signs differ */
+				*c = 0.02 * (2 * test_rand(g) - 1);
+		}
 		memcpy(q, r, sizeof r);
 		unsigned m = scene_intersect_packet(s, q, hq, n, QUERY_BVH);
 		CHECK(m >> n == 0);
@@ -327,11 +335,14 @@ static float plane_at(double x, int how)
 	return f;
 }
 
-/* The AVX2 packet box test (single precision when the rays allow it)
- * passes every box the portable one (each ray's double test) passes:
- * boxes around points of the rays at every magnitude, flat ones through
- * them, boxes whose planes sit on the rays' points, empty lanes; and
- * equals it for rays outside the single-precision range. */
+/* The AVX2 packet box tests (single precision when the rays allow it:
+ * each ray's, and the whole packet's interval test before it) pass every
+ * box the portable one (each ray's double test) passes: boxes around
+ * points of the rays at every magnitude, flat ones through them, boxes
+ * whose planes sit on the rays' points, empty lanes, children that are
+ * leaves (each ray's own float test) and inner nodes (the interval test
+ * alone); and equal it for rays outside the single-precision range. The
+ * interval test without its margins is caught culling boxes a ray hits. */
 static void packet_box_test_is_conservative(void)
 {
 	if (!bvh_simd_available()) {
@@ -341,6 +352,7 @@ static void packet_box_test_is_conservative(void)
 	struct test_rng g = {2026};
 	struct bvh b = {.nnodes = 1, .simd = true};
 	long double_hits = 0, float_extra = 0, culled = 0, tests = 0, float_packets = 0;
+	long interval_culled = 0, interval_children = 0, bare_misses = 0;
 	for (int trial = 0; trial < 20000; trial++) {
 		double mag = pow(10.0, -3 + 7 * test_rand(&g));
 		struct vec3 o = v3_scale(random_in_box(&g, 1), mag);
@@ -357,9 +369,10 @@ static void packet_box_test_is_conservative(void)
 			if (trial % 11 == 0)
 				r[i].tmin = -mag * test_rand(&g); /* outside the float range */
 		}
-		struct bvh_ray br[BVH_PACKET_MAX];
-		struct bvh_packet_state ps;
+		struct bvh_ray br[BVH_PACKET_MAX], bs[BVH_PACKET_MAX];
+		struct bvh_packet_state ps, pss;
 		unsigned active = bvh_packet_setup(&b, r, n, br, &ps);
+		CHECK(bvh_packet_setup_scalar(&b, r, n, bs, &pss) == active);
 		if (!active)
 			continue;
 		float_packets += ps.float_ok;
@@ -367,6 +380,8 @@ static void packet_box_test_is_conservative(void)
 		memset(&node, 0, sizeof node);
 		node.nchild = BVH_WIDTH;
 		for (int k = 0; k < BVH_WIDTH; k++) {
+			/* a leaf or an inner node: the kernel tests them differently */
+			node.child[k] = (uint32_t)k | (test_rand(&g) < 0.5 ? BVH_LEAF : 0u);
 			int i = (int)(test_rand(&g) * n);
 			double t = mag * 2 * test_rand(&g);
 			double p[3] = {r[i].origin.x + t * r[i].dir.x, r[i].origin.y + t * r[i].dir.y,
@@ -387,27 +402,136 @@ static void packet_box_test_is_conservative(void)
 			}
 		}
 		unsigned cs[BVH_WIDTH], cv[BVH_WIDTH];
-		bvh_packet_node_scalar(&node, br, &ps, active, cs);
+		bvh_packet_node_scalar(&node, bs, &pss, active, cs);
 		bvh_packet_node_avx2(&node, br, &ps, active, cv);
+		unsigned iv = 0, bare = 0;
+		if (ps.float_ok) {
+			iv = bvh_packet_interval_avx2(&node, &ps, 0x1p-20f);
+			bare = bvh_packet_interval_avx2(&node, &ps, 0.0f);
+		}
 		for (int k = 0; k < BVH_WIDTH; k++) {
 			double_hits += __builtin_popcount(cs[k]);
 			culled += __builtin_popcount(active & ~cs[k]);
 			float_extra += __builtin_popcount(cv[k] & ~cs[k]);
 			tests += __builtin_popcount(active);
 			CHECK((cs[k] & ~cv[k]) == 0); /* never culls what the double passes */
-			if (!ps.float_ok)
+			if (!ps.float_ok) {
 				CHECK(cs[k] == cv[k]);
+				continue;
+			}
+			interval_children++;
+			interval_culled += !(iv >> k & 1u);
+			if (cs[k]) {
+				CHECK(iv >> k & 1u);
+				bare_misses += !(bare >> k & 1u);
+			}
 		}
 	}
 	printf("  %ld ray-box tests (%ld packets in single precision): %ld pass the double "
-	       "test, %ld fail it, %ld of those pass the float test\n",
-	       tests, float_packets, double_hits, culled, float_extra);
+	       "test, %ld fail it, %ld of those pass the float tests; the interval test culls "
+	       "%ld of %ld children, without its margins %ld a ray hits\n",
+	       tests, float_packets, double_hits, culled, float_extra, interval_culled,
+	       interval_children, bare_misses);
 	CHECK(double_hits > tests / 8 && culled > tests / 8);
 	CHECK(float_packets > 10000);
+	CHECK(interval_culled > interval_children / 8);
+	CHECK(bare_misses > 0); /* the check above would catch an unconservative test */
+}
+
+/* A component of a direction: of a scale, zero of either sign, tiny
+ * (1/d overflows to the DBL_MAX stand-in), equal in magnitude to
+ * another (wt_ray_setup's ties), huge, or not finite. */
+static double component(struct test_rng *g, double other)
+{
+	double u = test_rand(g), s = test_rand(g) < 0.5 ? -1.0 : 1.0;
+	if (u < 0.1)
+		return s * 0.0;
+	if (u < 0.15)
+		return s * 1e-310;
+	if (u < 0.3)
+		return s * fabs(other);
+	if (u < 0.33)
+		return s * 1e300;
+	if (u < 0.35)
+		return test_rand(g) < 0.5 ? NAN : s * INFINITY;
+	return s * (0.01 + test_rand(g));
+}
+
+/* The AVX2 set-up of a packet, four rays at once, gives each ray the
+ * very values of bvh_ray_setup (bvh_packet_setup_scalar): 1/d, the
+ * shear and its axes, the structure-of-arrays copies and which rays can
+ * hit, over degenerate directions and ranges. */
+static void packet_setup_is_the_single_rays(void)
+{
+	if (!bvh_simd_available()) {
+		printf("  skip: no AVX2 on this machine (the portable set-up ran everywhere)\n");
+		return;
+	}
+	struct test_rng g = {4711};
+	struct bvh b = {.nnodes = 1, .simd = true, .ntriangles = 1};
+	int bad = 0, rays = 0, valid = 0, floats = 0;
+	for (int trial = 0; trial < 4000; trial++) {
+		int n = 1 + (int)(test_rand(&g) * BVH_PACKET_MAX);
+		struct ray r[BVH_PACKET_MAX];
+		for (int i = 0; i < n; i++) {
+			double x = component(&g, 1.0), y = component(&g, x), z = component(&g, y);
+			struct vec3 o = random_in_box(&g, 10);
+			if (test_rand(&g) < 0.02)
+				o.y = INFINITY;
+			r[i] = (struct ray){o, v3(x, y, z), 0.0, INFINITY};
+			double u = test_rand(&g);
+			if (u < 0.05)
+				r[i].tmin = r[i].tmax = NAN;
+			else if (u < 0.1)
+				r[i].tmin = 2.0, r[i].tmax = 1.0;
+			else if (u < 0.2)
+				r[i].tmax = 5.0 * test_rand(&g);
+		}
+		if (trial % 2) /* coherent: the signs of the first ray for most */
+			for (int i = 1; i < n; i++)
+				if (test_rand(&g) < 0.8)
+					r[i].dir = v3_add(r[0].dir, v3(0.01 * test_rand(&g), 0, 0));
+		struct bvh_ray bv[BVH_PACKET_MAX], bs[BVH_PACKET_MAX];
+		struct bvh_packet_state pv, ps;
+		unsigned av = bvh_packet_setup_avx2(&b, r, n, bv, &pv);
+		unsigned as = bvh_packet_setup_scalar(&b, r, n, bs, &ps);
+		bad += av != as || (as && pv.same_signs != ps.same_signs);
+		floats += pv.float_ok;
+		int lanes = n < BVH_PACKET_MAX - 7 ? (n + 7) & ~7 : BVH_PACKET_MAX;
+		for (int i = 0; i < lanes; i++)
+			for (int a = 0; a < 3; a++)
+				bad += memcmp(&pv.org[a][i], &ps.org[a][i], sizeof(double)) != 0 ||
+				       memcmp(&pv.inv[a][i], &ps.inv[a][i], sizeof(double)) != 0 ||
+				       memcmp(&pv.tmin[i], &ps.tmin[i], sizeof(double)) != 0 ||
+				       memcmp(&pv.tmax[i], &ps.tmax[i], sizeof(double)) != 0;
+		for (unsigned mm = as & av; mm; mm &= mm - 1) {
+			int i = __builtin_ctz(mm);
+			const struct wt_ray *wv = &bv[i].wt, *ws = &bs[i].wt;
+			bad += bv[i].ray != bs[i].ray || bv[i].tmin != bs[i].tmin || wv->kx != ws->kx ||
+			       wv->ky != ws->ky || wv->kz != ws->kz ||
+			       memcmp(&wv->sx, &ws->sx, sizeof wv->sx) != 0 ||
+			       memcmp(&wv->sy, &ws->sy, sizeof wv->sy) != 0 ||
+			       memcmp(&wv->sz, &ws->sz, sizeof wv->sz) != 0 ||
+			       memcmp(wv->org, ws->org, sizeof wv->org) != 0;
+			for (int a = 0; a < 3 && !pv.float_ok; a++)
+				bad += memcmp(&bv[i].org[a], &bs[i].org[a], sizeof(double)) != 0 ||
+				       memcmp(&bv[i].inv[a], &bs[i].inv[a], sizeof(double)) != 0 ||
+				       bv[i].near_off[a] != bs[i].near_off[a] ||
+				       bv[i].far_off[a] != bs[i].far_off[a];
+			valid++;
+		}
+		rays += n;
+	}
+	printf("  %d rays, %d can hit, %d packets in single precision, %d differ\n", rays, valid,
+	       floats, bad);
+	CHECK(valid > rays / 4 && valid < rays * 9 / 10);
+	CHECK(floats > 100);
+	CHECK(bad == 0);
 }
 
 const struct test_case tests_packet[] = {
 	{"packet_box_test_is_conservative", packet_box_test_is_conservative},
+	{"packet_setup_is_the_single_rays", packet_setup_is_the_single_rays},
 	{"packet_matches_single_rays", packet_matches_single_rays},
 	{"ties_go_as_the_single_ray_decides", ties_go_as_the_single_ray_decides},
 	{"packets_change_no_pixel", packets_change_no_pixel},

@@ -75,6 +75,17 @@ struct bvh_packet_state {
 	_Alignas(32) float finv[3][BVH_PACKET_MAX];
 	_Alignas(32) float ftmin[BVH_PACKET_MAX];
 	_Alignas(32) float ftmax[BVH_PACKET_MAX];
+	/* With float_ok, the whole packet as intervals, for the box test of
+	 * all its rays at once (packet_interval_hits in bvh_kernels_avx2.c):
+	 * per axis the bound of the rays' fo_near nearest the far side of a
+	 * box (the greatest when 1/direction > 0, else the least) and of
+	 * fo_far nearest the near side, the least and greatest finv, and the
+	 * least ftmin. */
+	float iv_onear[3], iv_ofar[3], iv_imin[3], iv_imax[3], iv_tmin;
+	/* the byte offsets of the near and far planes of every ray (with
+	 * same_signs), bvh_packet_setup_avx2's: with float_ok it fills each
+	 * struct bvh_ray with only what the leaves take (ray, tmin, wt) */
+	size_t near_off[3], far_off[3];
 	double t[BVH_PACKET_MAX], alpha[BVH_PACKET_MAX], beta[BVH_PACKET_MAX];
 	uint32_t object[BVH_PACKET_MAX], prim[BVH_PACKET_MAX];
 	unsigned found, tie; /* bit masks over the rays */
@@ -121,6 +132,11 @@ bool bvh_anyhit_scalar(const struct bvh *b, const struct shape *shapes,
  * the mask of those that can hit anything. */
 unsigned bvh_packet_setup(const struct bvh *b, struct ray *r, int n, struct bvh_ray *br,
 			  struct bvh_packet_state *ps);
+/* The same ray by ray (bvh_ray_setup), for the portable kernels; the
+ * AVX2 one (bvh_packet_setup_avx2) gives the same bits and the float
+ * rays too. */
+unsigned bvh_packet_setup_scalar(const struct bvh *b, struct ray *r, int n,
+				 struct bvh_ray *br, struct bvh_packet_state *ps);
 /* The packet's box test of one node as its traversal makes it, for the
  * tests (tests/test_packet.c): cm[k] the rays of m sent to child k. */
 void bvh_packet_node_scalar(const struct bvh_node *n, const struct bvh_ray *br,
@@ -138,6 +154,10 @@ bool bvh_anyhit_avx2(const struct bvh *b, const struct shape *shapes,
 		     uint32_t *blocker);
 void bvh_packet_float_setup_avx2(struct bvh_packet_state *ps, unsigned active, int first,
 				 int lanes);
+unsigned bvh_packet_setup_avx2(const struct bvh *b, struct ray *r, int n, struct bvh_ray *br,
+			       struct bvh_packet_state *ps);
+unsigned bvh_packet_interval_avx2(const struct bvh_node *n, const struct bvh_packet_state *ps,
+				  float margin);
 void bvh_packet_node_avx2(const struct bvh_node *n, const struct bvh_ray *br,
 			  const struct bvh_packet_state *ps, unsigned m, unsigned cm[BVH_WIDTH]);
 void bvh_closest_packet_avx2(const struct bvh *b, const struct shape *shapes,

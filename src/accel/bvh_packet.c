@@ -5,11 +5,12 @@
 
 /* The packet's rays: each ray's own set-up (bvh_ray_setup, which the
  * leaves' exact tests take), and structure-of-arrays copies for the box
- * tests of several rays at once; with the AVX2 kernels, the rays in
- * single precision for the conservative box test too
- * (bvh_packet_float_setup_avx2: float_ok when it may run). */
-unsigned bvh_packet_setup(const struct bvh *b, struct ray *r, int n, struct bvh_ray *br,
-			  struct bvh_packet_state *ps)
+ * tests of several rays at once. With the AVX2 kernels
+ * bvh_packet_setup_avx2 makes the same four rays at a time, and the rays
+ * in single precision for the conservative box tests too
+ * (bvh_packet_float_setup_avx2: float_ok when they may run). */
+unsigned bvh_packet_setup_scalar(const struct bvh *b, struct ray *r, int n, struct bvh_ray *br,
+				 struct bvh_packet_state *ps)
 {
 	unsigned active = 0;
 	int first = -1;
@@ -37,13 +38,19 @@ unsigned bvh_packet_setup(const struct bvh *b, struct ray *r, int n, struct bvh_
 		ps->tmin[i] = br[i].tmin;
 		ps->tmax[i] = r[i].tmax;
 	}
-#ifdef BVH_HAVE_AVX2
-	if (b->simd && active)
-		bvh_packet_float_setup_avx2(ps, active, first, lanes);
-#endif
 	ps->found = 0;
 	ps->tie = 0;
 	return active;
+}
+
+unsigned bvh_packet_setup(const struct bvh *b, struct ray *r, int n, struct bvh_ray *br,
+			  struct bvh_packet_state *ps)
+{
+#ifdef BVH_HAVE_AVX2
+	if (b->simd)
+		return bvh_packet_setup_avx2(b, r, n, br, ps);
+#endif
+	return bvh_packet_setup_scalar(b, r, n, br, ps);
 }
 
 unsigned bvh_intersect_packet(const struct bvh *b, const struct shape *shapes,

@@ -9,10 +9,12 @@
  * children, and a child is visited with the mask of the rays that pass
  * its box. The test is each ray's single-ray box test (ray by ray, or
  * four rays at once by the same operations), or, in the AVX2 set when the
- * rays allow it, a single-precision test that passes every box the
- * double one passes (bvh_kernels_avx2.c argues it). Children go near first
- * by the entry distances of the packet's first ray. At a leaf, each ray of
- * the mask runs the single-ray leaf test.
+ * rays allow it, single-precision tests that pass every box the double
+ * one passes (bvh_kernels_avx2.c argues it): the whole packet's interval
+ * test at every node, each ray's own test only for the leaves it passes.
+ * Children go near first by the entry distances of the packet's first ray
+ * (of the whole packet's interval, there). At a leaf, each ray of the
+ * mask runs the single-ray leaf test.
  *
  * Why the answers are the single-ray ones: the box tests are conservative
  * (bvh_kernels.h), so whatever the order, every ray tests every primitive
