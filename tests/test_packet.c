@@ -459,8 +459,9 @@ static double component(struct test_rng *g, double other)
 
 /* The AVX2 set-up of a packet, four rays at once, gives each ray the
  * very values of bvh_ray_setup (bvh_packet_setup_scalar): 1/d, the
- * shear and its axes, the structure-of-arrays copies and which rays can
- * hit, over degenerate directions and ranges. */
+ * shear and its axes (in each ray's struct bvh_ray as a leaf takes it),
+ * the structure-of-arrays copies and which rays can hit, over degenerate
+ * directions and ranges. */
 static void packet_setup_is_the_single_rays(void)
 {
 	if (!bvh_simd_available()) {
@@ -506,6 +507,9 @@ static void packet_setup_is_the_single_rays(void)
 				       memcmp(&pv.tmax[i], &ps.tmax[i], sizeof(double)) != 0;
 		for (unsigned mm = as & av; mm; mm &= mm - 1) {
 			int i = __builtin_ctz(mm);
+			/* as a leaf takes it: filled then, when the box tests are
+			 * the packet's */
+			bad += bvh_packet_ray_avx2(bv, &pv, i) != &bv[i];
 			const struct wt_ray *wv = &bv[i].wt, *ws = &bs[i].wt;
 			bad += bv[i].ray != bs[i].ray || bv[i].tmin != bs[i].tmin || wv->kx != ws->kx ||
 			       wv->ky != ws->ky || wv->kz != ws->kz ||

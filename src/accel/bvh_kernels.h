@@ -83,9 +83,18 @@ struct bvh_packet_state {
 	 * least ftmin. */
 	float iv_onear[3], iv_ofar[3], iv_imin[3], iv_imax[3], iv_tmin;
 	/* the byte offsets of the near and far planes of every ray (with
-	 * same_signs), bvh_packet_setup_avx2's: with float_ok it fills each
-	 * struct bvh_ray with only what the leaves take (ray, tmin, wt) */
+	 * same_signs), bvh_packet_setup_avx2's: with float_ok the box tests
+	 * read no struct bvh_ray */
 	size_t near_off[3], far_off[3];
+	/* bvh_packet_setup_avx2's makings of each ray's struct bvh_ray, which
+	 * it fills when a leaf first takes the ray (packet_ray; lazy, the
+	 * rays still to fill): the rays, the signs of 1/direction by axis,
+	 * the shear (wt_ray's sx, sy, sz; with sheared) and its axes (kz = 1:
+	 * by_y, kz = 2: by_z, kx and ky swapped: flip), as bit masks */
+	const struct ray *rays;
+	_Alignas(32) double shear[3][BVH_PACKET_MAX];
+	unsigned sign[3], by_y, by_z, flip, lazy;
+	bool sheared;
 	double t[BVH_PACKET_MAX], alpha[BVH_PACKET_MAX], beta[BVH_PACKET_MAX];
 	uint32_t object[BVH_PACKET_MAX], prim[BVH_PACKET_MAX];
 	unsigned found, tie; /* bit masks over the rays */
@@ -143,8 +152,7 @@ void bvh_packet_node_scalar(const struct bvh_node *n, const struct bvh_ray *br,
 			    const struct bvh_packet_state *ps, unsigned m,
 			    unsigned cm[BVH_WIDTH]);
 void bvh_closest_packet_scalar(const struct bvh *b, const struct shape *shapes,
-			       const struct bvh_ray *br, unsigned active,
-			       struct bvh_packet_state *ps);
+			       struct bvh_ray *br, unsigned active, struct bvh_packet_state *ps);
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
 #define BVH_HAVE_AVX2 1
 bool bvh_closest_avx2(const struct bvh *b, const struct shape *shapes,
@@ -161,8 +169,9 @@ unsigned bvh_packet_interval_avx2(const struct bvh_node *n, const struct bvh_pac
 void bvh_packet_node_avx2(const struct bvh_node *n, const struct bvh_ray *br,
 			  const struct bvh_packet_state *ps, unsigned m, unsigned cm[BVH_WIDTH]);
 void bvh_closest_packet_avx2(const struct bvh *b, const struct shape *shapes,
-			     const struct bvh_ray *br, unsigned active,
-			     struct bvh_packet_state *ps);
+			     struct bvh_ray *br, unsigned active, struct bvh_packet_state *ps);
+const struct bvh_ray *bvh_packet_ray_avx2(struct bvh_ray *br, struct bvh_packet_state *ps,
+					  int i);
 #endif
 
 #endif

@@ -196,11 +196,10 @@ BVH_TARGET unsigned bvh_packet_interval_avx2(const struct bvh_node *n,
  * next); a leaf it passes gets the rays' own float test, since each ray
  * of its mask pays a triangle test. Else the double test of four rays
  * at once, the group of the first ray first, for its distances. */
-BVH_TARGET static inline void packet_node_simd(const struct bvh_node *n,
-					       const struct bvh_ray *br,
-					       const struct bvh_packet_state *ps, unsigned m,
-					       unsigned cm[BVH_WIDTH], double order[BVH_WIDTH],
-					       float t0[BVH_WIDTH][BVH_PACKET_MAX])
+BVH_TARGET static inline __attribute__((always_inline)) void
+packet_node_simd(const struct bvh_node *n, const struct bvh_ray *br,
+		 const struct bvh_packet_state *ps, unsigned m, unsigned cm[BVH_WIDTH],
+		 double order[BVH_WIDTH], float t0[BVH_WIDTH][BVH_PACKET_MAX])
 {
 	int f = __builtin_ctz(m), fg = f / 4;
 	const struct bvh_ray *r = &br[f];
@@ -209,10 +208,8 @@ BVH_TARGET static inline void packet_node_simd(const struct bvh_node *n,
 		unsigned pass = packet_interval_hits(n, ps->near_off, ps->far_off, ps, 0x1p-20f, &tv);
 		_Alignas(16) float tk[BVH_WIDTH];
 		_mm_store_ps(tk, tv);
-		for (int k = 0; k < BVH_WIDTH; k++) {
-			cm[k] = 0;
-			order[k] = tk[k];
-		}
+		_mm256_storeu_pd(order, _mm256_cvtps_pd(tv));
+		_mm_storeu_si128((__m128i *)cm, _mm_setzero_si128());
 		const float *np[3], *fp[3];
 		node_planes(n, ps->near_off, np);
 		node_planes(n, ps->far_off, fp);
@@ -351,23 +348,74 @@ BVH_TARGET void bvh_packet_float_setup_avx2(struct bvh_packet_state *ps, unsigne
 		__m256i b = _mm256_set1_epi32((int)(active >> (8 * h) & 255u));
 		on[h] = _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(b, bit), bit));
 	}
+	bool two = lanes > 8;
 #define MASKED(arr, h) \
 	_mm256_blendv_ps(_mm256_set1_ps((arr)[first]), _mm256_load_ps((arr) + 8 * (h)), on[h])
+#define LEAST(arr) hmin8(two ? _mm256_min_ps(MASKED(arr, 0), MASKED(arr, 1)) : MASKED(arr, 0))
+#define GREATEST(arr) hmax8(two ? _mm256_max_ps(MASKED(arr, 0), MASKED(arr, 1)) : MASKED(arr, 0))
 	for (int a = 0; a < 3; a++) {
-		__m256 nlo = _mm256_min_ps(MASKED(ps->fo_near[a], 0), MASKED(ps->fo_near[a], 1));
-		__m256 nhi = _mm256_max_ps(MASKED(ps->fo_near[a], 0), MASKED(ps->fo_near[a], 1));
-		__m256 flo = _mm256_min_ps(MASKED(ps->fo_far[a], 0), MASKED(ps->fo_far[a], 1));
-		__m256 fhi = _mm256_max_ps(MASKED(ps->fo_far[a], 0), MASKED(ps->fo_far[a], 1));
-		__m256 ilo = _mm256_min_ps(MASKED(ps->finv[a], 0), MASKED(ps->finv[a], 1));
-		__m256 ihi = _mm256_max_ps(MASKED(ps->finv[a], 0), MASKED(ps->finv[a], 1));
-		bool up = !signbit(ps->inv[a][first]);
-		ps->iv_onear[a] = up ? hmax8(nhi) : hmin8(nlo);
-		ps->iv_ofar[a] = up ? hmin8(flo) : hmax8(fhi);
-		ps->iv_imin[a] = hmin8(ilo);
-		ps->iv_imax[a] = hmax8(ihi);
+		if (!signbit(ps->inv[a][first])) {
+			ps->iv_onear[a] = GREATEST(ps->fo_near[a]);
+			ps->iv_ofar[a] = LEAST(ps->fo_far[a]);
+		} else {
+			ps->iv_onear[a] = LEAST(ps->fo_near[a]);
+			ps->iv_ofar[a] = GREATEST(ps->fo_far[a]);
+		}
+		ps->iv_imin[a] = LEAST(ps->finv[a]);
+		ps->iv_imax[a] = GREATEST(ps->finv[a]);
 	}
-	ps->iv_tmin = hmin8(_mm256_min_ps(MASKED(ps->ftmin, 0), MASKED(ps->ftmin, 1)));
+	ps->iv_tmin = LEAST(ps->ftmin);
+#undef GREATEST
+#undef LEAST
 #undef MASKED
+}
+
+/* Ray i's struct bvh_ray from the packet's arrays (bvh_packet_setup_avx2):
+ * what the leaves' tests take (the ray, tmin, the shear), and, whole,
+ * what a box test of one ray takes too. */
+BVH_TARGET static inline void packet_ray_fill(const struct bvh_packet_state *ps,
+					      struct bvh_ray *q, int i, bool whole)
+{
+	/* (kx, ky, kz) of wt_ray_setup by kz and the sign of d[kz] */
+	static const int axes[3][2][3] = {
+		{{1, 2, 0}, {2, 1, 0}}, {{2, 0, 1}, {0, 2, 1}}, {{0, 1, 2}, {1, 0, 2}}};
+	q->ray = &ps->rays[i];
+	q->tmin = ps->tmin[i];
+	for (int a = 0; a < 3 && whole; a++) {
+		size_t lo = offsetof(struct bvh_node, lo) + (size_t)a * sizeof(float[BVH_WIDTH]);
+		size_t hi = offsetof(struct bvh_node, hi) + (size_t)a * sizeof(float[BVH_WIDTH]);
+		bool neg = ps->sign[a] >> i & 1u;
+		q->org[a] = ps->org[a][i];
+		q->inv[a] = ps->inv[a][i];
+		q->near_off[a] = neg ? hi : lo;
+		q->far_off[a] = neg ? lo : hi;
+	}
+	if (!ps->sheared)
+		return;
+	const int *k = axes[ps->by_z >> i & 1u ? 2 : ps->by_y >> i & 1u][ps->flip >> i & 1u];
+	q->wt = (struct wt_ray){.kx = k[0], .ky = k[1], .kz = k[2], .sx = ps->shear[0][i],
+				.sy = ps->shear[1][i], .sz = ps->shear[2][i],
+				.org = {ps->org[0][i], ps->org[1][i], ps->org[2][i]}};
+}
+
+/* Ray i's struct bvh_ray for a leaf of the packet traversal, filled the
+ * first time. */
+BVH_TARGET static inline const struct bvh_ray *packet_ray(struct bvh_ray *br,
+							  struct bvh_packet_state *ps, int i)
+{
+	if (ps->lazy >> i & 1u) {
+		packet_ray_fill(ps, &br[i], i, false);
+		ps->lazy &= ~(1u << i);
+	}
+	return &br[i];
+}
+#define BVH_PACKET_RAY packet_ray
+
+/* packet_ray for the tests. */
+BVH_TARGET const struct bvh_ray *bvh_packet_ray_avx2(struct bvh_ray *br,
+						     struct bvh_packet_state *ps, int i)
+{
+	return packet_ray(br, ps, i);
 }
 
 /* The packet's set-up (bvh_packet_setup) four rays at once: the very
@@ -381,7 +429,6 @@ BVH_TARGET unsigned bvh_packet_setup_avx2(const struct bvh *b, struct ray *r, in
 {
 	int lanes = n < BVH_PACKET_MAX - 7 ? (n + 7) & ~7 : BVH_PACKET_MAX;
 	unsigned active = 0, sign[3] = {0, 0, 0}, by1 = 0, by2 = 0, flip = 0;
-	_Alignas(32) double sx[BVH_PACKET_MAX], sy[BVH_PACKET_MAX], sz[BVH_PACKET_MAX];
 	const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
 	const __m256d abs = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
 	const __m256d big = _mm256_set1_pd(DBL_MAX);
@@ -443,9 +490,9 @@ BVH_TARGET unsigned bvh_packet_setup_avx2(const struct bvh *b, struct ray *r, in
 		__m256d dky = _mm256_blendv_pd(_mm256_blendv_pd(dz, dx, m1), dy, m2);
 		__m256d neg = _mm256_cmp_pd(dkz, zero, _CMP_LT_OQ);
 		__m256d ex = _mm256_blendv_pd(dkx, dky, neg), ey = _mm256_blendv_pd(dky, dkx, neg);
-		_mm256_store_pd(sx + 4 * g, _mm256_div_pd(ex, dkz));
-		_mm256_store_pd(sy + 4 * g, _mm256_div_pd(ey, dkz));
-		_mm256_store_pd(sz + 4 * g, _mm256_div_pd(one, dkz));
+		_mm256_store_pd(ps->shear[0] + 4 * g, _mm256_div_pd(ex, dkz));
+		_mm256_store_pd(ps->shear[1] + 4 * g, _mm256_div_pd(ey, dkz));
+		_mm256_store_pd(ps->shear[2] + 4 * g, _mm256_div_pd(one, dkz));
 		by1 |= (unsigned)_mm256_movemask_pd(m1) << (4 * g);
 		by2 |= (unsigned)_mm256_movemask_pd(m2) << (4 * g);
 		flip |= (unsigned)_mm256_movemask_pd(neg) << (4 * g);
@@ -472,35 +519,22 @@ BVH_TARGET unsigned bvh_packet_setup_avx2(const struct bvh *b, struct ray *r, in
 		ps->near_off[a] = neg ? hi : lo;
 		ps->far_off[a] = neg ? lo : hi;
 	}
-	/* (kx, ky, kz) of wt_ray_setup by kz and the sign of d[kz] */
-	static const int axes[3][2][3] = {
-		{{1, 2, 0}, {2, 1, 0}}, {{2, 0, 1}, {0, 2, 1}}, {{0, 1, 2}, {1, 0, 2}}};
-	/* each ray's struct bvh_ray, which the leaves' tests take, whole
-	 * when the box tests are each ray's own (without float_ok) */
-	for (unsigned mm = active; mm; mm &= mm - 1) {
-		int i = __builtin_ctz(mm);
-		struct bvh_ray *q = &br[i];
-		q->ray = &r[i];
-		q->tmin = ps->tmin[i];
-		if (!ps->float_ok)
-			for (int a = 0; a < 3; a++) {
-				size_t lo = offsetof(struct bvh_node, lo) +
-					    (size_t)a * sizeof(float[BVH_WIDTH]);
-				size_t hi = offsetof(struct bvh_node, hi) +
-					    (size_t)a * sizeof(float[BVH_WIDTH]);
-				bool neg = sign[a] >> i & 1u;
-				q->org[a] = ps->org[a][i];
-				q->inv[a] = ps->inv[a][i];
-				q->near_off[a] = neg ? hi : lo;
-				q->far_off[a] = neg ? lo : hi;
-			}
-		if (b->ntriangles == 0)
-			continue;
-		const int *k = axes[by2 >> i & 1u ? 2 : by1 >> i & 1u][flip >> i & 1u];
-		q->wt = (struct wt_ray){.kx = k[0], .ky = k[1], .kz = k[2], .sx = sx[i], .sy = sy[i],
-					.sz = sz[i],
-					.org = {ps->org[0][i], ps->org[1][i], ps->org[2][i]}};
-	}
+	ps->rays = r;
+	for (int a = 0; a < 3; a++)
+		ps->sign[a] = sign[a];
+	ps->by_y = by1;
+	ps->by_z = by2;
+	ps->flip = flip;
+	ps->sheared = b->ntriangles > 0;
+	/* each ray's struct bvh_ray when a leaf first takes it (packet_ray),
+	 * which most rays of a packet that misses never do; now, whole, when
+	 * the box tests are each ray's own (without float_ok) */
+	ps->lazy = 0;
+	if (ps->float_ok)
+		ps->lazy = active;
+	else
+		for (unsigned mm = active; mm; mm &= mm - 1)
+			packet_ray_fill(ps, &br[__builtin_ctz(mm)], __builtin_ctz(mm), true);
 	return active;
 }
 

@@ -90,11 +90,10 @@ static inline unsigned BVH_FN(packet_node_by_ray)(const struct bvh_node *n,
  * bound of every hit of ray i in child k (bvh_kernels_avx2.c), kept with
  * the child on the stack to drop the rays whose best hit is nearer by
  * the time it is popped, as the single ray skips such boxes. */
-BVH_TARGET static inline void BVH_FN(packet_node)(const struct bvh_node *n,
-						  const struct bvh_ray *br,
-						  const struct bvh_packet_state *ps, unsigned m,
-						  unsigned cm[BVH_WIDTH], double order[BVH_WIDTH],
-						  float t0[BVH_WIDTH][BVH_PACKET_MAX])
+BVH_TARGET static inline __attribute__((always_inline)) void
+BVH_FN(packet_node)(const struct bvh_node *n, const struct bvh_ray *br,
+		    const struct bvh_packet_state *ps, unsigned m, unsigned cm[BVH_WIDTH],
+		    double order[BVH_WIDTH], float t0[BVH_WIDTH][BVH_PACKET_MAX])
 {
 #ifdef BVH_PACKET_NODE_SIMD
 	if (ps->same_signs) {
@@ -116,8 +115,16 @@ BVH_TARGET void BVH_FN(bvh_packet_node)(const struct bvh_node *n, const struct b
 	BVH_FN(packet_node)(n, br, ps, m, cm, order, t0);
 }
 
+/* A ray's struct bvh_ray for a leaf: the kernel set's, where it fills
+ * them late (BVH_PACKET_RAY), else br[i]. */
+#ifdef BVH_PACKET_RAY
+#define PACKET_RAY(i) BVH_PACKET_RAY(br, ps, i)
+#else
+#define PACKET_RAY(i) (&br[i])
+#endif
+
 BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct shape *shapes,
-					   const struct bvh_ray *br, unsigned active,
+					   struct bvh_ray *br, unsigned active,
 					   struct bvh_packet_state *ps)
 {
 	struct {
@@ -166,7 +173,7 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 				int i = __builtin_ctz(mm);
 				for (uint32_t p = first; p < first + cnt; p++) {
 					struct tri_hit th;
-					if (!bvh_prim_intersect(shapes, &b->prims[p], &br[i],
+					if (!bvh_prim_intersect(shapes, &b->prims[p], PACKET_RAY(i),
 								ps->tmax[i], &th) ||
 					    !BVH_FN(packet_take)(ps, i, th.t))
 						continue;
@@ -181,8 +188,8 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 				int i = __builtin_ctz(mm);
 				double t[BVH_WIDTH], al[BVH_WIDTH], be[BVH_WIDTH];
 				const uint32_t *obj, *prim;
-				unsigned hits = tri_leaf_hits(b, cur, &br[i], ps->tmax[i], t, al, be,
-							      &obj, &prim);
+				unsigned hits = tri_leaf_hits(b, cur, PACKET_RAY(i), ps->tmax[i], t, al,
+							      be, &obj, &prim);
 				if (!hits)
 					continue;
 				int k = -1;
@@ -214,3 +221,5 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 		}
 	}
 }
+
+#undef PACKET_RAY
