@@ -155,18 +155,29 @@ packet_interval_hits(const struct bvh_node *n, const size_t near_off[3],
 {
 	const __m128 zero = _mm_setzero_ps(), down = _mm_set1_ps(1.0f - margin),
 		     up = _mm_set1_ps(1.0f + margin), tiny = _mm_set1_ps(0x1p-124f);
-	__m128 tn[3], tf[3];
-	for (int a = 0; a < 3; a++) {
-		__m128 imin = _mm_set1_ps(ps->iv_imin[a]), imax = _mm_set1_ps(ps->iv_imax[a]);
-		__m128 d = _mm_sub_ps(_mm_load_ps((const float *)((const char *)n + near_off[a])),
-				      _mm_set1_ps(ps->iv_onear[a]));
-		tn[a] = _mm_mul_ps(d, _mm_blendv_ps(imin, imax, _mm_cmplt_ps(d, zero)));
-		__m128 e = _mm_sub_ps(_mm_load_ps((const float *)((const char *)n + far_off[a])),
-				      _mm_set1_ps(ps->iv_ofar[a]));
-		tf[a] = _mm_mul_ps(e, _mm_blendv_ps(imax, imin, _mm_cmplt_ps(e, zero)));
+	/* axis a's near and far distances of the four children: (plane -
+	 * origin bound) times the 1/direction bound that makes the product
+	 * least (near) or greatest (far); written out axis by axis to stay
+	 * in registers */
+#define INTERVAL_SLABS(a, tn, tf)                                                            \
+	__m128 tn, tf;                                                                       \
+	{                                                                                    \
+		__m128 imin = _mm_set1_ps(ps->iv_imin[a]), imax = _mm_set1_ps(ps->iv_imax[a]); \
+		__m128 d = _mm_sub_ps(                                                       \
+			_mm_load_ps((const float *)((const char *)n + near_off[a])),         \
+			_mm_set1_ps(ps->iv_onear[a]));                                       \
+		tn = _mm_mul_ps(d, _mm_blendv_ps(imin, imax, _mm_cmplt_ps(d, zero)));        \
+		__m128 e = _mm_sub_ps(                                                       \
+			_mm_load_ps((const float *)((const char *)n + far_off[a])),          \
+			_mm_set1_ps(ps->iv_ofar[a]));                                        \
+		tf = _mm_mul_ps(e, _mm_blendv_ps(imax, imin, _mm_cmplt_ps(e, zero)));        \
 	}
-	__m128 t0 = _mm_max_ps(_mm_max_ps(tn[0], tn[1]), tn[2]);
-	__m128 t1 = _mm_min_ps(_mm_min_ps(tf[0], tf[1]), tf[2]);
+	INTERVAL_SLABS(0, tn0, tf0)
+	INTERVAL_SLABS(1, tn1, tf1)
+	INTERVAL_SLABS(2, tn2, tf2)
+#undef INTERVAL_SLABS
+	__m128 t0 = _mm_max_ps(_mm_max_ps(tn0, tn1), tn2);
+	__m128 t1 = _mm_min_ps(_mm_min_ps(tf0, tf1), tf2);
 	/* the packet's greatest tmax, which its hits bring down */
 	__m256 tm8 = _mm256_max_ps(_mm256_load_ps(ps->ftmax), _mm256_load_ps(ps->ftmax + 8));
 	__m128 tm = _mm_max_ps(_mm256_castps256_ps128(tm8), _mm256_extractf128_ps(tm8, 1));
@@ -210,9 +221,6 @@ packet_node_simd(const struct bvh_node *n, const struct bvh_ray *br,
 		_mm_store_ps(tk, tv);
 		_mm256_storeu_pd(order, _mm256_cvtps_pd(tv));
 		_mm_storeu_si128((__m128i *)cm, _mm_setzero_si128());
-		const float *np[3], *fp[3];
-		node_planes(n, ps->near_off, np);
-		node_planes(n, ps->far_off, fp);
 		for (; pass; pass &= pass - 1) {
 			int k = __builtin_ctz(pass);
 			if (!(n->child[k] & BVH_LEAF)) {
@@ -222,6 +230,9 @@ packet_node_simd(const struct bvh_node *n, const struct bvh_ray *br,
 				_mm256_storeu_ps(t0[k] + 8, b);
 				continue;
 			}
+			const float *np[3], *fp[3];
+			node_planes(n, ps->near_off, np);
+			node_planes(n, ps->far_off, fp);
 			for (int g = 0; g < BVH_PACKET_MAX / 8; g++) {
 				unsigned gm = m >> (8 * g) & 255u;
 				if (!gm) { /* no ray of the group: nothing to drop later */

@@ -143,9 +143,16 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 			float t0[BVH_WIDTH][BVH_PACKET_MAX];
 			BVH_FN(packet_node)(n, br, ps, m, cm, order, t0);
 			int lane[BVH_WIDTH], nl = 0;
+			unsigned some = 0; /* the children some ray enters */
 			for (int k = 0; k < BVH_WIDTH; k++)
-				if (cm[k])
-					lane[nl++] = k;
+				some |= (unsigned)(cm[k] != 0) << k;
+			for (; some; some &= some - 1)
+				lane[nl++] = __builtin_ctz(some);
+			if (nl == 1) {
+				cur = n->child[lane[0]];
+				m = cm[lane[0]];
+				continue;
+			}
 			if (nl > 0) {
 				/* insertion sort by entry distance; ties keep lane order */
 				for (int i = 1; i < nl; i++)
