@@ -9,10 +9,12 @@
  * children, and a child is visited with the mask of the rays that pass
  * its box. The test is each ray's single-ray box test (ray by ray, or
  * four rays at once by the same operations), or, in the AVX2 set when the
- * rays allow it, a single-precision test that passes every box the
- * double one passes (bvh_kernels_avx2.c argues it). Children go near first
- * by the entry distances of the packet's first ray. At a leaf, each ray of
- * the mask runs the single-ray leaf test.
+ * rays allow it, single-precision tests that pass every box the double
+ * one passes (bvh_kernels_avx2.c argues it): the whole packet's interval
+ * test at every node, each ray's own test only for the leaves it passes.
+ * Children go near first by the entry distances of the packet's first ray
+ * (of the whole packet's interval, there). At a leaf, each ray of the
+ * mask runs the single-ray leaf test.
  *
  * Why the answers are the single-ray ones: the box tests are conservative
  * (bvh_kernels.h), so whatever the order, every ray tests every primitive
@@ -88,11 +90,10 @@ static inline unsigned BVH_FN(packet_node_by_ray)(const struct bvh_node *n,
  * bound of every hit of ray i in child k (bvh_kernels_avx2.c), kept with
  * the child on the stack to drop the rays whose best hit is nearer by
  * the time it is popped, as the single ray skips such boxes. */
-BVH_TARGET static inline void BVH_FN(packet_node)(const struct bvh_node *n,
-						  const struct bvh_ray *br,
-						  const struct bvh_packet_state *ps, unsigned m,
-						  unsigned cm[BVH_WIDTH], double order[BVH_WIDTH],
-						  float t0[BVH_WIDTH][BVH_PACKET_MAX])
+BVH_TARGET static inline __attribute__((always_inline)) void
+BVH_FN(packet_node)(const struct bvh_node *n, const struct bvh_ray *br,
+		    const struct bvh_packet_state *ps, unsigned m, unsigned cm[BVH_WIDTH],
+		    double order[BVH_WIDTH], float t0[BVH_WIDTH][BVH_PACKET_MAX])
 {
 #ifdef BVH_PACKET_NODE_SIMD
 	if (ps->same_signs) {
@@ -114,8 +115,16 @@ BVH_TARGET void BVH_FN(bvh_packet_node)(const struct bvh_node *n, const struct b
 	BVH_FN(packet_node)(n, br, ps, m, cm, order, t0);
 }
 
+/* A ray's struct bvh_ray for a leaf: the kernel set's, where it fills
+ * them late (BVH_PACKET_RAY), else br[i]. */
+#ifdef BVH_PACKET_RAY
+#define PACKET_RAY(i) BVH_PACKET_RAY(br, ps, i)
+#else
+#define PACKET_RAY(i) (&br[i])
+#endif
+
 BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct shape *shapes,
-					   const struct bvh_ray *br, unsigned active,
+					   struct bvh_ray *br, unsigned active,
 					   struct bvh_packet_state *ps)
 {
 	struct {
@@ -134,9 +143,16 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 			float t0[BVH_WIDTH][BVH_PACKET_MAX];
 			BVH_FN(packet_node)(n, br, ps, m, cm, order, t0);
 			int lane[BVH_WIDTH], nl = 0;
+			unsigned some = 0; /* the children some ray enters */
 			for (int k = 0; k < BVH_WIDTH; k++)
-				if (cm[k])
-					lane[nl++] = k;
+				some |= (unsigned)(cm[k] != 0) << k;
+			for (; some; some &= some - 1)
+				lane[nl++] = __builtin_ctz(some);
+			if (nl == 1) {
+				cur = n->child[lane[0]];
+				m = cm[lane[0]];
+				continue;
+			}
 			if (nl > 0) {
 				/* insertion sort by entry distance; ties keep lane order */
 				for (int i = 1; i < nl; i++)
@@ -164,7 +180,7 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 				int i = __builtin_ctz(mm);
 				for (uint32_t p = first; p < first + cnt; p++) {
 					struct tri_hit th;
-					if (!bvh_prim_intersect(shapes, &b->prims[p], &br[i],
+					if (!bvh_prim_intersect(shapes, &b->prims[p], PACKET_RAY(i),
 								ps->tmax[i], &th) ||
 					    !BVH_FN(packet_take)(ps, i, th.t))
 						continue;
@@ -179,8 +195,8 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 				int i = __builtin_ctz(mm);
 				double t[BVH_WIDTH], al[BVH_WIDTH], be[BVH_WIDTH];
 				const uint32_t *obj, *prim;
-				unsigned hits = tri_leaf_hits(b, cur, &br[i], ps->tmax[i], t, al, be,
-							      &obj, &prim);
+				unsigned hits = tri_leaf_hits(b, cur, PACKET_RAY(i), ps->tmax[i], t, al,
+							      be, &obj, &prim);
 				if (!hits)
 					continue;
 				int k = -1;
@@ -212,3 +228,5 @@ BVH_TARGET void BVH_FN(bvh_closest_packet)(const struct bvh *b, const struct sha
 		}
 	}
 }
+
+#undef PACKET_RAY
