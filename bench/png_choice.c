@@ -4,8 +4,10 @@
  * settings below, and each prints "NAME_what=its description",
  * "NAME_s=median seconds" and "NAME_bytes=size". The settings are the
  * table in main: libpng's simplified writer with PNG_IMAGE_FLAG_FAST
- * (what sewerrt used before issue 11), libpng's defaults, and the
- * filters and zlib settings around sewerrt's own (src/image/png_writer.c).
+ * (what sewerrt used before issue 11), libpng's defaults, the filters
+ * and zlib settings around sewerrt's, and sewerrt's own encoder
+ * (src/image/png_writer.c: the same settings in parts, on 1 and 2
+ * threads).
  *
  * Every encoding is decoded again and compared with the frame, so a row
  * is never a setting that lost pixels. */
@@ -18,6 +20,8 @@
 #include <string.h>
 #include <time.h>
 #include <zlib.h>
+
+#include "image/image_impl.h"
 
 static double now(void)
 {
@@ -102,6 +106,25 @@ static bool encode_fast(const unsigned char *rgb, int w, int h, struct sink *out
 	return true;
 }
 
+/* sewerrt's own encoder (image_png_encode) on threads threads, into the
+ * sink through a memory stream. */
+static bool encode_ours(const unsigned char *rgb, int w, int h, int threads, struct sink *out)
+{
+	char *mem = NULL;
+	size_t n = 0;
+	FILE *f = open_memstream(&mem, &n);
+	if (!f)
+		return false;
+	bool ok = image_png_encode(f, "frame", w, h, 3, rgb, threads, NULL);
+	ok = fclose(f) == 0 && ok && n <= out->cap;
+	if (ok) {
+		memcpy(out->buf, mem, n);
+		out->n = n;
+	}
+	free(mem);
+	return ok;
+}
+
 /* Does the encoding decode to the frame? */
 static bool same(const struct sink *s, const unsigned char *rgb, int w, int h)
 {
@@ -158,9 +181,14 @@ int main(int argc, char **argv)
 		{"fast", "libpng's fast writer (no filter, zlib 3: sewerrt's before)", 0, 0, 0},
 		{"default", "libpng's defaults (adaptive filter, zlib 6)", -1, -1, -1},
 		{"none_1", "no filter, zlib 1", PNG_FILTER_NONE, 1, -1},
-		{"sub_rle", "Sub filter, zlib 1, run-length (sewerrt's)", PNG_FILTER_SUB, 1, Z_RLE},
+		{"sub_rle", "Sub filter, zlib 1, run-length (sewerrt's, before its own encoder)",
+		 PNG_FILTER_SUB, 1, Z_RLE},
 		{"up_1", "Up filter, zlib 1", PNG_FILTER_UP, 1, -1},
 		{"up_rle", "Up filter, zlib 1, run-length", PNG_FILTER_UP, 1, Z_RLE},
+		/* filter -2: sewerrt's own encoder (image/png_writer.c), the
+		 * same settings in parts of 1 MiB, on level (1 or 2) threads */
+		{"parts_1", "sewerrt's encoder: Sub, zlib 1, run-length in parts, 1 thread", -2, 1, 0},
+		{"parts_2", "sewerrt's encoder, 2 threads", -2, 2, 0},
 	};
 	struct sink s = {.cap = (size_t)w * h * 3 + 65536};
 	s.buf = malloc(s.cap);
@@ -171,8 +199,9 @@ int main(int argc, char **argv)
 		for (int r = 0; r < repeat; r++) {
 			double t0 = now();
 			bool ok = k == 0 ? encode_fast(rgb, w, h, &s)
-					 : encode(rgb, w, h, set[k].filter, set[k].level,
-						  set[k].strategy, &s);
+				  : set[k].filter == -2 ? encode_ours(rgb, w, h, set[k].level, &s)
+							: encode(rgb, w, h, set[k].filter, set[k].level,
+								 set[k].strategy, &s);
 			t[r] = now() - t0;
 			if (!ok) {
 				fprintf(stderr, "png_choice: %s: the encoder failed\n", set[k].name);

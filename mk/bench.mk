@@ -34,9 +34,9 @@ $(BENCH_OUT)/breakdown: $(BUILD)/obj/bench/breakdown.o $(BUILD)/libsewerrt.a
 	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
 
 # libpng's settings on a rendered frame (bench/png_choice.c)
-$(BENCH_OUT)/png_choice: $(BUILD)/obj/bench/png_choice.o
+$(BENCH_OUT)/png_choice: $(BUILD)/obj/bench/png_choice.o $(LIB_OBJ)
 	@mkdir -p $(dir $@)
-	$(CC) $(OPT) $^ -o $@ $(PKG_LIBS) -lm
+	$(CC) $(OPT) $^ -o $@ $(LDLIBS_ALL)
 
 $(BENCH_OUT)/imgcmp: $(BUILD)/obj/bench/imgcmp.o
 	@mkdir -p $(dir $@)

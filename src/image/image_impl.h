@@ -42,9 +42,9 @@ const char *image_output_name(enum srt_output_kind kind);
 bool image_has_output(const struct srt_image *img, enum srt_output_kind kind);
 
 /* Encodes 8-bit rows (channels 1 or 3, already sRGB or linear as meant)
- * as PNG to f. */
+ * as PNG to f, on up to threads threads (the bytes do not depend on it). */
 bool image_png_encode(FILE *f, const char *path, int width, int height, int channels,
-		      const uint8_t *buf, struct srt_error *err);
+		      const uint8_t *buf, int threads, struct srt_error *err);
 
 /* sRGB transfer function (IEC 61966-2-1) of a linear value, to 0..255. */
 uint8_t image_srgb8(double linear);

@@ -52,8 +52,8 @@ typedef const uint8_t *(*png_row_fn)(void *ctx, int y, uint8_t *scratch);
  * filtered rows, each part its own deflate stream, the way pigz splits a
  * file: every part but the last ends with a sync flush (an empty stored
  * block, which ends on a byte), so that the parts laid end to end are one
- * zlib stream; the first part carries zlib's header, the others are raw
- * deflate, and the stream's Adler-32 is combined from the parts' (zlib's
+ * zlib stream; each part is raw deflate, the first preceded by zlib's
+ * header, and the stream's Adler-32 is combined from the parts' (zlib's
  * adler32_combine). The parts do not depend on the thread count, so
  * neither do the file's bytes: threads only encode several at once, the
  * render's threads (srt_image's threads), so that the encoder no longer
@@ -118,32 +118,43 @@ static bool deflate_into(z_stream *z, struct png_part *p, int flush)
 	}
 }
 
-/* Part k of j: its rows made, filtered and compressed into p->out.
- * scratch and filtered: width * channels and one more byte. */
-static bool encode_part(const struct png_job *j, int k, uint8_t *scratch, uint8_t *filtered)
+/* Part k of j: its rows made, filtered and compressed into p->out by z,
+ * a raw deflate stream (reset for each part, so that a thread sets up
+ * zlib's state once, not once a part); the first part begins with zlib's
+ * two-byte header. scratch and filtered: width * channels and one more
+ * byte. */
+static bool encode_part(const struct png_job *j, int k, z_stream *z, uint8_t *scratch,
+			uint8_t *filtered)
 {
 	struct png_part *p = &j->parts[k];
 	size_t len = (size_t)j->width * j->channels;
-	z_stream z;
-	memset(&z, 0, sizeof z); /* zalloc, zfree, opaque: zlib's own */
-	if (deflateInit2(&z, 1, Z_DEFLATED, k == 0 ? 15 : -15, 8, Z_RLE) != Z_OK)
+	if (deflateReset(z) != Z_OK)
 		return false;
-	p->cap = deflateBound(&z, (uLong)((len + 1) * (size_t)(p->y1 - p->y0))) + 64;
+	p->cap = deflateBound(z, (uLong)((len + 1) * (size_t)(p->y1 - p->y0))) + 64;
 	p->out = malloc(p->cap);
-	bool ok = p->out != NULL;
-	z.next_out = p->out;
-	z.avail_out = (uInt)p->cap;
+	if (!p->out)
+		return false;
+	size_t at = 0;
+	if (k == 0) {
+		/* RFC 1950: CMF 0x78 (deflate, a 32 KiB window: windowBits
+		 * 15), FLG 0x01 (no dictionary, the fastest level; 0x7801 is
+		 * a multiple of 31), the header zlib writes at level 1 */
+		p->out[at++] = 0x78;
+		p->out[at++] = 0x01;
+	}
+	z->next_out = p->out + at;
+	z->avail_out = (uInt)(p->cap - at);
 	p->adler = adler32(0L, Z_NULL, 0);
+	bool ok = true;
 	for (int y = p->y0; ok && y < p->y1; y++) {
 		filter_sub(j->row(j->ctx, y, scratch), len, j->channels, filtered);
 		p->adler = adler32(p->adler, filtered, (uInt)(len + 1));
-		z.next_in = filtered;
-		z.avail_in = (uInt)(len + 1);
+		z->next_in = filtered;
+		z->avail_in = (uInt)(len + 1);
 		int flush = y + 1 < p->y1 ? Z_NO_FLUSH : k + 1 < j->nparts ? Z_SYNC_FLUSH : Z_FINISH;
-		ok = deflate_into(&z, p, flush);
+		ok = deflate_into(z, p, flush);
 	}
-	p->n = ok ? (size_t)(z.next_out - p->out) : 0;
-	deflateEnd(&z);
+	p->n = ok ? (size_t)(z->next_out - p->out) : 0;
 	return ok;
 }
 
@@ -152,19 +163,24 @@ static void *encode_parts(void *arg)
 	struct png_job *j = arg;
 	size_t len = (size_t)j->width * j->channels;
 	uint8_t *buf = malloc(2 * len + 1);
+	z_stream z;
+	memset(&z, 0, sizeof z); /* zalloc, zfree, opaque: zlib's own */
+	bool ready = buf && deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_RLE) == Z_OK;
 	for (;;) {
 		int k = atomic_fetch_add(&j->next, 1);
 		if (k >= j->nparts)
 			break;
-		j->parts[k].ok = buf && encode_part(j, k, buf, buf + len);
+		j->parts[k].ok = ready && encode_part(j, k, &z, buf, buf + len);
 	}
+	if (ready)
+		deflateEnd(&z);
 	free(buf);
 	return NULL;
 }
 
 /* Every part of j encoded, on up to threads threads; false when one
  * failed (out of memory). The last part then ends with the stream's
- * Adler-32. */
+ * Adler-32, combined from the parts'. */
 static bool encode_all(struct png_job *j, int threads)
 {
 	int n = threads < j->nparts ? threads : j->nparts;
@@ -185,8 +201,6 @@ static bool encode_all(struct png_job *j, int threads)
 			adler = adler32_combine(adler, j->parts[k].adler,
 						(z_off_t)(len * (size_t)(j->parts[k].y1 - j->parts[k].y0)));
 	}
-	if (j->nparts == 1)
-		return true; /* one zlib stream, its trailer written by zlib */
 	struct png_part *last = &j->parts[j->nparts - 1];
 	if (last->cap - last->n < 4) {
 		uint8_t *o = realloc(last->out, last->n + 4);
@@ -289,10 +303,10 @@ static const uint8_t *buffer_row(void *ctx, int y, uint8_t *scratch)
 }
 
 bool image_png_encode(FILE *f, const char *path, int width, int height, int channels,
-		      const uint8_t *buf, struct srt_error *err)
+		      const uint8_t *buf, int threads, struct srt_error *err)
 {
 	struct png_buffer b = {.buf = buf, .stride = (size_t)width * channels};
-	return png_rows_encode(f, path, width, height, channels, 1, buffer_row, &b, err);
+	return png_rows_encode(f, path, width, height, channels, threads, buffer_row, &b, err);
 }
 
 /* A row of the colour, sRGB-encoded, or of the mask as 0 / 255. */

@@ -96,7 +96,7 @@ bool image_write_preview_png(const struct srt_image *img, enum srt_output_kind k
 	if (!buf)
 		return error_fail(err, SRT_ERR_NOMEM, "%s: out of memory encoding PNG", path);
 	preview_fill(img, kind, 0, 0, img->width, img->height, buf, ch);
-	bool ok = image_png_encode(f, path, img->width, img->height, ch, buf, err);
+	bool ok = image_png_encode(f, path, img->width, img->height, ch, buf, img->threads, err);
 	free(buf);
 	return ok;
 }
