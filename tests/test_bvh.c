@@ -801,6 +801,74 @@ static struct mesh *float_icosphere(int level)
 	return m;
 }
 
+/* FNV-1a over a tree's arrays, the layout and every byte of it. */
+static uint64_t tree_hash(const struct bvh *b)
+{
+	const struct {
+		const void *p;
+		size_t n;
+	} part[] = {{b->nodes, b->nnodes * sizeof *b->nodes},
+		    {b->tris, b->ntris4 * sizeof *b->tris},
+		    {b->trisf, b->ntris4f * sizeof *b->trisf},
+		    {b->prims, b->nprims * sizeof *b->prims}};
+	uint64_t h = 0xcbf29ce484222325u;
+	for (size_t k = 0; k < sizeof part / sizeof *part; k++)
+		for (size_t i = 0; i < part[k].n; i++) {
+			h ^= ((const unsigned char *)part[k].p)[i];
+			h *= 0x100000001b3u;
+		}
+	return h;
+}
+
+/* The scenes of the recorded trees below: spheres, boards and meshes in
+ * doubles with a float icosphere big enough for the parallel build
+ * (81 920 triangles), the same with a soup small enough for the serial
+ * one, and 5000 copies of one triangle (halved by index, the SAH has no
+ * plane between equal centroids). */
+static struct srt_scene *recorded_scene(int which)
+{
+	struct test_rng g = {31 + (unsigned long long)which};
+	struct srt_scene *s = random_scene(&g, false);
+	if (which == 0) {
+		scene_add_mesh(s, float_icosphere(6), -1, NULL, NULL);
+	} else if (which == 1) {
+		scene_add_mesh(s, soup(&g, 3000, 4, false), -1, NULL, NULL);
+	} else {
+		struct mesh *m = mesh_create(3, 5000, false, false, false, false);
+		m->pos[0] = v3(0, 0, 0);
+		m->pos[1] = v3(1, 0, 0);
+		m->pos[2] = v3(0, 1, 0);
+		for (size_t i = 0; i < m->ntri; i++)
+			m->tri[i][0] = 0, m->tri[i][1] = 1, m->tri[i][2] = 2;
+		scene_add_mesh(s, m, -1, NULL, NULL);
+	}
+	return s;
+}
+
+/* The build makes, byte for byte, the trees it made before its binning
+ * and partition were rewritten for speed (commit f48d418), with the
+ * vector code and the portable: the hashes were recorded then. A change
+ * meant to change the tree records new ones, and says what it cost. */
+static void build_is_the_recorded_tree(void)
+{
+	const uint64_t want[3] = {0x31af109afae3f2f9u, 0x603d5579cb7dcdffu, 0xeb99b9051522c155u};
+	for (int which = 0; which < 3; which++)
+		for (int portable = 0; portable < 2; portable++) {
+			if (portable)
+				setenv("SEWERRT_NO_SIMD", "1", 1);
+			struct srt_scene *s = recorded_scene(which);
+			CHECK(srt_scene_commit(s, NULL));
+			unsetenv("SEWERRT_NO_SIMD");
+			uint64_t h = tree_hash(s->bvh);
+			if (h != want[which])
+				printf("  scene %d%s: tree hash 0x%016llx\n", which,
+				       portable ? " (portable)" : "", (unsigned long long)h);
+			CHECK(h == want[which]);
+			srt_scene_destroy(s);
+		}
+}
+
+
 /* bvh_float_exact against the round trip through a float in memory: at
  * the edges of float's range and precision, and on random bit patterns
  * of floats and of doubles. */
@@ -1323,6 +1391,7 @@ const struct test_case tests_bvh[] = {
 	{"empty_and_single", empty_and_single},
 	{"pathological_builds", pathological_builds},
 	{"tree_invariants", tree_invariants},
+	{"build_is_the_recorded_tree", build_is_the_recorded_tree},
 	{"float_exact_by_bits", float_exact_by_bits},
 	{"float_blocks_exact", float_blocks_exact},
 	{"float_and_double_blocks", float_and_double_blocks},
