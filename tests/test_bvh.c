@@ -868,6 +868,26 @@ static void build_is_the_recorded_tree(void)
 		}
 }
 
+/* The build on 1, 2, 3 and 16 threads makes the recorded trees: the
+ * number of processors never changes the tree (nor, then, an image). */
+static void build_same_for_any_threads(void)
+{
+	const uint64_t want[2] = {0x31af109afae3f2f9u, 0x603d5579cb7dcdffu};
+	const int threads[] = {1, 2, 3, 16};
+	for (int which = 0; which < 2; which++) {
+		struct srt_scene *s = recorded_scene(which);
+		CHECK(srt_scene_commit(s, NULL));
+		for (size_t t = 0; t < sizeof threads / sizeof *threads; t++) {
+			struct bvh *b = bvh_build_threads(s->shapes, s->nshapes, threads[t], NULL);
+			CHECK(b != NULL);
+			if (b)
+				CHECK(tree_hash(b) == want[which]);
+			bvh_destroy(b);
+		}
+		srt_scene_destroy(s);
+	}
+}
+
 
 /* bvh_float_exact against the round trip through a float in memory: at
  * the edges of float's range and precision, and on random bit patterns
@@ -1392,6 +1412,7 @@ const struct test_case tests_bvh[] = {
 	{"pathological_builds", pathological_builds},
 	{"tree_invariants", tree_invariants},
 	{"build_is_the_recorded_tree", build_is_the_recorded_tree},
+	{"build_same_for_any_threads", build_same_for_any_threads},
 	{"float_exact_by_bits", float_exact_by_bits},
 	{"float_blocks_exact", float_blocks_exact},
 	{"float_and_double_blocks", float_and_double_blocks},

@@ -121,6 +121,10 @@ struct bvh {
 /* Builds the hierarchy over n placed shapes (shape_place), which the
  * queries are then given again. NULL with err set when out of memory. */
 struct bvh *bvh_build(const struct shape *shapes, size_t n, struct srt_error *err);
+/* bvh_build on at most threads threads (bvh_build takes the processors,
+ * up to 16): the same tree, byte for byte, for any number. */
+struct bvh *bvh_build_threads(const struct shape *shapes, size_t n, int threads,
+			      struct srt_error *err);
 void bvh_destroy(struct bvh *b);
 
 /* Bytes the hierarchy holds (nodes, both kinds of triangle blocks,

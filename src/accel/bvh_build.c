@@ -25,6 +25,7 @@ struct builder {
 	struct bref *refs;
 	size_t end; /* the end of this build's share of refs */
 	struct bvh *bvh;
+	int threads; /* at most at once, 1 .. BVH_THREADS_MAX */
 	bool ok;
 };
 
@@ -294,14 +295,15 @@ static uint32_t build_node(struct builder *bd, const struct range *r)
 
 /* ---- the root's subtrees on threads of their own */
 
-/* Runs fn on each of the n items (elem bytes apart from items), on
- * threads of their own but the first, which runs here (as does any
- * whose thread cannot be had); returns when all are done. */
-static void run_all(void *(*fn)(void *), void *items, size_t elem, int n)
+/* Runs fn on each of the n items (elem bytes apart from items), the
+ * first threads - 1 after the first on threads of their own, the rest
+ * here (as is any whose thread cannot be had); returns when all are
+ * done. Which thread runs an item never changes what it makes. */
+static void run_all(void *(*fn)(void *), void *items, size_t elem, int n, int threads)
 {
 	pthread_t th[BVH_THREADS_MAX];
 	bool threaded[BVH_THREADS_MAX] = {false};
-	for (int k = 1; k < n; k++)
+	for (int k = 1; k < n && k < threads; k++)
 		threaded[k] = pthread_create(&th[k], NULL, fn, (char *)items + (size_t)k * elem) == 0;
 	fn(items);
 	for (int k = 1; k < n; k++) {
@@ -414,7 +416,7 @@ static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 		b->prims = q;
 		b->cap_prims = prims;
 	}
-	run_all(merge_run, st, sizeof *st, n);
+	run_all(merge_run, st, sizeof *st, n, bd->threads);
 	b->nnodes = nodes;
 	b->ntris4 = tris;
 	b->ntris4f = trisf;
@@ -451,7 +453,7 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 	struct bvh *b = bd->bvh;
 	struct half h[2] = {{.bd = bd}, {.bd = bd}};
 	sah_split(bd->refs, b->simd, all, &h[0].r, &h[1].r);
-	run_all(half_run, h, sizeof *h, 2);
+	run_all(half_run, h, sizeof *h, 2, bd->threads);
 	struct range c[BVH_WIDTH];
 	int n = 0;
 	for (int k = 0; k < 2; k++)
@@ -472,11 +474,12 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 		}
 		st[k].used = true;
 		st[k].part.simd = b->simd;
-		st[k].bd = (struct builder){bd->shapes, bd->refs, c[k].end, &st[k].part, true};
+		st[k].bd = (struct builder){bd->shapes, bd->refs, c[k].end, &st[k].part,
+					    bd->threads, true};
 		st[k].r = c[k];
 	}
 	if (bd->ok)
-		run_all(subtree_run, st, sizeof *st, n);
+		run_all(subtree_run, st, sizeof *st, n, bd->threads);
 	if (bd->ok && !merge(bd, st, n))
 		bd->ok = false;
 	for (int k = 0; k < n; k++) {
@@ -487,8 +490,10 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 	}
 }
 
-/* Threads for the subtrees: only for big scenes, where the build takes
- * long enough to pay for them. */
+/* The root split four ways first, its subtrees built apart (on threads
+ * when there are processors for them): only for big scenes, where the
+ * build takes long enough to pay for the threads. Decided by the size
+ * alone, so that the tree is the same for any number of threads. */
 #define PARALLEL_MIN 65536
 
 /* A share of the reference array to fill: refs[begin .. end), and the
@@ -525,9 +530,8 @@ static void *fill_run(void *arg)
 	return NULL;
 }
 
-/* The threads filling the reference array: the processors, up to
- * BVH_THREADS_MAX. */
-static int fill_threads(void)
+/* The threads of a build: the processors, up to BVH_THREADS_MAX. */
+static int build_threads(void)
 {
 	long n = sysconf(_SC_NPROCESSORS_ONLN);
 	return n < 1 ? 1 : n > BVH_THREADS_MAX ? BVH_THREADS_MAX : (int)n;
@@ -545,8 +549,15 @@ bool bvh_simd_available(void)
 
 struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_error *err)
 {
+	return bvh_build_threads(shapes, nshapes, build_threads(), err);
+}
+
+struct bvh *bvh_build_threads(const struct shape *shapes, size_t nshapes, int threads,
+			      struct srt_error *err)
+{
 	struct bvh *b = calloc(1, sizeof *b);
-	struct builder bd = {shapes, NULL, 0, b, true};
+	threads = threads < 1 ? 1 : threads > BVH_THREADS_MAX ? BVH_THREADS_MAX : threads;
+	struct builder bd = {shapes, NULL, 0, b, threads, true};
 	if (!b)
 		goto nomem;
 	const char *no_simd = getenv("SEWERRT_NO_SIMD");
@@ -572,7 +583,7 @@ struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_err
 	bd.refs = big_alloc(n * sizeof *bd.refs);
 	if (!bd.refs)
 		goto nomem;
-	bool parallel = n >= PARALLEL_MIN && sysconf(_SC_NPROCESSORS_ONLN) > 1;
+	bool parallel = n >= PARALLEL_MIN;
 	/* the root alone here when the subtrees come in parts */
 	if (parallel)
 		presize(b, 1, 1);
@@ -583,12 +594,12 @@ struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_err
 
 	struct range all = {0, n, box_empty(), box_empty(), 0};
 	struct fill fill[BVH_THREADS_MAX];
-	int nfill = parallel ? fill_threads() : 1;
+	int nfill = parallel ? threads : 1;
 	for (int k = 0; k < nfill; k++)
 		fill[k] = (struct fill){shapes, nshapes, bd.refs, n * (size_t)k / (size_t)nfill,
 					n * (size_t)(k + 1) / (size_t)nfill, box_empty(),
 					box_empty()};
-	run_all(fill_run, fill, sizeof *fill, nfill);
+	run_all(fill_run, fill, sizeof *fill, nfill, threads);
 	for (int k = 0; k < nfill; k++) {
 		box_grow_box(&all.box, &fill[k].box);
 		box_grow_box(&all.cbox, &fill[k].cbox);

@@ -137,90 +137,146 @@ static void partition(struct bref *refs, bool simd, const struct range *in, int 
 	l->depth = r->depth = in->depth + 1;
 }
 
-struct bin {
-	struct box b;
-	size_t n;
+/* The bins of the three axes: each bin's box as a reference's, floats
+ * (the union of references' float boxes is exact in float, and widens to
+ * the very doubles a union taken in double gives), and its count. Half
+ * the bytes of double boxes to clear, load and store. */
+struct bins {
+	struct bref b[3][NBINS]; /* lanes 3 unused */
+	uint32_t n[3][NBINS];
 };
+
+static void bins_clear(struct bins *bins, int nb)
+{
+	for (int k = 0; k < 3; k++)
+		for (int i = 0; i < nb; i++) {
+			for (int a = 0; a < 4; a++) {
+				bins->b[k][i].lo[a] = INFINITY;
+				bins->b[k][i].hi[a] = -INFINITY;
+			}
+			bins->n[k][i] = 0;
+		}
+}
+
+static void bref_grow(struct bref *b, const struct bref *r)
+{
+	for (int k = 0; k < 3; k++) {
+		b->lo[k] = r->lo[k] < b->lo[k] ? r->lo[k] : b->lo[k];
+		b->hi[k] = r->hi[k] > b->hi[k] ? r->hi[k] : b->hi[k];
+	}
+}
 
 /* Bins the centroids of in along the axes in use. */
 static void bin_refs(const struct bref *refs, const struct range *in, const double scale[3],
-		     const bool use[3], int nb, struct bin bins[3][NBINS])
+		     const bool use[3], int nb, struct bins *bins)
 {
 	double c[3];
 	for (size_t i = in->begin; i < in->end; i++) {
-		struct box rb = ref_box(&refs[i]);
-		const struct box *b = &rb;
-		centroid(b, c);
+		struct box b = ref_box(&refs[i]);
+		centroid(&b, c);
 		for (int k = 0; k < 3; k++) {
 			if (!use[k])
 				continue;
-			struct bin *bn = &bins[k][bin_of(c[k], in->cbox.lo[k], scale[k], nb)];
-			box_grow_box(&bn->b, b);
-			bn->n++;
+			size_t at = bin_of(c[k], in->cbox.lo[k], scale[k], nb);
+			bref_grow(&bins->b[k][at], &refs[i]);
+			bins->n[k][at]++;
 		}
 	}
 }
 
 #ifdef BVH_BUILD_AVX2
+/* One reference into the bins: its bin along each axis by the operations
+ * of bin_of, in double (clamped as bin_of does: max(f, 0) is 0 for NaN,
+ * the second operand), then its float box merged into those bins, lo by
+ * min and hi by max in one register. */
+__attribute__((target("avx2"))) static inline void
+bin_one_avx2(const struct bref *r, __m256d cmin, __m256d sc, __m256d top, struct bins *bins)
+{
+	__m256d half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd();
+	__m256 box = _mm256_load_ps(r->lo);
+	__m256d lo = _mm256_cvtps_pd(_mm256_castps256_ps128(box)),
+		hi = _mm256_cvtps_pd(_mm256_extractf128_ps(box, 1));
+	__m256d c = _mm256_add_pd(_mm256_mul_pd(half, lo), _mm256_mul_pd(half, hi));
+	__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, cmin), sc);
+	f = _mm256_min_pd(_mm256_max_pd(f, zero), top);
+	__m128i idx = _mm256_cvttpd_epi32(f);
+	int i0 = _mm_cvtsi128_si32(idx), i1 = _mm_extract_epi32(idx, 1),
+	    i2 = _mm_extract_epi32(idx, 2);
+	float *b0 = bins->b[0][i0].lo, *b1 = bins->b[1][i1].lo, *b2 = bins->b[2][i2].lo;
+	__m256 v0 = _mm256_load_ps(b0), v1 = _mm256_load_ps(b1), v2 = _mm256_load_ps(b2);
+	_mm256_store_ps(b0, _mm256_blend_ps(_mm256_min_ps(box, v0), _mm256_max_ps(box, v0), 0xf0));
+	bins->n[0][i0]++;
+	_mm256_store_ps(b1, _mm256_blend_ps(_mm256_min_ps(box, v1), _mm256_max_ps(box, v1), 0xf0));
+	bins->n[1][i1]++;
+	_mm256_store_ps(b2, _mm256_blend_ps(_mm256_min_ps(box, v2), _mm256_max_ps(box, v2), 0xf0));
+	bins->n[2][i2]++;
+}
+
+/* Past this many references a second set of bins takes every other one:
+ * neighbours in the array are neighbours in space and fall in the same
+ * bins, and each bin's load, min and store waited for the last. */
+#define BIN_TWO_SETS 256
+
 /* bin_refs with the box corners and centroids four lanes at a time; the
- * same bins come out (min and max are exact, the bin index is computed by
- * the same operations and clamped as bin_of does). */
+ * same bins come out (min and max are exact and do not depend on the
+ * order, the bin index is computed by the same operations and clamped as
+ * bin_of does). */
 __attribute__((target("avx2"))) static void bin_refs_avx2(const struct bref *refs,
 							 const struct range *in,
 							 const double scale[3],
 							 const bool use[3], int nb,
-							 struct bin bins[3][NBINS])
+							 struct bins *bins)
 {
-	__m256d half = _mm256_set1_pd(0.5);
 	__m256d cmin = _mm256_loadu_pd(in->cbox.lo);
 	__m256d sc = _mm256_setr_pd(use[0] ? scale[0] : 0.0, use[1] ? scale[1] : 0.0,
 				    use[2] ? scale[2] : 0.0, 0.0);
-	__m256d zero = _mm256_setzero_pd(), top = _mm256_set1_pd(nb - 1);
+	__m256d top = _mm256_set1_pd(nb - 1);
 	/* an axis out of use has scale 0 and fills its bin 0, which the
 	 * sweep never reads: no test of use in the loop */
-	for (size_t i = in->begin; i < in->end; i++) {
-		__m256d lo = _mm256_cvtps_pd(_mm_load_ps(refs[i].lo)),
-			hi = _mm256_cvtps_pd(_mm_load_ps(refs[i].hi));
-		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, lo), _mm256_mul_pd(half, hi));
-		__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, cmin), sc);
-		/* max(f, 0) is 0 for NaN (the second operand), as bin_of */
-		f = _mm256_min_pd(_mm256_max_pd(f, zero), top);
-		__m128i idx = _mm256_cvttpd_epi32(f);
-		struct bin *b0 = &bins[0][_mm_cvtsi128_si32(idx)];
-		struct bin *b1 = &bins[1][_mm_extract_epi32(idx, 1)];
-		struct bin *b2 = &bins[2][_mm_extract_epi32(idx, 2)];
-		_mm256_store_pd(b0->b.lo, _mm256_min_pd(lo, _mm256_load_pd(b0->b.lo)));
-		_mm256_store_pd(b0->b.hi, _mm256_max_pd(hi, _mm256_load_pd(b0->b.hi)));
-		b0->n++;
-		_mm256_store_pd(b1->b.lo, _mm256_min_pd(lo, _mm256_load_pd(b1->b.lo)));
-		_mm256_store_pd(b1->b.hi, _mm256_max_pd(hi, _mm256_load_pd(b1->b.hi)));
-		b1->n++;
-		_mm256_store_pd(b2->b.lo, _mm256_min_pd(lo, _mm256_load_pd(b2->b.lo)));
-		_mm256_store_pd(b2->b.hi, _mm256_max_pd(hi, _mm256_load_pd(b2->b.hi)));
-		b2->n++;
+	size_t i = in->begin;
+	if (in->end - in->begin >= BIN_TWO_SETS) {
+		struct bins other;
+		bins_clear(&other, nb);
+		for (; i + 1 < in->end; i += 2) {
+			bin_one_avx2(&refs[i], cmin, sc, top, bins);
+			bin_one_avx2(&refs[i + 1], cmin, sc, top, &other);
+		}
+		for (int k = 0; k < 3; k++)
+			for (int j = 0; j < nb; j++) {
+				float *p = bins->b[k][j].lo;
+				__m256 a = _mm256_load_ps(p), b = _mm256_load_ps(other.b[k][j].lo);
+				_mm256_store_ps(p, _mm256_blend_ps(_mm256_min_ps(a, b),
+								   _mm256_max_ps(a, b), 0xf0));
+				bins->n[k][j] += other.n[k][j];
+			}
 	}
+	for (; i < in->end; i++)
+		bin_one_avx2(&refs[i], cmin, sc, top, bins);
 }
 #endif
 
-/* The SAH cost of splitting in's bins of axis k before bin i, for i = 1
- * .. nb - 1 in cost[i] (INFINITY where a side is empty): area times leaf
- * blocks on each side, the areas scaled by as. */
-static void sweep(const struct bin *bins, int nb, double as, double cost[NBINS])
+/* The SAH cost of splitting the bins b, n of an axis before bin i, for
+ * i = 1 .. nb - 1 in cost[i] (INFINITY where a side is empty): area times
+ * leaf blocks on each side, the areas scaled by as. */
+static void sweep(const struct bref *b, const uint32_t *nbin, int nb, double as,
+		  double cost[NBINS])
 {
 	/* right[i]: cost share of bins i .. nb - 1 */
 	double right_cost[NBINS];
 	struct box acc = box_empty();
 	size_t n = 0;
 	for (int i = nb - 1; i > 0; i--) {
-		box_grow_box(&acc, &bins[i].b);
-		n += bins[i].n;
+		struct box bi = ref_box(&b[i]);
+		box_grow_box(&acc, &bi);
+		n += nbin[i];
 		right_cost[i] = n ? half_area(&acc, as) * blocks(n) : -1.0;
 	}
 	acc = box_empty();
 	n = 0;
 	for (int i = 1; i < nb; i++) {
-		box_grow_box(&acc, &bins[i - 1].b);
-		n += bins[i - 1].n;
+		struct box bi = ref_box(&b[i - 1]);
+		box_grow_box(&acc, &bi);
+		n += nbin[i - 1];
 		cost[i] = !n || right_cost[i] < 0.0
 				  ? INFINITY
 				  : half_area(&acc, as) * blocks(n) + right_cost[i];
@@ -245,8 +301,9 @@ __attribute__((target("avx2"))) static inline double half_area_avx2(__m256d lo, 
 
 /* sweep with the growing boxes in registers (the portable one keeps them
  * in memory); the same costs bit for bit. */
-__attribute__((target("avx2"))) static void sweep_avx2(const struct bin *bins, int nb,
-						      double as, double cost[NBINS])
+__attribute__((target("avx2"))) static void sweep_avx2(const struct bref *b,
+						      const uint32_t *nbin, int nb, double as,
+						      double cost[NBINS])
 {
 	double right_cost[NBINS];
 	__m256d s = _mm256_set1_pd(as);
@@ -254,18 +311,18 @@ __attribute__((target("avx2"))) static void sweep_avx2(const struct bin *bins, i
 	__m256d lo = inf, hi = ninf;
 	size_t n = 0;
 	for (int i = nb - 1; i > 0; i--) {
-		lo = _mm256_min_pd(_mm256_load_pd(bins[i].b.lo), lo);
-		hi = _mm256_max_pd(_mm256_load_pd(bins[i].b.hi), hi);
-		n += bins[i].n;
+		lo = _mm256_min_pd(_mm256_cvtps_pd(_mm_load_ps(b[i].lo)), lo);
+		hi = _mm256_max_pd(_mm256_cvtps_pd(_mm_load_ps(b[i].hi)), hi);
+		n += nbin[i];
 		right_cost[i] = n ? half_area_avx2(lo, hi, s) * blocks(n) : -1.0;
 	}
 	lo = inf;
 	hi = ninf;
 	n = 0;
 	for (int i = 1; i < nb; i++) {
-		lo = _mm256_min_pd(_mm256_load_pd(bins[i - 1].b.lo), lo);
-		hi = _mm256_max_pd(_mm256_load_pd(bins[i - 1].b.hi), hi);
-		n += bins[i - 1].n;
+		lo = _mm256_min_pd(_mm256_cvtps_pd(_mm_load_ps(b[i - 1].lo)), lo);
+		hi = _mm256_max_pd(_mm256_cvtps_pd(_mm_load_ps(b[i - 1].hi)), hi);
+		n += nbin[i - 1];
 		cost[i] = !n || right_cost[i] < 0.0
 				  ? INFINITY
 				  : half_area_avx2(lo, hi, s) * blocks(n) + right_cost[i];
@@ -276,7 +333,7 @@ __attribute__((target("avx2"))) static void sweep_avx2(const struct bin *bins, i
 void sah_split(struct bref *refs, bool simd, const struct range *in, struct range *l,
 	       struct range *r)
 {
-	struct bin bins[3][NBINS];
+	struct bins bins;
 	int nb = bins_for(in->end - in->begin);
 	double scale[3];
 	bool use[3];
@@ -285,17 +342,14 @@ void sah_split(struct bref *refs, bool simd, const struct range *in, struct rang
 		/* the factor keeps the largest centroid inside the last bin */
 		scale[k] = nb * (1.0 - 0x1p-20) / ext;
 		use[k] = ext > 0.0 && isfinite(scale[k]) && in->depth < SAH_DEPTH_MAX;
-		for (int i = 0; i < nb; i++) {
-			bins[k][i].b = box_empty();
-			bins[k][i].n = 0;
-		}
 	}
+	bins_clear(&bins, nb);
 #ifdef BVH_BUILD_AVX2
 	if (simd)
-		bin_refs_avx2(refs, in, scale, use, nb, bins);
+		bin_refs_avx2(refs, in, scale, use, nb, &bins);
 	else
 #endif
-		bin_refs(refs, in, scale, use, nb, bins);
+		bin_refs(refs, in, scale, use, nb, &bins);
 
 	double ext = 0.0;
 	for (int k = 0; k < 3; k++)
@@ -310,10 +364,10 @@ void sah_split(struct bref *refs, bool simd, const struct range *in, struct rang
 		double costs[NBINS];
 #ifdef BVH_BUILD_AVX2
 		if (simd)
-			sweep_avx2(bins[k], nb, as, costs);
+			sweep_avx2(bins.b[k], bins.n[k], nb, as, costs);
 		else
 #endif
-			sweep(bins[k], nb, as, costs);
+			sweep(bins.b[k], bins.n[k], nb, as, costs);
 		for (int i = 1; i < nb; i++) {
 			double cost = costs[i];
 			if (cost < best_cost) {

@@ -23,10 +23,16 @@ struct box {
  * double: half the memory the binning and partition of double boxes
  * stream through (they were 35% of the dragon's build). The boxes of
  * ranges and nodes are unions of these, so they stay conservative; and a
- * node's box is rounded to float anyway (bvh.h). */
+ * node's box is rounded to float anyway (bvh.h). The alignment is the
+ * first member's alone: written on the declaration of both arrays it
+ * put hi 32 bytes after lo and made the reference 64 bytes, half of
+ * them padding. */
 struct bref {
-	_Alignas(32) float lo[4], hi[4];
+	_Alignas(32) float lo[4];
+	float hi[4];
 };
+
+_Static_assert(sizeof(struct bref) == 32, "a reference is one AVX register");
 
 static inline uint32_t ref_object(const struct bref *r)
 {
