@@ -7,6 +7,7 @@
 #include <string.h>
 #include <float.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <unistd.h>
 
 #include "accel/bvh.h"
@@ -295,23 +296,38 @@ static uint32_t build_node(struct builder *bd, const struct range *r)
 
 /* ---- the root's subtrees on threads of their own */
 
-/* Runs fn on each of the n items (elem bytes apart from items), the
- * first threads - 1 after the first on threads of their own, the rest
- * here (as is any whose thread cannot be had); returns when all are
- * done. Which thread runs an item never changes what it makes. */
+struct run_queue {
+	void *(*fn)(void *);
+	char *items;
+	size_t elem;
+	int n;
+	atomic_int next; /* the next item to take */
+};
+
+static void *run_queue_worker(void *arg)
+{
+	struct run_queue *q = arg;
+	for (int k; (k = atomic_fetch_add(&q->next, 1)) < q->n;)
+		q->fn(q->items + (size_t)k * q->elem);
+	return NULL;
+}
+
+/* Runs fn on each of the n items (elem bytes apart from items), on up
+ * to threads threads, this one among them, each taking the next item
+ * not yet taken (so that two threads share four subtrees of unequal
+ * sizes as they come); returns when all are done. Which thread runs an
+ * item never changes what it makes. */
 static void run_all(void *(*fn)(void *), void *items, size_t elem, int n, int threads)
 {
+	struct run_queue q = {fn, items, elem, n, 0};
 	pthread_t th[BVH_THREADS_MAX];
 	bool threaded[BVH_THREADS_MAX] = {false};
 	for (int k = 1; k < n && k < threads; k++)
-		threaded[k] = pthread_create(&th[k], NULL, fn, (char *)items + (size_t)k * elem) == 0;
-	fn(items);
-	for (int k = 1; k < n; k++) {
+		threaded[k] = pthread_create(&th[k], NULL, run_queue_worker, &q) == 0;
+	run_queue_worker(&q);
+	for (int k = 1; k < n && k < threads; k++)
 		if (threaded[k])
 			pthread_join(th[k], NULL);
-		else
-			fn((char *)items + (size_t)k * elem);
-	}
 }
 
 struct subtree {
@@ -340,6 +356,11 @@ static void *subtree_run(void *arg)
 	else
 		st->ref = build_node(&st->bd, &st->r);
 	return NULL;
+}
+
+static void *subtree_run_at(void *arg)
+{
+	return subtree_run(*(struct subtree **)arg);
 }
 
 /* The offsets of a part's arrays in b. */
@@ -478,8 +499,18 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 					    bd->threads, true};
 		st[k].r = c[k];
 	}
+	/* the biggest first, so that the threads finish together */
+	struct subtree *order[BVH_WIDTH];
+	for (int k = 0; k < n; k++) {
+		int at = k;
+		while (at > 0 && count(&order[at - 1]->r) < count(&st[k].r)) {
+			order[at] = order[at - 1];
+			at--;
+		}
+		order[at] = &st[k];
+	}
 	if (bd->ok)
-		run_all(subtree_run, st, sizeof *st, n, bd->threads);
+		run_all(subtree_run_at, order, sizeof *order, n, bd->threads);
 	if (bd->ok && !merge(bd, st, n))
 		bd->ok = false;
 	for (int k = 0; k < n; k++) {
