@@ -19,8 +19,18 @@
  * the fill of the references over the processors. */
 #define BVH_THREADS_MAX 16
 
+/* A leaf of triangles whose block is written once the whole tree's
+ * sizes are known (build_root_parallel): its references refs[begin ..
+ * begin + count), its kind, its block's index in its part. */
+struct leaf_job {
+	uint32_t begin, index;
+	uint8_t count;
+	bool exact;
+};
+
 /* One build (or one subtree of a parallel build): the shapes, the shared
- * reference array, the arrays it fills. */
+ * reference array, the arrays it fills. With defer, the triangle leaves
+ * are only counted and listed in jobs, their blocks written later. */
 struct builder {
 	const struct shape *shapes;
 	struct bref *refs;
@@ -28,6 +38,9 @@ struct builder {
 	struct bvh *bvh;
 	int threads; /* at most at once, 1 .. BVH_THREADS_MAX */
 	bool ok;
+	bool defer;
+	struct leaf_job *jobs;
+	size_t njobs, cap_jobs;
 };
 
 
@@ -115,6 +128,101 @@ static bool is_leaf(const struct builder *bd, const struct range *r)
 	return true;
 }
 
+/* The corners of the triangles of refs[begin .. end) (at most four),
+ * lane by lane as v[vertex][axis][lane], NaN in the lanes after, and who
+ * they are; true when every coordinate is a float exactly. The index rows
+ * of refs[end .. prefetch_end) are fetched meanwhile. */
+static bool leaf_corners(const struct shape *shapes, const struct bref *refs, size_t begin,
+			 size_t end, size_t prefetch_end, double v[3][3][BVH_WIDTH],
+			 uint32_t object[BVH_WIDTH], uint32_t prim[BVH_WIDTH])
+{
+	/* Leaves come depth first, over consecutive ranges of refs: the
+	 * index rows of the next few references' triangles are fetched now,
+	 * for the leaves after this one. The mesh's rows and vertices are in
+	 * file order, the references in space: these loads missed the cache
+	 * (three quarters of make_leaf's time, one after the other). */
+	for (size_t i = end; i < prefetch_end; i++) {
+		const struct shape *sh = &shapes[ref_object(&refs[i])];
+		if (shape_has_triangles(sh))
+			__builtin_prefetch(sh->w.mesh->tri[ref_prim(&refs[i])]);
+	}
+	bool exact = true;
+	struct vec3 p[BVH_WIDTH][3];
+	/* all four triangles' corners fetched before any is used, so that
+	 * their loads overlap */
+	for (int lane = 0; lane < BVH_WIDTH; lane++) {
+		size_t i = begin + (size_t)lane;
+		if (i >= end)
+			continue;
+		object[lane] = ref_object(&refs[i]);
+		prim[lane] = ref_prim(&refs[i]);
+		shape_triangle(&shapes[object[lane]], prim[lane], p[lane]);
+	}
+	for (int lane = 0; lane < BVH_WIDTH; lane++) {
+		size_t i = begin + (size_t)lane;
+		if (i >= end) {
+			for (int k = 0; k < 3; k++)
+				v[0][k][lane] = v[1][k][lane] = v[2][k][lane] = NAN;
+			object[lane] = prim[lane] = UINT32_MAX;
+			continue;
+		}
+		for (int k = 0; k < 3; k++) {
+			struct vec3 *pk = &p[lane][k];
+			v[k][0][lane] = pk->x;
+			v[k][1][lane] = pk->y;
+			v[k][2][lane] = pk->z;
+			for (int a = 0; a < 3; a++)
+				exact &= bvh_float_exact(v[k][a][lane]);
+		}
+	}
+	return exact;
+}
+
+static void store_block_float(struct bvh_tri4f *q, double v[3][3][BVH_WIDTH],
+			      const uint32_t object[BVH_WIDTH], const uint32_t prim[BVH_WIDTH])
+{
+	for (int k = 0; k < 3; k++)
+		for (int a = 0; a < 3; a++)
+			for (int lane = 0; lane < BVH_WIDTH; lane++)
+				q->v[k][a][lane] = (float)v[k][a][lane];
+	memcpy(q->object, object, sizeof q->object);
+	memcpy(q->prim, prim, sizeof q->prim);
+}
+
+static void store_block(struct bvh_tri4 *q, double v[3][3][BVH_WIDTH],
+			const uint32_t object[BVH_WIDTH], const uint32_t prim[BVH_WIDTH])
+{
+	memcpy(q->v, v, sizeof q->v);
+	memcpy(q->object, object, sizeof q->object);
+	memcpy(q->prim, prim, sizeof q->prim);
+}
+
+/* A leaf of triangles counted and listed, its block written later: its
+ * kind from the references' marks, which say what leaf_corners will. */
+static uint32_t defer_leaf(struct builder *bd, const struct range *r)
+{
+	bool exact = true;
+	for (size_t i = r->begin; i < r->end; i++)
+		exact &= ref_exact(&bd->refs[i]);
+	if (bd->njobs == bd->cap_jobs) {
+		size_t nc = bd->cap_jobs * 2 + 1024;
+		void *p = realloc(bd->jobs, nc * sizeof *bd->jobs);
+		if (!p) {
+			bd->ok = false;
+			return 0;
+		}
+		bd->jobs = p;
+		bd->cap_jobs = nc;
+	}
+	struct bvh *b = bd->bvh;
+	uint32_t index = (uint32_t)(exact ? b->ntris4f++ : b->ntris4++);
+	bd->jobs[bd->njobs++] = (struct leaf_job){.begin = (uint32_t)r->begin,
+						  .index = index,
+						  .count = (uint8_t)count(r),
+						  .exact = exact};
+	return BVH_LEAF | (exact ? BVH_FLOAT : 0) | index;
+}
+
 static uint32_t make_leaf(struct builder *bd, const struct range *r)
 {
 	struct bvh *b = bd->bvh;
@@ -141,71 +249,27 @@ static uint32_t make_leaf(struct builder *bd, const struct range *r)
 		return BVH_LEAF | BVH_GENERIC | (uint32_t)first << 2 |
 		       (uint32_t)(count(r) - 1);
 	}
-	/* Leaves come depth first, over consecutive ranges of refs: the
-	 * index rows of the next few references' triangles are fetched now,
-	 * for the leaves after this one. The mesh's rows and vertices are in
-	 * file order, the references in space: these loads missed the cache
-	 * (three quarters of make_leaf's time, one after the other). */
-	for (size_t i = r->end; i < r->end + 2 * BVH_WIDTH && i < bd->end; i++) {
-		const struct shape *sh = &shapes[ref_object(&bd->refs[i])];
-		if (shape_has_triangles(sh))
-			__builtin_prefetch(sh->w.mesh->tri[ref_prim(&bd->refs[i])]);
-	}
+	if (bd->defer && count(r) > 0)
+		return defer_leaf(bd, r);
 	/* the block in double first; kept in float when that is exact */
 	double v[3][3][BVH_WIDTH];
 	uint32_t object[BVH_WIDTH], prim[BVH_WIDTH];
-	bool exact = true;
-	struct vec3 p[BVH_WIDTH][3];
-	/* all four triangles' corners fetched before any is used, so that
-	 * their loads overlap */
-	for (int lane = 0; lane < BVH_WIDTH; lane++) {
-		size_t i = r->begin + (size_t)lane;
-		if (i >= r->end)
-			continue;
-		object[lane] = ref_object(&bd->refs[i]);
-		prim[lane] = ref_prim(&bd->refs[i]);
-		shape_triangle(&shapes[object[lane]], prim[lane], p[lane]);
-	}
-	for (int lane = 0; lane < BVH_WIDTH; lane++) {
-		size_t i = r->begin + (size_t)lane;
-		if (i >= r->end) {
-			for (int k = 0; k < 3; k++)
-				v[0][k][lane] = v[1][k][lane] = v[2][k][lane] = NAN;
-			object[lane] = prim[lane] = UINT32_MAX;
-			continue;
-		}
-		for (int k = 0; k < 3; k++) {
-			struct vec3 *pk = &p[lane][k];
-			v[k][0][lane] = pk->x;
-			v[k][1][lane] = pk->y;
-			v[k][2][lane] = pk->z;
-			for (int a = 0; a < 3; a++)
-				exact &= bvh_float_exact(v[k][a][lane]);
-		}
-	}
+	size_t ahead = r->end + 2 * BVH_WIDTH < bd->end ? r->end + 2 * BVH_WIDTH : bd->end;
+	bool exact = leaf_corners(shapes, bd->refs, r->begin, r->end, ahead, v, object, prim);
 	if (exact) {
 		if (!grow_aligned((void **)&b->trisf, &b->cap_tris4f, b->ntris4f,
 				  sizeof *b->trisf)) {
 			bd->ok = false;
 			return 0;
 		}
-		struct bvh_tri4f *q = &b->trisf[b->ntris4f];
-		for (int k = 0; k < 3; k++)
-			for (int a = 0; a < 3; a++)
-				for (int lane = 0; lane < BVH_WIDTH; lane++)
-					q->v[k][a][lane] = (float)v[k][a][lane];
-		memcpy(q->object, object, sizeof object);
-		memcpy(q->prim, prim, sizeof prim);
+		store_block_float(&b->trisf[b->ntris4f], v, object, prim);
 		return BVH_LEAF | BVH_FLOAT | (uint32_t)b->ntris4f++;
 	}
 	if (!grow_aligned((void **)&b->tris, &b->cap_tris4, b->ntris4, sizeof *b->tris)) {
 		bd->ok = false;
 		return 0;
 	}
-	struct bvh_tri4 *q = &b->tris[b->ntris4];
-	memcpy(q->v, v, sizeof v);
-	memcpy(q->object, object, sizeof object);
-	memcpy(q->prim, prim, sizeof prim);
+	store_block(&b->tris[b->ntris4], v, object, prim);
 	return BVH_LEAF | (uint32_t)b->ntris4++;
 }
 
@@ -331,7 +395,7 @@ static void run_all(void *(*fn)(void *), void *items, size_t elem, int n, int th
 }
 
 struct subtree {
-	struct builder bd; /* its own node and leaf arrays (bd.bvh) */
+	struct builder bd; /* its own node array and leaf list (bd.bvh) */
 	struct bvh part;
 	struct range r;
 	uint32_t ref;
@@ -349,9 +413,11 @@ static void *subtree_run(void *arg)
 	if (!st->used)
 		return NULL;
 	struct bvh *p = &st->part;
-	size_t n = count(&st->r);
-	presize(p, n, n);
-	if (!p->tris || !p->trisf || !p->nodes)
+	/* the nodes alone: the blocks are written straight into the whole
+	 * tree's arrays (merge_run) */
+	p->cap_nodes = count(&st->r) / 6 + 1;
+	p->nodes = big_alloc(p->cap_nodes * sizeof *p->nodes);
+	if (!p->nodes)
 		st->bd.ok = false;
 	else
 		st->ref = build_node(&st->bd, &st->r);
@@ -381,8 +447,11 @@ static uint32_t relocate(uint32_t ref, const struct offsets *o)
 }
 
 
-/* Copies one part into the whole tree at its offsets, its references
- * moved; the parts' copies run side by side. */
+/* Copies one part's nodes into the whole tree at its offsets, its
+ * references moved, and writes its listed leaves' blocks in their places
+ * there: each block is written once, into the memory it stays in (the
+ * copy of blocks built apart, and the fresh pages it took, were a fifth
+ * of the dragon's build). The parts run side by side. */
 static void *merge_run(void *arg)
 {
 	struct subtree *st = arg;
@@ -391,11 +460,23 @@ static void *merge_run(void *arg)
 	const struct bvh *p = &st->part;
 	struct bvh *b = st->into;
 	struct offsets o = {st->node_off, st->tri_off, st->trif_off, st->prim_off};
+	const struct builder *bd = &st->bd;
+	for (size_t j = 0; j < bd->njobs; j++) {
+		const struct leaf_job *job = &bd->jobs[j];
+		/* the rows of the next two leaves' triangles fetched ahead */
+		size_t ahead = j + 2 < bd->njobs ? j + 2 : bd->njobs - 1;
+		size_t end = job->begin + (size_t)job->count;
+		size_t ahead_end = bd->jobs[ahead].begin + (size_t)bd->jobs[ahead].count;
+		double v[3][3][BVH_WIDTH];
+		uint32_t object[BVH_WIDTH], prim[BVH_WIDTH];
+		leaf_corners(bd->shapes, bd->refs, job->begin, end, ahead_end > end ? ahead_end : end,
+			     v, object, prim);
+		if (job->exact)
+			store_block_float(&b->trisf[o.trif + job->index], v, object, prim);
+		else
+			store_block(&b->tris[o.tri + job->index], v, object, prim);
+	}
 	memcpy(b->nodes + o.node, p->nodes, p->nnodes * sizeof *p->nodes);
-	if (p->ntris4)
-		memcpy(b->tris + o.tri, p->tris, p->ntris4 * sizeof *p->tris);
-	if (p->ntris4f)
-		memcpy(b->trisf + o.trif, p->trisf, p->ntris4f * sizeof *p->trisf);
 	if (p->nprims)
 		memcpy(b->prims + o.prim, p->prims, p->nprims * sizeof *p->prims);
 	for (size_t i = o.node; i < o.node + p->nnodes; i++)
@@ -495,8 +576,13 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 		}
 		st[k].used = true;
 		st[k].part.simd = b->simd;
-		st[k].bd = (struct builder){bd->shapes, bd->refs, c[k].end, &st[k].part,
-					    bd->threads, true};
+		st[k].bd = (struct builder){.shapes = bd->shapes,
+					    .refs = bd->refs,
+					    .end = c[k].end,
+					    .bvh = &st[k].part,
+					    .threads = bd->threads,
+					    .ok = true,
+					    .defer = true};
 		st[k].r = c[k];
 	}
 	/* the biggest first, so that the threads finish together */
@@ -518,6 +604,7 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 		free(st[k].part.tris);
 		free(st[k].part.trisf);
 		free(st[k].part.prims);
+		free(st[k].bd.jobs);
 	}
 }
 
@@ -537,6 +624,19 @@ struct fill {
 	struct box box, cbox;
 };
 
+/* Are the nine coordinates of triangle prim floats exactly? What
+ * leaf_corners finds of each triangle of a leaf. */
+static bool triangle_exact(const struct shape *sh, uint32_t prim)
+{
+	struct vec3 p[3];
+	shape_triangle(sh, prim, p);
+	bool exact = true;
+	for (int k = 0; k < 3; k++)
+		exact &= bvh_float_exact(p[k].x) & bvh_float_exact(p[k].y) &
+			 bvh_float_exact(p[k].z);
+	return exact;
+}
+
 static void *fill_run(void *arg)
 {
 	struct fill *f = arg;
@@ -547,11 +647,14 @@ static void *fill_run(void *arg)
 	double c[3];
 	for (size_t at = f->begin; at < f->end; i++, first = at) {
 		size_t k = shape_prim_count(&f->shapes[i]);
+		bool tri = shape_has_triangles(&f->shapes[i]);
 		for (size_t p = at - first; p < k && at < f->end; p++) {
 			struct bref *r = &f->refs[at++];
 			double lo[3], hi[3];
 			shape_prim_bounds(&f->shapes[i], (uint32_t)p, lo, hi);
 			ref_set(r, lo, hi, (uint32_t)i, (uint32_t)p);
+			if (tri && triangle_exact(&f->shapes[i], (uint32_t)p))
+				ref_mark_exact(r);
 			struct box b = ref_box(r);
 			centroid(&b, c);
 			box_grow_box(&f->box, &b);
@@ -588,7 +691,7 @@ struct bvh *bvh_build_threads(const struct shape *shapes, size_t nshapes, int th
 {
 	struct bvh *b = calloc(1, sizeof *b);
 	threads = threads < 1 ? 1 : threads > BVH_THREADS_MAX ? BVH_THREADS_MAX : threads;
-	struct builder bd = {shapes, NULL, 0, b, threads, true};
+	struct builder bd = {.shapes = shapes, .bvh = b, .threads = threads, .ok = true};
 	if (!b)
 		goto nomem;
 	const char *no_simd = getenv("SEWERRT_NO_SIMD");

@@ -41,11 +41,32 @@ static inline uint32_t ref_object(const struct bref *r)
 	return u;
 }
 
+/* Bit 31 of the prim lane: a triangle whose nine coordinates are all
+ * floats exactly (bvh_float_exact), so that a leaf's kind of block is
+ * known before its vertices are read again. It only turns the lane's
+ * small float negative, still not NaN. */
+#define REF_EXACT 0x80000000u
+
 static inline uint32_t ref_prim(const struct bref *r)
 {
 	uint32_t u;
 	memcpy(&u, &r->hi[3], sizeof u);
-	return u;
+	return u & ~REF_EXACT;
+}
+
+static inline bool ref_exact(const struct bref *r)
+{
+	uint32_t u;
+	memcpy(&u, &r->hi[3], sizeof u);
+	return u & REF_EXACT;
+}
+
+static inline void ref_mark_exact(struct bref *r)
+{
+	uint32_t u;
+	memcpy(&u, &r->hi[3], sizeof u);
+	u |= REF_EXACT;
+	memcpy(&r->hi[3], &u, sizeof u);
 }
 
 /* The float next to a finite f towards -inf (f > -FLT_MAX) or +inf
