@@ -19,14 +19,13 @@
  * the fill of the references over the processors. */
 #define BVH_THREADS_MAX 16
 
-/* A leaf of triangles whose block is written once the whole tree's
- * sizes are known (build_root_parallel): its references refs[begin ..
- * begin + count), its kind, its block's index in its part. */
-struct leaf_job {
-	uint32_t begin, index;
-	uint8_t count;
-	bool exact;
-};
+/* The triangle leaves of a subtree whose blocks are written once the
+ * whole tree's sizes are known (build_root_parallel), in the order they
+ * were made, so that the kind says which block of its part's is next: a
+ * word each, the first reference (below 2^28) times 16, the count and
+ * the kind. */
+#define JOB_COUNT 7u /* the references, 1 .. BVH_LEAF_MAX */
+#define JOB_EXACT 8u /* a float block (else double) */
 
 /* One build (or one subtree of a parallel build): the shapes, the shared
  * reference array, the arrays it fills. With defer, the triangle leaves
@@ -39,8 +38,8 @@ struct builder {
 	int threads; /* at most at once, 1 .. BVH_THREADS_MAX */
 	bool ok;
 	bool defer;
-	struct leaf_job *jobs;
-	size_t njobs, cap_jobs;
+	uint32_t *jobs; /* room for one a reference */
+	size_t njobs;
 };
 
 
@@ -204,22 +203,10 @@ static uint32_t defer_leaf(struct builder *bd, const struct range *r)
 	bool exact = true;
 	for (size_t i = r->begin; i < r->end; i++)
 		exact &= ref_exact(&bd->refs[i]);
-	if (bd->njobs == bd->cap_jobs) {
-		size_t nc = bd->cap_jobs * 2 + 1024;
-		void *p = realloc(bd->jobs, nc * sizeof *bd->jobs);
-		if (!p) {
-			bd->ok = false;
-			return 0;
-		}
-		bd->jobs = p;
-		bd->cap_jobs = nc;
-	}
 	struct bvh *b = bd->bvh;
 	uint32_t index = (uint32_t)(exact ? b->ntris4f++ : b->ntris4++);
-	bd->jobs[bd->njobs++] = (struct leaf_job){.begin = (uint32_t)r->begin,
-						  .index = index,
-						  .count = (uint8_t)count(r),
-						  .exact = exact};
+	bd->jobs[bd->njobs++] =
+		(uint32_t)r->begin << 4 | (uint32_t)count(r) | (exact ? JOB_EXACT : 0);
 	return BVH_LEAF | (exact ? BVH_FLOAT : 0) | index;
 }
 
@@ -417,7 +404,9 @@ static void *subtree_run(void *arg)
 	 * tree's arrays (merge_run) */
 	p->cap_nodes = count(&st->r) / 6 + 1;
 	p->nodes = big_alloc(p->cap_nodes * sizeof *p->nodes);
-	if (!p->nodes)
+	/* a leaf has a reference at least */
+	st->bd.jobs = malloc(count(&st->r) * sizeof *st->bd.jobs);
+	if (!p->nodes || !st->bd.jobs)
 		st->bd.ok = false;
 	else
 		st->ref = build_node(&st->bd, &st->r);
@@ -461,20 +450,20 @@ static void *merge_run(void *arg)
 	struct bvh *b = st->into;
 	struct offsets o = {st->node_off, st->tri_off, st->trif_off, st->prim_off};
 	const struct builder *bd = &st->bd;
+	size_t trif = o.trif, tri = o.tri;
 	for (size_t j = 0; j < bd->njobs; j++) {
-		const struct leaf_job *job = &bd->jobs[j];
-		/* the rows of the next two leaves' triangles fetched ahead */
-		size_t ahead = j + 2 < bd->njobs ? j + 2 : bd->njobs - 1;
-		size_t end = job->begin + (size_t)job->count;
-		size_t ahead_end = bd->jobs[ahead].begin + (size_t)bd->jobs[ahead].count;
+		uint32_t job = bd->jobs[j];
+		size_t at = job >> 4, end = at + (job & JOB_COUNT);
+		/* as make_leaf: the rows of the next eight references fetched
+		 * ahead */
+		size_t ahead = end + 2 * BVH_WIDTH < bd->end ? end + 2 * BVH_WIDTH : bd->end;
 		double v[3][3][BVH_WIDTH];
 		uint32_t object[BVH_WIDTH], prim[BVH_WIDTH];
-		leaf_corners(bd->shapes, bd->refs, job->begin, end, ahead_end > end ? ahead_end : end,
-			     v, object, prim);
-		if (job->exact)
-			store_block_float(&b->trisf[o.trif + job->index], v, object, prim);
+		leaf_corners(bd->shapes, bd->refs, at, end, ahead, v, object, prim);
+		if (job & JOB_EXACT)
+			store_block_float(&b->trisf[trif++], v, object, prim);
 		else
-			store_block(&b->tris[o.tri + job->index], v, object, prim);
+			store_block(&b->tris[tri++], v, object, prim);
 	}
 	memcpy(b->nodes + o.node, p->nodes, p->nnodes * sizeof *p->nodes);
 	if (p->nprims)
