@@ -33,6 +33,7 @@
 struct builder {
 	const struct shape *shapes;
 	struct bref *refs;
+	uint32_t *codes; /* sah_split's scratch, one a reference */
 	size_t end; /* the end of this build's share of refs */
 	struct bvh *bvh;
 	int threads; /* at most at once, 1 .. BVH_THREADS_MAX */
@@ -318,7 +319,7 @@ static int split_children(struct builder *bd, const struct range *r,
 		if (best < 0)
 			break;
 		struct range l, rr;
-		sah_split(bd->refs, bd->bvh->simd, &c[best], &l, &rr);
+		sah_split(bd->refs, bd->codes + c[best].begin, bd->bvh->simd, &c[best], &l, &rr);
 		c[best] = l;
 		c[n++] = rr;
 	}
@@ -528,7 +529,8 @@ static void *half_run(void *arg)
 	h->n = 1;
 	h->c[0] = h->r;
 	if (!is_leaf(h->bd, &h->r)) {
-		sah_split(h->bd->refs, h->bd->bvh->simd, &h->r, &h->c[0], &h->c[1]);
+		sah_split(h->bd->refs, h->bd->codes + h->r.begin, h->bd->bvh->simd, &h->r,
+			  &h->c[0], &h->c[1]);
 		h->n = 2;
 	}
 	return NULL;
@@ -543,7 +545,7 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 {
 	struct bvh *b = bd->bvh;
 	struct half h[2] = {{.bd = bd}, {.bd = bd}};
-	sah_split(bd->refs, b->simd, all, &h[0].r, &h[1].r);
+	sah_split(bd->refs, bd->codes + all->begin, b->simd, all, &h[0].r, &h[1].r);
 	run_all(half_run, h, sizeof *h, 2, bd->threads);
 	struct range c[BVH_WIDTH];
 	int n = 0;
@@ -567,6 +569,7 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 		st[k].part.simd = b->simd;
 		st[k].bd = (struct builder){.shapes = bd->shapes,
 					    .refs = bd->refs,
+					    .codes = bd->codes,
 					    .end = c[k].end,
 					    .bvh = &st[k].part,
 					    .threads = bd->threads,
@@ -704,7 +707,8 @@ struct bvh *bvh_build_threads(const struct shape *shapes, size_t nshapes, int th
 	if (n == 0)
 		return b;
 	bd.refs = big_alloc(n * sizeof *bd.refs);
-	if (!bd.refs)
+	bd.codes = big_alloc(n * sizeof *bd.codes);
+	if (!bd.refs || !bd.codes)
 		goto nomem;
 	bool parallel = n >= PARALLEL_MIN;
 	/* the root alone here when the subtrees come in parts */
@@ -743,9 +747,11 @@ struct bvh *bvh_build_threads(const struct shape *shapes, size_t nshapes, int th
 	if (!bd.ok || !fit(b))
 		goto nomem;
 	free(bd.refs);
+	free(bd.codes);
 	return b;
 nomem:
 	free(bd.refs);
+	free(bd.codes);
 	bvh_destroy(b);
 	error_fail(err, SRT_ERR_NOMEM, "out of memory building the BVH");
 	return NULL;

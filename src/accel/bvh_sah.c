@@ -34,63 +34,53 @@ static size_t bin_of(double c, double lo, double scale, int nb)
 	return (size_t)f;
 }
 
-/* Moves the primitives of in with bin < split along axis to the front,
- * or halves in by index when axis < 0; fills both sides' bounds. */
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
 #include <immintrin.h>
 #define BVH_BUILD_AVX2 1
 
-/* partition with the bounds kept in registers, four lanes at a time: the
- * same sides and the same bounds (min and max are exact; the centroid is
- * the same 0.5 lo + 0.5 hi). */
+/* partition along an axis without a branch on the side: every step
+ * stores both the reference at i and the one at j - 1, the swap or not
+ * chosen by a mask, so that the order is the portable partition's (a
+ * right-hand reference at i is swapped with the one at j - 1, which is
+ * looked at next) but no side is guessed (the guesses failed about one
+ * time in two: a fifth of the dragon's build). The side is the bin the
+ * binning stored for the reference's position in the range before any
+ * move (codes, a byte an axis): the reference at i is the one first at
+ * i after a left one, and after a right one the one first at j (the
+ * swapped-in one: the slots between i and j hold their first
+ * references). The centroid bounds are gathered here (by min and max,
+ * exactly those of the portable code); the boxes come from the bins. */
 __attribute__((target("avx2"))) static void
-partition_avx2(struct bref *refs, const struct range *in, int axis, size_t split, double lo,
-	       double scale, int nb, struct range *l, struct range *r)
+partition_avx2(struct bref *refs, const uint32_t *codes, const struct range *in, int axis,
+	       size_t split, struct range *l, struct range *r)
 {
-	size_t mid = in->begin + (in->end - in->begin) / 2;
+	const uint8_t *side = (const uint8_t *)codes + axis;
 	size_t i = in->begin, j = in->end;
+	size_t after_right = 0; /* all ones after a right-hand reference */
 	__m256d half = _mm256_set1_pd(0.5);
 	__m256d inf = _mm256_set1_pd(INFINITY), ninf = _mm256_set1_pd(-INFINITY);
-	__m256d llo = inf, lhi = ninf, lclo = inf, lchi = ninf;
-	__m256d rlo = inf, rhi = ninf, rclo = inf, rchi = ninf;
-	/* bin_of(c) < split, for split in 1 .. nb - 1, is !(f >= split) for
-	 * f = (c - lo) scale: f NaN or <= 0 is bin 0, and else the bin is
-	 * below split exactly when f is (the clamp to nb - 1 is at or above
-	 * split). The centroid's lane axis is bin_of's centroid, f its f. */
-	__m256d vlo = _mm256_set1_pd(lo), vsc = _mm256_set1_pd(scale);
-	__m256d vsplit = _mm256_set1_pd((double)split);
-	(void)nb;
+	__m256d lclo = inf, lchi = ninf, rclo = inf, rchi = ninf;
 	while (i < j) {
-		__m256d blo = _mm256_cvtps_pd(_mm_load_ps(refs[i].lo)),
-			bhi = _mm256_cvtps_pd(_mm_load_ps(refs[i].hi));
-		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, blo), _mm256_mul_pd(half, bhi));
-		__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, vlo), vsc);
-		bool left = axis >= 0 ? !(_mm256_movemask_pd(_mm256_cmp_pd(f, vsplit, _CMP_GE_OQ)) >>
-					  axis & 1)
-				      : i < mid;
-		if (left) {
-			llo = _mm256_min_pd(blo, llo);
-			lhi = _mm256_max_pd(bhi, lhi);
-			lclo = _mm256_min_pd(c, lclo);
-			lchi = _mm256_max_pd(c, lchi);
-			i++;
-		} else {
-			j--;
-			struct bref t = refs[i];
-			refs[i] = refs[j];
-			refs[j] = t;
-			rlo = _mm256_min_pd(blo, rlo);
-			rhi = _mm256_max_pd(bhi, rhi);
-			rclo = _mm256_min_pd(c, rclo);
-			rchi = _mm256_max_pd(c, rchi);
-		}
+		size_t first = (j & after_right) | (i & ~after_right);
+		size_t right = side[4 * (first - in->begin)] >= split;
+		__m256 a = _mm256_load_ps(refs[i].lo), b = _mm256_load_ps(refs[j - 1].lo);
+		__m256 m = _mm256_castsi256_ps(_mm256_set1_epi32(-(int)right));
+		_mm256_store_ps(refs[j - 1].lo, _mm256_blendv_ps(b, a, m));
+		_mm256_store_ps(refs[i].lo, _mm256_blendv_ps(a, b, m));
+		__m256d lo = _mm256_cvtps_pd(_mm256_castps256_ps128(a)),
+			hi = _mm256_cvtps_pd(_mm256_extractf128_ps(a, 1));
+		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, lo), _mm256_mul_pd(half, hi));
+		__m256d md = _mm256_castsi256_pd(_mm256_set1_epi64x(-(long long)right));
+		lclo = _mm256_min_pd(_mm256_blendv_pd(c, inf, md), lclo);
+		lchi = _mm256_max_pd(_mm256_blendv_pd(c, ninf, md), lchi);
+		rclo = _mm256_min_pd(_mm256_blendv_pd(inf, c, md), rclo);
+		rchi = _mm256_max_pd(_mm256_blendv_pd(ninf, c, md), rchi);
+		i += 1 - right;
+		j -= right;
+		after_right = -right;
 	}
-	_mm256_store_pd(l->box.lo, llo);
-	_mm256_store_pd(l->box.hi, lhi);
 	_mm256_store_pd(l->cbox.lo, lclo);
 	_mm256_store_pd(l->cbox.hi, lchi);
-	_mm256_store_pd(r->box.lo, rlo);
-	_mm256_store_pd(r->box.hi, rhi);
 	_mm256_store_pd(r->cbox.lo, rclo);
 	_mm256_store_pd(r->cbox.hi, rchi);
 	l->begin = in->begin;
@@ -100,16 +90,11 @@ partition_avx2(struct bref *refs, const struct range *in, int axis, size_t split
 }
 #endif
 
-static void partition(struct bref *refs, bool simd, const struct range *in, int axis,
-		      size_t split, double lo, double scale, int nb, struct range *l,
-		      struct range *r)
+/* Moves the primitives of in with bin < split along axis to the front,
+ * or halves in by index when axis < 0; fills both sides' bounds. */
+static void partition(struct bref *refs, const struct range *in, int axis, size_t split,
+		      double lo, double scale, int nb, struct range *l, struct range *r)
 {
-#ifdef BVH_BUILD_AVX2
-	if (simd) {
-		partition_avx2(refs, in, axis, split, lo, scale, nb, l, r);
-		return;
-	}
-#endif
 	size_t mid = in->begin + (in->end - in->begin) / 2;
 	size_t i = in->begin, j = in->end;
 	l->box = r->box = l->cbox = r->cbox = box_empty();
@@ -190,7 +175,8 @@ static void bin_refs(const struct bref *refs, const struct range *in, const doub
  * the second operand), then its float box merged into those bins, lo by
  * min and hi by max in one register. */
 __attribute__((target("avx2"))) static inline void
-bin_one_avx2(const struct bref *r, __m256d cmin, __m256d sc, __m256d top, struct bins *bins)
+bin_one_avx2(const struct bref *r, __m256d cmin, __m256d sc, __m256d top, struct bins *bins,
+	     uint32_t *code)
 {
 	__m256d half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd();
 	__m256 box = _mm256_load_ps(r->lo);
@@ -200,6 +186,10 @@ bin_one_avx2(const struct bref *r, __m256d cmin, __m256d sc, __m256d top, struct
 	__m256d f = _mm256_mul_pd(_mm256_sub_pd(c, cmin), sc);
 	f = _mm256_min_pd(_mm256_max_pd(f, zero), top);
 	__m128i idx = _mm256_cvttpd_epi32(f);
+	/* the three bins (below 32) as bytes, for partition_avx2 */
+	*code = (uint32_t)_mm_cvtsi128_si32(
+		_mm_shuffle_epi8(idx, _mm_setr_epi8(0, 4, 8, 12, -1, -1, -1, -1, -1, -1, -1, -1,
+						    -1, -1, -1, -1)));
 	int i0 = _mm_cvtsi128_si32(idx), i1 = _mm_extract_epi32(idx, 1),
 	    i2 = _mm_extract_epi32(idx, 2);
 	float *b0 = bins->b[0][i0].lo, *b1 = bins->b[1][i1].lo, *b2 = bins->b[2][i2].lo;
@@ -220,12 +210,12 @@ bin_one_avx2(const struct bref *r, __m256d cmin, __m256d sc, __m256d top, struct
 /* bin_refs with the box corners and centroids four lanes at a time; the
  * same bins come out (min and max are exact and do not depend on the
  * order, the bin index is computed by the same operations and clamped as
- * bin_of does). */
+ * bin_of does). Each reference's bins go to codes[i - in->begin]. */
 __attribute__((target("avx2"))) static void bin_refs_avx2(const struct bref *refs,
 							 const struct range *in,
 							 const double scale[3],
 							 const bool use[3], int nb,
-							 struct bins *bins)
+							 struct bins *bins, uint32_t *codes)
 {
 	__m256d cmin = _mm256_loadu_pd(in->cbox.lo);
 	__m256d sc = _mm256_setr_pd(use[0] ? scale[0] : 0.0, use[1] ? scale[1] : 0.0,
@@ -238,8 +228,9 @@ __attribute__((target("avx2"))) static void bin_refs_avx2(const struct bref *ref
 		struct bins other;
 		bins_clear(&other, nb);
 		for (; i + 1 < in->end; i += 2) {
-			bin_one_avx2(&refs[i], cmin, sc, top, bins);
-			bin_one_avx2(&refs[i + 1], cmin, sc, top, &other);
+			bin_one_avx2(&refs[i], cmin, sc, top, bins, &codes[i - in->begin]);
+			bin_one_avx2(&refs[i + 1], cmin, sc, top, &other,
+				     &codes[i + 1 - in->begin]);
 		}
 		for (int k = 0; k < 3; k++)
 			for (int j = 0; j < nb; j++) {
@@ -251,7 +242,7 @@ __attribute__((target("avx2"))) static void bin_refs_avx2(const struct bref *ref
 			}
 	}
 	for (; i < in->end; i++)
-		bin_one_avx2(&refs[i], cmin, sc, top, bins);
+		bin_one_avx2(&refs[i], cmin, sc, top, bins, &codes[i - in->begin]);
 }
 #endif
 
@@ -330,8 +321,20 @@ __attribute__((target("avx2"))) static void sweep_avx2(const struct bref *b,
 }
 #endif
 
-void sah_split(struct bref *refs, bool simd, const struct range *in, struct range *l,
-	       struct range *r)
+/* The union of bins b[from .. to) in double (exact: the unions of
+ * floats widened). */
+static struct box bins_union(const struct bref *b, int from, int to)
+{
+	struct box u = box_empty();
+	for (int i = from; i < to; i++) {
+		struct box bi = ref_box(&b[i]);
+		box_grow_box(&u, &bi);
+	}
+	return u;
+}
+
+void sah_split(struct bref *refs, uint32_t *codes, bool simd, const struct range *in,
+	       struct range *l, struct range *r)
 {
 	struct bins bins;
 	int nb = bins_for(in->end - in->begin);
@@ -346,7 +349,7 @@ void sah_split(struct bref *refs, bool simd, const struct range *in, struct rang
 	bins_clear(&bins, nb);
 #ifdef BVH_BUILD_AVX2
 	if (simd)
-		bin_refs_avx2(refs, in, scale, use, nb, &bins);
+		bin_refs_avx2(refs, in, scale, use, nb, &bins, codes);
 	else
 #endif
 		bin_refs(refs, in, scale, use, nb, &bins);
@@ -377,10 +380,21 @@ void sah_split(struct bref *refs, bool simd, const struct range *in, struct rang
 			}
 		}
 	}
-	if (best_axis < 0) /* centroids all equal, or too deep: halve */
-		partition(refs, simd, in, -1, 0, 0.0, 0.0, nb, l, r);
-	else
-		partition(refs, simd, in, best_axis, best_split, in->cbox.lo[best_axis],
-			  scale[best_axis], nb, l, r);
+	if (best_axis < 0) { /* centroids all equal, or too deep: halve */
+		partition(refs, in, -1, 0, 0.0, 0.0, nb, l, r);
+		return;
+	}
+#ifdef BVH_BUILD_AVX2
+	if (simd) {
+		/* the sides' boxes are the unions of their bins' (the same
+		 * references, min and max exact) */
+		l->box = bins_union(bins.b[best_axis], 0, (int)best_split);
+		r->box = bins_union(bins.b[best_axis], (int)best_split, nb);
+		partition_avx2(refs, codes, in, best_axis, best_split, l, r);
+		return;
+	}
+#endif
+	partition(refs, in, best_axis, best_split, in->cbox.lo[best_axis], scale[best_axis], nb,
+		  l, r);
 }
 

@@ -180,8 +180,10 @@ static inline double half_area(const struct box *b, double s)
 
 /* Splits in (more than one primitive) into two non-empty ranges l and r,
  * reordering refs[in->begin .. in->end); simd picks the AVX2 binning and
- * partition, which give the same split as the portable code. */
-void sah_split(struct bref *refs, bool simd, const struct range *in, struct range *l,
-	       struct range *r);
+ * partition, which give the same split as the portable code, and use
+ * codes[0 .. in->end - in->begin) as scratch (the bins of each
+ * reference). */
+void sah_split(struct bref *refs, uint32_t *codes, bool simd, const struct range *in,
+	       struct range *l, struct range *r);
 
 #endif
