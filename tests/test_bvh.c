@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "accel/bvh.h"
+#include "accel/bvh_sah.h"
 #include "render/query.h"
 #include "geometry/triangle.h"
 #include "geometry/triangle_wt.h"
@@ -889,6 +890,61 @@ static void build_same_for_any_threads(void)
 }
 
 
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+/* float_down_avx2 and float_up_avx2 (the vector fill of the references)
+ * on four lanes, against float_down and float_up lane by lane; true when
+ * all agree bit for bit. */
+__attribute__((target("avx2"))) static bool rounding_lanes_agree(const double x[4])
+{
+	float down[4], up[4];
+	_mm_storeu_ps(down, float_down_avx2(_mm256_loadu_pd(x)));
+	_mm_storeu_ps(up, float_up_avx2(_mm256_loadu_pd(x)));
+	bool same = true;
+	for (int k = 0; k < 4; k++) {
+		float d = float_down(x[k]), u = float_up(x[k]);
+		same &= !memcmp(&d, &down[k], sizeof d) && !memcmp(&u, &up[k], sizeof u);
+	}
+	return same;
+}
+
+/* The vector rounding outwards to float gives float_down's and float_up's
+ * bits: at the edges of float's range, its subnormals, zeros of both
+ * signs, infinities, NaN, and on random doubles of every magnitude and on
+ * floats and their neighbours. */
+static void vector_rounding_outwards(void)
+{
+	if (!bvh_simd_available()) {
+		printf("  skip: no AVX2 on this machine (the portable fill ran everywhere)\n");
+		return;
+	}
+	const double edge[] = {0.0, -0.0, 1.0, -1.0, 0.1, -0.1, 1.0 + 0x1p-30, -1.0 - 0x1p-30,
+			       FLT_MAX, -FLT_MAX, (double)FLT_MAX * (1.0 + 0x1p-30),
+			       -(double)FLT_MAX * (1.0 + 0x1p-30), (double)FLT_MAX * 2,
+			       -(double)FLT_MAX * 2, 0x1p-149, -0x1p-149, 0x1p-150, -0x1p-150,
+			       0x1p-160, -0x1p-160, DBL_TRUE_MIN, -DBL_TRUE_MIN, FLT_MIN,
+			       -FLT_MIN, 0x1p-126 * (1.0 - 0x1p-30), INFINITY, -INFINITY, NAN,
+			       -NAN, 1e300, -1e300, 16777217.0, -16777217.0};
+	size_t ne = sizeof edge / sizeof *edge;
+	int bad = 0;
+	for (size_t i = 0; i < ne; i++) {
+		double x[4] = {edge[i], edge[(i + 1) % ne], edge[(i + 7) % ne], edge[(i + 13) % ne]};
+		bad += !rounding_lanes_agree(x);
+	}
+	struct test_rng g = {808};
+	for (int i = 0; i < 100000; i++) {
+		double x[4];
+		for (int k = 0; k < 4; k++) {
+			double m = ldexp(test_rand(&g), (int)(test_rand(&g) * 600) - 300);
+			if (i % 3 == 1) /* a float, or the double next to one */
+				m = (double)(float)m + (test_rand(&g) < 0.5 ? 0.0 : m * 0x1p-40);
+			x[k] = test_rand(&g) < 0.5 ? -m : m;
+		}
+		bad += !rounding_lanes_agree(x);
+	}
+	CHECK(bad == 0);
+}
+#endif
+
 /* bvh_float_exact against the round trip through a float in memory: at
  * the edges of float's range and precision, and on random bit patterns
  * of floats and of doubles. */
@@ -1414,6 +1470,9 @@ const struct test_case tests_bvh[] = {
 	{"build_is_the_recorded_tree", build_is_the_recorded_tree},
 	{"build_same_for_any_threads", build_same_for_any_threads},
 	{"float_exact_by_bits", float_exact_by_bits},
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+	{"vector_rounding_outwards", vector_rounding_outwards},
+#endif
 	{"float_blocks_exact", float_blocks_exact},
 	{"float_and_double_blocks", float_and_double_blocks},
 	{"magnitudes_agree", magnitudes_agree},

@@ -18,6 +18,9 @@
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <emmintrin.h>
 #endif
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+#define BVH_FILL_AVX2 1 /* bvh_sah.h's float_down_avx2 and float_up_avx2 */
+#endif
 
 /* Threads a build runs at most at once: the root's four subtrees, and
  * the fill of the references over the processors. */
@@ -618,7 +621,65 @@ struct fill {
 	struct bref *refs;
 	size_t begin, end;
 	struct box box, cbox;
+	bool simd;
 };
+
+#ifdef BVH_FILL_AVX2
+/* A vertex as the lanes x, y, z, 0. */
+__attribute__((target("avx2"))) static inline __m256d vertex_avx2(const struct vec3 *v)
+{
+	return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&v->x)),
+				    _mm_load_sd(&v->z), 1);
+}
+
+/* The references of triangles first .. last - 1 of mesh shape object,
+ * at refs + at: fill_run's loop with the corners four lanes at a time.
+ * The same references: the box is shape_prim_bounds' (min and max from
+ * +-inf, the corner first, as its grow), rounded by float_down_avx2 and
+ * float_up_avx2; the mark is triangle_exact's round trip; the bounds
+ * grown as fill_run grows them. */
+__attribute__((target("avx2"))) static void fill_mesh_avx2(struct fill *f, uint32_t object,
+							  size_t first, size_t last,
+							  size_t at)
+{
+	const struct mesh *m = f->shapes[object].w.mesh;
+	__m256d inf = _mm256_set1_pd(INFINITY), ninf = _mm256_set1_pd(-INFINITY);
+	__m256d half = _mm256_set1_pd(0.5);
+	__m256d blo = _mm256_load_pd(f->box.lo), bhi = _mm256_load_pd(f->box.hi);
+	__m256d clo = _mm256_load_pd(f->cbox.lo), chi = _mm256_load_pd(f->cbox.hi);
+	__m128 objf = _mm_castsi128_ps(_mm_set1_epi32((int)object));
+	for (size_t p = first; p < last; p++) {
+		const uint32_t *t = m->tri[p];
+		__m256d v0 = vertex_avx2(&m->pos[t[0]]), v1 = vertex_avx2(&m->pos[t[1]]),
+			v2 = vertex_avx2(&m->pos[t[2]]);
+		__m256d lo = _mm256_min_pd(v2, _mm256_min_pd(v1, _mm256_min_pd(v0, inf)));
+		__m256d hi = _mm256_max_pd(v2, _mm256_max_pd(v1, _mm256_max_pd(v0, ninf)));
+		__m256d same = _mm256_and_pd(
+			_mm256_and_pd(_mm256_cmp_pd(_mm256_cvtps_pd(_mm256_cvtpd_ps(v0)), v0, _CMP_EQ_OQ),
+				      _mm256_cmp_pd(_mm256_cvtps_pd(_mm256_cvtpd_ps(v1)), v1, _CMP_EQ_OQ)),
+			_mm256_cmp_pd(_mm256_cvtps_pd(_mm256_cvtpd_ps(v2)), v2, _CMP_EQ_OQ));
+		uint32_t prim = (uint32_t)p | (_mm256_movemask_pd(same) == 15 ? REF_EXACT : 0);
+		/* lane 3 of each corner: object and prim (bvh_sah.h) */
+		__m128 flo = _mm_blend_ps(float_down_avx2(lo), objf, 8);
+		__m128 fhi = _mm_blend_ps(float_up_avx2(hi),
+					 _mm_castsi128_ps(_mm_set1_epi32((int)prim)), 8);
+		struct bref *r = &f->refs[at++];
+		_mm_store_ps(r->lo, flo);
+		_mm_store_ps(r->hi, fhi);
+		__m256d dlo = _mm256_cvtps_pd(flo), dhi = _mm256_cvtps_pd(fhi);
+		blo = _mm256_min_pd(dlo, blo);
+		bhi = _mm256_max_pd(dhi, bhi);
+		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, dlo), _mm256_mul_pd(half, dhi));
+		clo = _mm256_min_pd(c, clo);
+		chi = _mm256_max_pd(c, chi);
+	}
+	_mm256_store_pd(f->box.lo, blo);
+	_mm256_store_pd(f->box.hi, bhi);
+	/* box_grow_point leaves the centroids' fourth lane alone */
+	_mm256_store_pd(f->cbox.lo, _mm256_blend_pd(clo, _mm256_load_pd(f->cbox.lo), 8));
+	_mm256_store_pd(f->cbox.hi, _mm256_blend_pd(chi, _mm256_load_pd(f->cbox.hi), 8));
+}
+#endif
 
 /* Are the nine coordinates of triangle prim floats exactly? What
  * leaf_corners finds of each triangle of a leaf. On x86-64 by the round
@@ -659,6 +720,14 @@ static void *fill_run(void *arg)
 	for (size_t at = f->begin; at < f->end; i++, first = at) {
 		size_t k = shape_prim_count(&f->shapes[i]);
 		bool tri = shape_has_triangles(&f->shapes[i]);
+#ifdef BVH_FILL_AVX2
+		if (f->simd && f->shapes[i].kind == SHAPE_MESH) {
+			size_t p = at - first, last = k < p + (f->end - at) ? k : p + (f->end - at);
+			fill_mesh_avx2(f, (uint32_t)i, p, last, at);
+			at += last - p;
+			continue;
+		}
+#endif
 		for (size_t p = at - first; p < k && at < f->end; p++) {
 			struct bref *r = &f->refs[at++];
 			double lo[3], hi[3];
@@ -742,9 +811,14 @@ struct bvh *bvh_build_threads(const struct shape *shapes, size_t nshapes, int th
 	struct fill fill[BVH_THREADS_MAX];
 	int nfill = parallel ? threads : 1;
 	for (int k = 0; k < nfill; k++)
-		fill[k] = (struct fill){shapes, nshapes, bd.refs, n * (size_t)k / (size_t)nfill,
-					n * (size_t)(k + 1) / (size_t)nfill, box_empty(),
-					box_empty()};
+		fill[k] = (struct fill){.shapes = shapes,
+					.nshapes = nshapes,
+					.refs = bd.refs,
+					.begin = n * (size_t)k / (size_t)nfill,
+					.end = n * (size_t)(k + 1) / (size_t)nfill,
+					.box = box_empty(),
+					.cbox = box_empty(),
+					.simd = b->simd};
 	run_all(fill_run, fill, sizeof *fill, nfill, threads);
 	for (int k = 0; k < nfill; k++) {
 		box_grow_box(&all.box, &fill[k].box);

@@ -109,6 +109,45 @@ static inline float float_up(double x)
 	return (double)f < x ? float_next(f) : f;
 }
 
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+#include <immintrin.h>
+
+/* float_down of each of four lanes, by the same steps: the nearest float
+ * (of x clamped to float's finite range), one float lower where it came
+ * out above x (one unit off the bits, towards -inf; a zero goes to
+ * -FLT_TRUE_MIN), -inf below -FLT_MAX and for NaN. */
+__attribute__((target("avx2"))) static inline __m128 float_down_avx2(__m256d x)
+{
+	__m256d top = _mm256_set1_pd(FLT_MAX), bottom = _mm256_set1_pd(-FLT_MAX);
+	__m256d xc = _mm256_min_pd(_mm256_max_pd(x, bottom), top);
+	__m128 f = _mm256_cvtpd_ps(xc);
+	/* the 64-bit masks' low halves, as four 32-bit ones */
+	__m256i odd = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+	__m128i above = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
+		_mm256_castpd_si256(_mm256_cmp_pd(_mm256_cvtps_pd(f), xc, _CMP_GT_OQ)), odd));
+	__m128i below = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
+		_mm256_castpd_si256(_mm256_cmp_pd(x, bottom, _CMP_NGE_UQ)), odd));
+	__m128i u = _mm_castps_si128(f);
+	/* towards -inf: the bits less one for a positive float, more one
+	 * for a negative */
+	__m128i step = _mm_sub_epi32(_mm_and_si128(_mm_srai_epi32(u, 31), _mm_set1_epi32(2)),
+				     _mm_set1_epi32(1));
+	__m128i prev = _mm_add_epi32(u, step);
+	__m128i zero = _mm_castps_si128(_mm_cmpeq_ps(f, _mm_setzero_ps()));
+	prev = _mm_blendv_epi8(prev, _mm_set1_epi32((int)0x80000001u), zero); /* -FLT_TRUE_MIN */
+	u = _mm_blendv_epi8(u, prev, above);
+	u = _mm_blendv_epi8(u, _mm_castps_si128(_mm_set1_ps(-INFINITY)), below);
+	return _mm_castsi128_ps(u);
+}
+
+/* float_up of each lane: -float_down(-x), as float_up is. */
+__attribute__((target("avx2"))) static inline __m128 float_up_avx2(__m256d x)
+{
+	__m256d flip = _mm256_set1_pd(-0.0);
+	return _mm_xor_ps(float_down_avx2(_mm256_xor_pd(x, flip)), _mm_set1_ps(-0.0f));
+}
+#endif
+
 /* The reference of primitive prim of object, its box b rounded outwards. */
 static inline void ref_set(struct bref *r, const double lo[3], const double hi[3],
 			   uint32_t object, uint32_t prim)
