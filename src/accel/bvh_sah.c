@@ -133,14 +133,14 @@ struct bins {
 
 static void bins_clear(struct bins *bins, int nb)
 {
-	for (int k = 0; k < 3; k++)
-		for (int i = 0; i < nb; i++) {
-			for (int a = 0; a < 4; a++) {
-				bins->b[k][i].lo[a] = INFINITY;
-				bins->b[k][i].hi[a] = -INFINITY;
-			}
-			bins->n[k][i] = 0;
-		}
+	/* one empty bin, copied: a store of 32 bytes each */
+	struct bref empty = {{INFINITY, INFINITY, INFINITY, INFINITY},
+			     {-INFINITY, -INFINITY, -INFINITY, -INFINITY}};
+	for (int k = 0; k < 3; k++) {
+		for (int i = 0; i < nb; i++)
+			bins->b[k][i] = empty;
+		memset(bins->n[k], 0, (size_t)nb * sizeof bins->n[k][0]);
+	}
 }
 
 static void bref_grow(struct bref *b, const struct bref *r)
@@ -321,17 +321,21 @@ __attribute__((target("avx2"))) static void sweep_avx2(const struct bref *b,
 }
 #endif
 
-/* The union of bins b[from .. to) in double (exact: the unions of
- * floats widened). */
-static struct box bins_union(const struct bref *b, int from, int to)
+#ifdef BVH_BUILD_AVX2
+/* The union of bins b[from .. to) in double into u (exact: the union of
+ * floats, widened). */
+__attribute__((target("avx2"))) static void bins_union_avx2(const struct bref *b, int from,
+							   int to, struct box *u)
 {
-	struct box u = box_empty();
-	for (int i = from; i < to; i++) {
-		struct box bi = ref_box(&b[i]);
-		box_grow_box(&u, &bi);
+	__m256 acc = _mm256_load_ps(b[from].lo);
+	for (int i = from + 1; i < to; i++) {
+		__m256 bi = _mm256_load_ps(b[i].lo);
+		acc = _mm256_blend_ps(_mm256_min_ps(acc, bi), _mm256_max_ps(acc, bi), 0xf0);
 	}
-	return u;
+	_mm256_store_pd(u->lo, _mm256_cvtps_pd(_mm256_castps256_ps128(acc)));
+	_mm256_store_pd(u->hi, _mm256_cvtps_pd(_mm256_extractf128_ps(acc, 1)));
 }
+#endif
 
 void sah_split(struct bref *refs, uint32_t *codes, bool simd, const struct range *in,
 	       struct range *l, struct range *r)
@@ -388,8 +392,8 @@ void sah_split(struct bref *refs, uint32_t *codes, bool simd, const struct range
 	if (simd) {
 		/* the sides' boxes are the unions of their bins' (the same
 		 * references, min and max exact) */
-		l->box = bins_union(bins.b[best_axis], 0, (int)best_split);
-		r->box = bins_union(bins.b[best_axis], (int)best_split, nb);
+		bins_union_avx2(bins.b[best_axis], 0, (int)best_split, &l->box);
+		bins_union_avx2(bins.b[best_axis], (int)best_split, nb, &r->box);
 		partition_avx2(refs, codes, in, best_axis, best_split, l, r);
 		return;
 	}
