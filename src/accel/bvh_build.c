@@ -462,6 +462,17 @@ static void *merge_run(void *arg)
 	for (size_t j = 0; j < bd->njobs; j++) {
 		uint32_t job = bd->jobs[j];
 		size_t at = job >> 4, end = at + (job & JOB_COUNT);
+		/* the corners of the next leaf's triangles fetched ahead (their
+		 * rows were, for the leaf before this one) */
+		if (j + 1 < bd->njobs) {
+			uint32_t next = bd->jobs[j + 1];
+			for (size_t i = next >> 4; i < (next >> 4) + (next & JOB_COUNT); i++) {
+				const struct mesh *m = bd->shapes[ref_object(&bd->refs[i])].w.mesh;
+				const uint32_t *t = m->tri[ref_prim(&bd->refs[i])];
+				for (int k = 0; k < 3; k++)
+					__builtin_prefetch(&m->pos[t[k]]);
+			}
+		}
 		/* as make_leaf: the rows of the next eight references fetched
 		 * ahead */
 		size_t ahead = end + 2 * BVH_WIDTH < bd->end ? end + 2 * BVH_WIDTH : bd->end;
