@@ -326,7 +326,8 @@ static int split_children(struct builder *bd, const struct range *r,
 		if (best < 0)
 			break;
 		struct range l, rr;
-		sah_split(bd->refs, bd->codes + c[best].begin, bd->bvh->simd, &c[best], &l, &rr);
+		sah_split(bd->refs, bd->codes + c[best].begin, bd->bvh->simd, 1, &c[best], &l,
+			  &rr);
 		c[best] = l;
 		c[n++] = rr;
 	}
@@ -547,7 +548,7 @@ static void *half_run(void *arg)
 	h->n = 1;
 	h->c[0] = h->r;
 	if (!is_leaf(h->bd, &h->r)) {
-		sah_split(h->bd->refs, h->bd->codes + h->r.begin, h->bd->bvh->simd, &h->r,
+		sah_split(h->bd->refs, h->bd->codes + h->r.begin, h->bd->bvh->simd, 1, &h->r,
 			  &h->c[0], &h->c[1]);
 		h->n = 2;
 	}
@@ -563,7 +564,10 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 {
 	struct bvh *b = bd->bvh;
 	struct half h[2] = {{.bd = bd}, {.bd = bd}};
-	sah_split(bd->refs, bd->codes + all->begin, b->simd, all, &h[0].r, &h[1].r);
+	/* the root's binning shared by the threads (the halves' run side by
+	 * side already) */
+	sah_split(bd->refs, bd->codes + all->begin, b->simd, bd->threads, all, &h[0].r,
+		  &h[1].r);
 	run_all(half_run, h, sizeof *h, 2, bd->threads);
 	struct range c[BVH_WIDTH];
 	int n = 0;

@@ -4,6 +4,8 @@
  * the range's centroid bounds, and the cheapest of the planes between
  * bins is taken, by the cost A_left N_left + A_right N_right (MacDonald
  * and Booth 1990), N counted in leaf blocks of four. */
+#include <pthread.h>
+
 #include "accel/bvh.h"
 #include "accel/bvh_sah.h"
 
@@ -337,8 +339,82 @@ __attribute__((target("avx2"))) static void bins_union_avx2(const struct bref *b
 }
 #endif
 
-void sah_split(struct bref *refs, uint32_t *codes, bool simd, const struct range *in,
-	       struct range *l, struct range *r)
+#ifdef BVH_BUILD_AVX2
+/* A share of a big range's binning, on a thread of its own. */
+struct bin_share {
+	const struct bref *refs;
+	struct range part; /* the share's begin and end, the range's cbox */
+	const double *scale;
+	const bool *use;
+	int nb;
+	struct bins bins;
+	uint32_t *codes;
+};
+
+static void *bin_share_run(void *arg)
+{
+	struct bin_share *sh = arg;
+	bins_clear(&sh->bins, sh->nb);
+	bin_refs_avx2(sh->refs, &sh->part, sh->scale, sh->use, sh->nb, &sh->bins, sh->codes);
+	return NULL;
+}
+
+/* Ranges from this size are binned by up to BIN_SHARES threads (the
+ * root's split ran on one while the others waited). */
+#define BIN_SHARED_MIN 65536
+#define BIN_SHARES 4
+
+/* bin_refs_avx2 of in over threads threads, each binning a share of the
+ * references into bins of its own, then the bins merged: min and max
+ * exact, the counts added, so the very bins of one pass. */
+__attribute__((target("avx2"))) static void bin_refs_shared(const struct bref *refs,
+							   const struct range *in,
+							   const double scale[3],
+							   const bool use[3], int nb,
+							   struct bins *bins, uint32_t *codes,
+							   int threads)
+{
+	struct bin_share sh[BIN_SHARES];
+	pthread_t th[BIN_SHARES];
+	bool threaded[BIN_SHARES] = {false};
+	int n = threads < BIN_SHARES ? threads : BIN_SHARES;
+	size_t count = in->end - in->begin;
+	for (int k = 0; k < n; k++) {
+		sh[k] = (struct bin_share){.refs = refs,
+					   .part = *in,
+					   .scale = scale,
+					   .use = use,
+					   .nb = nb};
+		sh[k].part.begin = in->begin + count * (size_t)k / (size_t)n;
+		sh[k].part.end = in->begin + count * (size_t)(k + 1) / (size_t)n;
+		sh[k].codes = codes + (sh[k].part.begin - in->begin);
+	}
+	for (int k = 1; k < n; k++)
+		threaded[k] = pthread_create(&th[k], NULL, bin_share_run, &sh[k]) == 0;
+	bin_share_run(&sh[0]);
+	for (int k = 1; k < n; k++) {
+		if (threaded[k])
+			pthread_join(th[k], NULL);
+		else
+			bin_share_run(&sh[k]);
+	}
+	for (int a = 0; a < 3; a++)
+		for (int i = 0; i < nb; i++) {
+			__m256 acc = _mm256_load_ps(sh[0].bins.b[a][i].lo);
+			uint32_t total = sh[0].bins.n[a][i];
+			for (int k = 1; k < n; k++) {
+				__m256 o = _mm256_load_ps(sh[k].bins.b[a][i].lo);
+				acc = _mm256_blend_ps(_mm256_min_ps(acc, o), _mm256_max_ps(acc, o), 0xf0);
+				total += sh[k].bins.n[a][i];
+			}
+			_mm256_store_ps(bins->b[a][i].lo, acc);
+			bins->n[a][i] = total;
+		}
+}
+#endif
+
+void sah_split(struct bref *refs, uint32_t *codes, bool simd, int threads,
+	       const struct range *in, struct range *l, struct range *r)
 {
 	struct bins bins;
 	int nb = bins_for(in->end - in->begin);
@@ -352,7 +428,9 @@ void sah_split(struct bref *refs, uint32_t *codes, bool simd, const struct range
 	}
 	bins_clear(&bins, nb);
 #ifdef BVH_BUILD_AVX2
-	if (simd)
+	if (simd && threads > 1 && in->end - in->begin >= BIN_SHARED_MIN)
+		bin_refs_shared(refs, in, scale, use, nb, &bins, codes, threads);
+	else if (simd)
 		bin_refs_avx2(refs, in, scale, use, nb, &bins, codes);
 	else
 #endif

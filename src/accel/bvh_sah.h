@@ -221,8 +221,9 @@ static inline double half_area(const struct box *b, double s)
  * reordering refs[in->begin .. in->end); simd picks the AVX2 binning and
  * partition, which give the same split as the portable code, and use
  * codes[0 .. in->end - in->begin) as scratch (the bins of each
- * reference). */
-void sah_split(struct bref *refs, uint32_t *codes, bool simd, const struct range *in,
-	       struct range *l, struct range *r);
+ * reference); a big range is binned on up to threads threads, the same
+ * split. */
+void sah_split(struct bref *refs, uint32_t *codes, bool simd, int threads,
+	       const struct range *in, struct range *l, struct range *r);
 
 #endif
