@@ -56,15 +56,16 @@ __attribute__((target("avx2"))) static void
 partition_avx2(struct bref *refs, const uint32_t *codes, const struct range *in, int axis,
 	       size_t split, struct range *l, struct range *r)
 {
-	const uint8_t *side = (const uint8_t *)codes + axis;
-	size_t i = in->begin, j = in->end;
+	size_t begin = in->begin, i = begin, j = in->end;
+	/* side[4 k]: the bin along axis of the reference first at k */
+	const uint8_t *side = (const uint8_t *)(codes - begin) + axis;
 	size_t after_right = 0; /* all ones after a right-hand reference */
 	__m256d half = _mm256_set1_pd(0.5);
 	__m256d inf = _mm256_set1_pd(INFINITY), ninf = _mm256_set1_pd(-INFINITY);
 	__m256d lclo = inf, lchi = ninf, rclo = inf, rchi = ninf;
 	while (i < j) {
 		size_t first = (j & after_right) | (i & ~after_right);
-		size_t right = side[4 * (first - in->begin)] >= split;
+		size_t right = side[4 * first] >= split;
 		__m256 a = _mm256_load_ps(refs[i].lo), b = _mm256_load_ps(refs[j - 1].lo);
 		__m256 m = _mm256_castsi256_ps(_mm256_set1_epi32(-(int)right));
 		_mm256_store_ps(refs[j - 1].lo, _mm256_blendv_ps(b, a, m));
@@ -85,7 +86,7 @@ partition_avx2(struct bref *refs, const uint32_t *codes, const struct range *in,
 	_mm256_store_pd(l->cbox.hi, lchi);
 	_mm256_store_pd(r->cbox.lo, rclo);
 	_mm256_store_pd(r->cbox.hi, rchi);
-	l->begin = in->begin;
+	l->begin = begin;
 	l->end = r->begin = i;
 	r->end = in->end;
 	l->depth = r->depth = in->depth + 1;
