@@ -288,6 +288,17 @@ static void set_child_box(struct bvh_node *n, int k, const struct box *b)
 	}
 }
 
+/* A node without children: zeros, and boxes no ray meets. */
+static void node_clear(struct bvh_node *n)
+{
+	memset(n, 0, sizeof *n);
+	for (int a = 0; a < 3; a++)
+		for (int k = 0; k < BVH_WIDTH; k++) {
+			n->lo[a][k] = INFINITY;
+			n->hi[a][k] = -INFINITY;
+		}
+}
+
 static bool alloc_node(struct builder *bd, size_t *idx)
 {
 	struct bvh *b = bd->bvh;
@@ -296,13 +307,7 @@ static bool alloc_node(struct builder *bd, size_t *idx)
 		return false;
 	}
 	*idx = b->nnodes++;
-	struct bvh_node *n = &b->nodes[*idx];
-	memset(n, 0, sizeof *n);
-	for (int a = 0; a < 3; a++)
-		for (int k = 0; k < BVH_WIDTH; k++) {
-			n->lo[a][k] = INFINITY;
-			n->hi[a][k] = -INFINITY;
-		}
+	node_clear(&b->nodes[*idx]);
 	return true;
 }
 
@@ -397,9 +402,10 @@ struct subtree {
 	uint32_t ref;
 	bool used;
 	/* for merge_run: the whole tree, the offsets of the part in it, and
-	 * which of the root's children the part is */
+	 * which child of which node the part is */
 	struct bvh *into;
 	size_t node_off, tri_off, trif_off, prim_off;
+	size_t parent;
 	int child;
 };
 
@@ -417,6 +423,8 @@ static void *subtree_run(void *arg)
 	st->bd.jobs = malloc(count(&st->r) * sizeof *st->bd.jobs);
 	if (!p->nodes || !st->bd.jobs)
 		st->bd.ok = false;
+	else if (is_leaf(&st->bd, &st->r))
+		st->ref = make_leaf(&st->bd, &st->r);
 	else
 		st->ref = build_node(&st->bd, &st->r);
 	return NULL;
@@ -491,30 +499,57 @@ static void *merge_run(void *arg)
 	for (size_t i = o.node; i < o.node + p->nnodes; i++)
 		for (uint32_t j = 0; j < b->nodes[i].nchild; j++)
 			b->nodes[i].child[j] = relocate(b->nodes[i].child[j], &o);
-	b->nodes[0].child[st->child] = relocate(st->ref, &o);
+	b->nodes[st->parent].child[st->child] = relocate(st->ref, &o);
 	return NULL;
 }
 
-/* Appends the parts' arrays to b in order, their references moved. */
-static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
+/* The root's children split once more (build_node's first step), side
+ * by side: the grandchildren are the parts then built apart. */
+struct middle {
+	struct builder *bd;
+	struct range r;
+	struct range g[BVH_WIDTH];
+	int n; /* 0: the root's child is a leaf */
+};
+
+static void *middle_run(void *arg)
+{
+	struct middle *m = arg;
+	if (m->n)
+		m->n = split_children(m->bd, &m->r, m->g);
+	return NULL;
+}
+
+/* Lays the parts out in b as build_node would have made them, depth
+ * first: each middle node (a root's child that is no leaf) followed by
+ * its parts in order, each part's nodes and blocks in one piece; writes
+ * the middle nodes, then copies the parts in, their references moved. */
+static bool merge(struct builder *bd, struct middle mid[BVH_WIDTH], int nmid,
+		  struct subtree *st, int npart)
 {
 	struct bvh *b = bd->bvh;
 	size_t nodes = b->nnodes, tris = b->ntris4, trisf = b->ntris4f, prims = b->nprims;
-	for (int k = 0; k < n; k++) {
-		if (!st[k].used)
+	size_t middle_node[BVH_WIDTH];
+	int p = 0;
+	for (int k = 0; k < nmid; k++) {
+		if (!mid[k].n)
 			continue;
-		if (!st[k].bd.ok)
-			return false;
-		st[k].into = b;
-		st[k].child = k;
-		st[k].node_off = nodes;
-		st[k].tri_off = tris;
-		st[k].trif_off = trisf;
-		st[k].prim_off = prims;
-		nodes += st[k].part.nnodes;
-		tris += st[k].part.ntris4;
-		trisf += st[k].part.ntris4f;
-		prims += st[k].part.nprims;
+		middle_node[k] = nodes++;
+		for (int g = 0; g < mid[k].n; g++, p++) {
+			if (!st[p].bd.ok)
+				return false;
+			st[p].into = b;
+			st[p].parent = middle_node[k];
+			st[p].child = g;
+			st[p].node_off = nodes;
+			st[p].tri_off = tris;
+			st[p].trif_off = trisf;
+			st[p].prim_off = prims;
+			nodes += st[p].part.nnodes;
+			tris += st[p].part.ntris4;
+			trisf += st[p].part.ntris4f;
+			prims += st[p].part.nprims;
+		}
 	}
 	if (!resize((void **)&b->nodes, b->nnodes, &b->cap_nodes, nodes, sizeof *b->nodes) ||
 	    !resize((void **)&b->tris, b->ntris4, &b->cap_tris4, tris, sizeof *b->tris) ||
@@ -527,7 +562,17 @@ static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 		b->prims = q;
 		b->cap_prims = prims;
 	}
-	run_all(merge_run, st, sizeof *st, n, bd->threads);
+	for (int k = 0; k < nmid; k++) {
+		if (!mid[k].n)
+			continue;
+		struct bvh_node *m = &b->nodes[middle_node[k]];
+		node_clear(m);
+		m->nchild = (uint32_t)mid[k].n;
+		for (int g = 0; g < mid[k].n; g++)
+			set_child_box(m, g, &mid[k].g[g].box);
+		b->nodes[0].child[k] = (uint32_t)middle_node[k];
+	}
+	run_all(merge_run, st, sizeof *st, npart, bd->threads);
 	b->nnodes = nodes;
 	b->ntris4 = tris;
 	b->ntris4f = trisf;
@@ -580,28 +625,38 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 	b->nodes[0].nchild = (uint32_t)n;
 	for (int k = 0; k < n; k++)
 		set_child_box(&b->nodes[0], k, &c[k].box);
-	struct subtree st[BVH_WIDTH];
-	memset(st, 0, sizeof st);
+	struct middle mid[BVH_WIDTH];
 	for (int k = 0; k < n && bd->ok; k++) {
+		mid[k] = (struct middle){.bd = bd, .r = c[k], .n = 1};
 		if (is_leaf(bd, &c[k])) {
 			b->nodes[0].child[k] = make_leaf(bd, &c[k]);
-			continue;
+			mid[k].n = 0;
 		}
-		st[k].used = true;
-		st[k].part.simd = b->simd;
-		st[k].bd = (struct builder){.shapes = bd->shapes,
-					    .refs = bd->refs,
-					    .codes = bd->codes,
-					    .end = c[k].end,
-					    .bvh = &st[k].part,
-					    .threads = bd->threads,
-					    .ok = true,
-					    .defer = true};
-		st[k].r = c[k];
 	}
+	if (!bd->ok)
+		return;
+	run_all(middle_run, mid, sizeof *mid, n, bd->threads);
+	/* the parts: every grandchild, leaf or not, in order */
+	struct subtree st[BVH_WIDTH * BVH_WIDTH];
+	memset(st, 0, sizeof st);
+	int np = 0;
+	for (int k = 0; k < n; k++)
+		for (int g = 0; g < mid[k].n; g++, np++) {
+			st[np].used = true;
+			st[np].part.simd = b->simd;
+			st[np].bd = (struct builder){.shapes = bd->shapes,
+						     .refs = bd->refs,
+						     .codes = bd->codes,
+						     .end = mid[k].g[g].end,
+						     .bvh = &st[np].part,
+						     .threads = bd->threads,
+						     .ok = true,
+						     .defer = true};
+			st[np].r = mid[k].g[g];
+		}
 	/* the biggest first, so that the threads finish together */
-	struct subtree *order[BVH_WIDTH];
-	for (int k = 0; k < n; k++) {
+	struct subtree *order[BVH_WIDTH * BVH_WIDTH];
+	for (int k = 0; k < np; k++) {
 		int at = k;
 		while (at > 0 && count(&order[at - 1]->r) < count(&st[k].r)) {
 			order[at] = order[at - 1];
@@ -609,11 +664,10 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 		}
 		order[at] = &st[k];
 	}
-	if (bd->ok)
-		run_all(subtree_run_at, order, sizeof *order, n, bd->threads);
-	if (bd->ok && !merge(bd, st, n))
+	run_all(subtree_run_at, order, sizeof *order, np, bd->threads);
+	if (!merge(bd, mid, n, st, np))
 		bd->ok = false;
-	for (int k = 0; k < n; k++) {
+	for (int k = 0; k < np; k++) {
 		free(st[k].part.nodes);
 		free(st[k].part.tris);
 		free(st[k].part.trisf);
