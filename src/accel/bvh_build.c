@@ -863,10 +863,12 @@ struct bvh *bvh_build_threads(const struct shape *shapes, size_t nshapes, int th
 	bd.end = n;
 	if (n == 0)
 		return b;
-	bd.refs = big_alloc(n * sizeof *bd.refs);
-	bd.codes = big_alloc(n * sizeof *bd.codes);
-	if (!bd.refs || !bd.codes)
+	/* the codes after the references, in the same huge pages: alone,
+	 * below big_alloc's 4 MB, they faulted 850 small pages */
+	bd.refs = big_alloc(n * (sizeof *bd.refs + sizeof *bd.codes));
+	if (!bd.refs)
 		goto nomem;
+	bd.codes = (uint32_t *)(bd.refs + n);
 	bool parallel = n >= PARALLEL_MIN;
 	/* the root alone here when the subtrees come in parts */
 	if (parallel)
@@ -909,11 +911,9 @@ struct bvh *bvh_build_threads(const struct shape *shapes, size_t nshapes, int th
 	if (!bd.ok || !fit(b))
 		goto nomem;
 	free(bd.refs);
-	free(bd.codes);
 	return b;
 nomem:
 	free(bd.refs);
-	free(bd.codes);
 	bvh_destroy(b);
 	error_fail(err, SRT_ERR_NOMEM, "out of memory building the BVH");
 	return NULL;

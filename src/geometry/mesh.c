@@ -1,5 +1,6 @@
 #include <stdlib.h>
 
+#include "core/big_alloc.h"
 #include "geometry/mesh.h"
 
 struct mesh *mesh_create(size_t nvert, size_t ntri, bool normals, bool colors,
@@ -12,11 +13,14 @@ struct mesh *mesh_create(size_t nvert, size_t ntri, bool normals, bool colors,
 		return NULL;
 	m->nvert = nvert;
 	m->ntri = ntri;
-	m->pos = malloc(nvert * sizeof *m->pos);
-	m->tri = malloc((ntri ? ntri : 1) * sizeof *m->tri);
+	/* big_alloc: a million-triangle mesh's arrays in huge pages (the
+	 * dragon's world copy at commit faulted 5 000 small pages, a fifth of
+	 * the commit) */
+	m->pos = big_alloc(nvert * sizeof *m->pos);
+	m->tri = big_alloc((ntri ? ntri : 1) * sizeof *m->tri);
 	bool ok = m->pos && m->tri;
 	if (normals)
-		ok = ok && (m->normal = malloc(nvert * sizeof *m->normal));
+		ok = ok && (m->normal = big_alloc(nvert * sizeof *m->normal));
 	if (colors)
 		ok = ok && (m->color = malloc(nvert * sizeof *m->color));
 	if (uvs)
