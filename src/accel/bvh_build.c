@@ -46,6 +46,7 @@ struct builder {
 	int threads; /* at most at once, 1 .. BVH_THREADS_MAX */
 	bool ok;
 	bool defer;
+	bool nodes_borrowed; /* bvh->nodes is a window of a shared block */
 	uint32_t *jobs; /* room for one a reference */
 	size_t njobs;
 };
@@ -302,6 +303,19 @@ static void node_clear(struct bvh_node *n)
 static bool alloc_node(struct builder *bd, size_t *idx)
 {
 	struct bvh *b = bd->bvh;
+	if (bd->nodes_borrowed && b->nnodes == b->cap_nodes) {
+		/* the window is full: an array of the part's own from here */
+		size_t nc = b->cap_nodes + b->cap_nodes / 2 + 16;
+		void *p = big_alloc(nc * sizeof *b->nodes);
+		if (!p) {
+			bd->ok = false;
+			return false;
+		}
+		memcpy(p, b->nodes, b->nnodes * sizeof *b->nodes);
+		b->nodes = p;
+		b->cap_nodes = nc;
+		bd->nodes_borrowed = false;
+	}
 	if (!grow_aligned((void **)&b->nodes, &b->cap_nodes, b->nnodes, sizeof *b->nodes)) {
 		bd->ok = false;
 		return false;
@@ -414,14 +428,10 @@ static void *subtree_run(void *arg)
 	struct subtree *st = arg;
 	if (!st->used)
 		return NULL;
-	struct bvh *p = &st->part;
-	/* the nodes alone: the blocks are written straight into the whole
-	 * tree's arrays (merge_run) */
-	p->cap_nodes = count(&st->r) / 6 + 1;
-	p->nodes = big_alloc(p->cap_nodes * sizeof *p->nodes);
-	/* a leaf has a reference at least */
+	/* the nodes in their window (build_root_parallel); a leaf has a
+	 * reference at least */
 	st->bd.jobs = malloc(count(&st->r) * sizeof *st->bd.jobs);
-	if (!p->nodes || !st->bd.jobs)
+	if (!st->bd.jobs)
 		st->bd.ok = false;
 	else if (is_leaf(&st->bd, &st->r))
 		st->ref = make_leaf(&st->bd, &st->r);
@@ -654,6 +664,26 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 						     .defer = true};
 			st[np].r = mid[k].g[g];
 		}
+	/* the parts' nodes in windows of one block (in huge pages: arrays of
+	 * their own, a megabyte or two each, faulted 3 700 small pages on the
+	 * dragon), room for the usual one node per six references; a part
+	 * that needs more moves to an array of its own. The blocks are
+	 * written straight into the whole tree's arrays (merge_run). */
+	size_t window = 0;
+	for (int k = 0; k < np; k++)
+		window += count(&st[k].r) / 6 + 1;
+	struct bvh_node *block = big_alloc(window * sizeof *block);
+	if (!block) {
+		bd->ok = false;
+		return;
+	}
+	window = 0;
+	for (int k = 0; k < np; k++) {
+		st[k].part.nodes = block + window;
+		st[k].part.cap_nodes = count(&st[k].r) / 6 + 1;
+		st[k].bd.nodes_borrowed = true;
+		window += st[k].part.cap_nodes;
+	}
 	/* the biggest first, so that the threads finish together */
 	struct subtree *order[BVH_WIDTH * BVH_WIDTH];
 	for (int k = 0; k < np; k++) {
@@ -668,12 +698,14 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 	if (!merge(bd, mid, n, st, np))
 		bd->ok = false;
 	for (int k = 0; k < np; k++) {
-		free(st[k].part.nodes);
+		if (!st[k].bd.nodes_borrowed)
+			free(st[k].part.nodes);
 		free(st[k].part.tris);
 		free(st[k].part.trisf);
 		free(st[k].part.prims);
 		free(st[k].bd.jobs);
 	}
+	free(block);
 }
 
 /* The root split four ways first, its subtrees built apart (on threads
