@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "accel/bvh.h"
+#include "accel/bvh_sah.h"
 #include "render/query.h"
 #include "geometry/triangle.h"
 #include "geometry/triangle_wt.h"
@@ -801,6 +802,149 @@ static struct mesh *float_icosphere(int level)
 	return m;
 }
 
+/* FNV-1a over a tree's arrays, the layout and every byte of it. */
+static uint64_t tree_hash(const struct bvh *b)
+{
+	const struct {
+		const void *p;
+		size_t n;
+	} part[] = {{b->nodes, b->nnodes * sizeof *b->nodes},
+		    {b->tris, b->ntris4 * sizeof *b->tris},
+		    {b->trisf, b->ntris4f * sizeof *b->trisf},
+		    {b->prims, b->nprims * sizeof *b->prims}};
+	uint64_t h = 0xcbf29ce484222325u;
+	for (size_t k = 0; k < sizeof part / sizeof *part; k++)
+		for (size_t i = 0; i < part[k].n; i++) {
+			h ^= ((const unsigned char *)part[k].p)[i];
+			h *= 0x100000001b3u;
+		}
+	return h;
+}
+
+/* The scenes of the recorded trees below: spheres, boards and meshes in
+ * doubles with a float icosphere big enough for the parallel build
+ * (81 920 triangles), the same with a soup small enough for the serial
+ * one, and 5000 copies of one triangle (halved by index, the SAH has no
+ * plane between equal centroids). */
+static struct srt_scene *recorded_scene(int which)
+{
+	struct test_rng g = {31 + (unsigned long long)which};
+	struct srt_scene *s = random_scene(&g, false);
+	if (which == 0) {
+		scene_add_mesh(s, float_icosphere(6), -1, NULL, NULL);
+	} else if (which == 1) {
+		scene_add_mesh(s, soup(&g, 3000, 4, false), -1, NULL, NULL);
+	} else {
+		struct mesh *m = mesh_create(3, 5000, false, false, false, false);
+		m->pos[0] = v3(0, 0, 0);
+		m->pos[1] = v3(1, 0, 0);
+		m->pos[2] = v3(0, 1, 0);
+		for (size_t i = 0; i < m->ntri; i++)
+			m->tri[i][0] = 0, m->tri[i][1] = 1, m->tri[i][2] = 2;
+		scene_add_mesh(s, m, -1, NULL, NULL);
+	}
+	return s;
+}
+
+/* The build makes, byte for byte, the trees it made before its binning
+ * and partition were rewritten for speed (commit f48d418), with the
+ * vector code and the portable: the hashes were recorded then. A change
+ * meant to change the tree records new ones, and says what it cost. */
+static void build_is_the_recorded_tree(void)
+{
+	const uint64_t want[3] = {0x31af109afae3f2f9u, 0x603d5579cb7dcdffu, 0xeb99b9051522c155u};
+	for (int which = 0; which < 3; which++)
+		for (int portable = 0; portable < 2; portable++) {
+			if (portable)
+				setenv("SEWERRT_NO_SIMD", "1", 1);
+			struct srt_scene *s = recorded_scene(which);
+			CHECK(srt_scene_commit(s, NULL));
+			unsetenv("SEWERRT_NO_SIMD");
+			uint64_t h = tree_hash(s->bvh);
+			if (h != want[which])
+				printf("  scene %d%s: tree hash 0x%016llx\n", which,
+				       portable ? " (portable)" : "", (unsigned long long)h);
+			CHECK(h == want[which]);
+			srt_scene_destroy(s);
+		}
+}
+
+/* The build on 1, 2, 3 and 16 threads makes the recorded trees: the
+ * number of processors never changes the tree (nor, then, an image). */
+static void build_same_for_any_threads(void)
+{
+	const uint64_t want[2] = {0x31af109afae3f2f9u, 0x603d5579cb7dcdffu};
+	const int threads[] = {1, 2, 3, 16};
+	for (int which = 0; which < 2; which++) {
+		struct srt_scene *s = recorded_scene(which);
+		CHECK(srt_scene_commit(s, NULL));
+		for (size_t t = 0; t < sizeof threads / sizeof *threads; t++) {
+			struct bvh *b = bvh_build_threads(s->shapes, s->nshapes, threads[t], NULL);
+			CHECK(b != NULL);
+			if (b)
+				CHECK(tree_hash(b) == want[which]);
+			bvh_destroy(b);
+		}
+		srt_scene_destroy(s);
+	}
+}
+
+
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+/* float_down_avx2 and float_up_avx2 (the vector fill of the references)
+ * on four lanes, against float_down and float_up lane by lane; true when
+ * all agree bit for bit. */
+__attribute__((target("avx2"))) static bool rounding_lanes_agree(const double x[4])
+{
+	float down[4], up[4];
+	_mm_storeu_ps(down, float_down_avx2(_mm256_loadu_pd(x)));
+	_mm_storeu_ps(up, float_up_avx2(_mm256_loadu_pd(x)));
+	bool same = true;
+	for (int k = 0; k < 4; k++) {
+		float d = float_down(x[k]), u = float_up(x[k]);
+		same &= !memcmp(&d, &down[k], sizeof d) && !memcmp(&u, &up[k], sizeof u);
+	}
+	return same;
+}
+
+/* The vector rounding outwards to float gives float_down's and float_up's
+ * bits: at the edges of float's range, its subnormals, zeros of both
+ * signs, infinities, NaN, and on random doubles of every magnitude and on
+ * floats and their neighbours. */
+static void vector_rounding_outwards(void)
+{
+	if (!bvh_simd_available()) {
+		printf("  skip: no AVX2 on this machine (the portable fill ran everywhere)\n");
+		return;
+	}
+	const double edge[] = {0.0, -0.0, 1.0, -1.0, 0.1, -0.1, 1.0 + 0x1p-30, -1.0 - 0x1p-30,
+			       FLT_MAX, -FLT_MAX, (double)FLT_MAX * (1.0 + 0x1p-30),
+			       -(double)FLT_MAX * (1.0 + 0x1p-30), (double)FLT_MAX * 2,
+			       -(double)FLT_MAX * 2, 0x1p-149, -0x1p-149, 0x1p-150, -0x1p-150,
+			       0x1p-160, -0x1p-160, DBL_TRUE_MIN, -DBL_TRUE_MIN, FLT_MIN,
+			       -FLT_MIN, 0x1p-126 * (1.0 - 0x1p-30), INFINITY, -INFINITY, NAN,
+			       -NAN, 1e300, -1e300, 16777217.0, -16777217.0};
+	size_t ne = sizeof edge / sizeof *edge;
+	int bad = 0;
+	for (size_t i = 0; i < ne; i++) {
+		double x[4] = {edge[i], edge[(i + 1) % ne], edge[(i + 7) % ne], edge[(i + 13) % ne]};
+		bad += !rounding_lanes_agree(x);
+	}
+	struct test_rng g = {808};
+	for (int i = 0; i < 100000; i++) {
+		double x[4];
+		for (int k = 0; k < 4; k++) {
+			double m = ldexp(test_rand(&g), (int)(test_rand(&g) * 600) - 300);
+			if (i % 3 == 1) /* a float, or the double next to one */
+				m = (double)(float)m + (test_rand(&g) < 0.5 ? 0.0 : m * 0x1p-40);
+			x[k] = test_rand(&g) < 0.5 ? -m : m;
+		}
+		bad += !rounding_lanes_agree(x);
+	}
+	CHECK(bad == 0);
+}
+#endif
+
 /* bvh_float_exact against the round trip through a float in memory: at
  * the edges of float's range and precision, and on random bit patterns
  * of floats and of doubles. */
@@ -1323,7 +1467,12 @@ const struct test_case tests_bvh[] = {
 	{"empty_and_single", empty_and_single},
 	{"pathological_builds", pathological_builds},
 	{"tree_invariants", tree_invariants},
+	{"build_is_the_recorded_tree", build_is_the_recorded_tree},
+	{"build_same_for_any_threads", build_same_for_any_threads},
 	{"float_exact_by_bits", float_exact_by_bits},
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+	{"vector_rounding_outwards", vector_rounding_outwards},
+#endif
 	{"float_blocks_exact", float_blocks_exact},
 	{"float_and_double_blocks", float_and_double_blocks},
 	{"magnitudes_agree", magnitudes_agree},

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <float.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <unistd.h>
 
 #include "accel/bvh.h"
@@ -14,18 +15,40 @@
 #include "core/big_alloc.h"
 #include "core/error.h"
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <emmintrin.h>
+#endif
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
+#define BVH_FILL_AVX2 1 /* bvh_sah.h's float_down_avx2 and float_up_avx2 */
+#endif
+
 /* Threads a build runs at most at once: the root's four subtrees, and
  * the fill of the references over the processors. */
 #define BVH_THREADS_MAX 16
 
+/* The triangle leaves of a subtree whose blocks are written once the
+ * whole tree's sizes are known (build_root_parallel), in the order they
+ * were made, so that the kind says which block of its part's is next: a
+ * word each, the first reference (below 2^28) times 16, the count and
+ * the kind. */
+#define JOB_COUNT 7u /* the references, 1 .. BVH_LEAF_MAX */
+#define JOB_EXACT 8u /* a float block (else double) */
+
 /* One build (or one subtree of a parallel build): the shapes, the shared
- * reference array, the arrays it fills. */
+ * reference array, the arrays it fills. With defer, the triangle leaves
+ * are only counted and listed in jobs, their blocks written later. */
 struct builder {
 	const struct shape *shapes;
 	struct bref *refs;
+	uint32_t *codes; /* sah_split's scratch, one a reference */
 	size_t end; /* the end of this build's share of refs */
 	struct bvh *bvh;
+	int threads; /* at most at once, 1 .. BVH_THREADS_MAX */
 	bool ok;
+	bool defer;
+	bool nodes_borrowed; /* bvh->nodes is a window of a shared block */
+	uint32_t *jobs; /* room for one a reference */
+	size_t njobs;
 };
 
 
@@ -113,6 +136,89 @@ static bool is_leaf(const struct builder *bd, const struct range *r)
 	return true;
 }
 
+/* The corners of the triangles of refs[begin .. end) (at most four),
+ * lane by lane as v[vertex][axis][lane], NaN in the lanes after, and who
+ * they are; true when every coordinate is a float exactly. The index rows
+ * of refs[end .. prefetch_end) are fetched meanwhile. */
+static bool leaf_corners(const struct shape *shapes, const struct bref *refs, size_t begin,
+			 size_t end, size_t prefetch_end, double v[3][3][BVH_WIDTH],
+			 uint32_t object[BVH_WIDTH], uint32_t prim[BVH_WIDTH])
+{
+	/* Leaves come depth first, over consecutive ranges of refs: the
+	 * index rows of the next few references' triangles are fetched now,
+	 * for the leaves after this one. The mesh's rows and vertices are in
+	 * file order, the references in space: these loads missed the cache
+	 * (three quarters of make_leaf's time, one after the other). */
+	for (size_t i = end; i < prefetch_end; i++) {
+		const struct shape *sh = &shapes[ref_object(&refs[i])];
+		if (shape_has_triangles(sh))
+			__builtin_prefetch(sh->w.mesh->tri[ref_prim(&refs[i])]);
+	}
+	bool exact = true;
+	struct vec3 p[BVH_WIDTH][3];
+	/* all four triangles' corners fetched before any is used, so that
+	 * their loads overlap */
+	for (int lane = 0; lane < BVH_WIDTH; lane++) {
+		size_t i = begin + (size_t)lane;
+		if (i >= end)
+			continue;
+		object[lane] = ref_object(&refs[i]);
+		prim[lane] = ref_prim(&refs[i]);
+		shape_triangle(&shapes[object[lane]], prim[lane], p[lane]);
+	}
+	for (int lane = 0; lane < BVH_WIDTH; lane++) {
+		size_t i = begin + (size_t)lane;
+		if (i >= end) {
+			for (int k = 0; k < 3; k++)
+				v[0][k][lane] = v[1][k][lane] = v[2][k][lane] = NAN;
+			object[lane] = prim[lane] = UINT32_MAX;
+			continue;
+		}
+		for (int k = 0; k < 3; k++) {
+			struct vec3 *pk = &p[lane][k];
+			v[k][0][lane] = pk->x;
+			v[k][1][lane] = pk->y;
+			v[k][2][lane] = pk->z;
+			for (int a = 0; a < 3; a++)
+				exact &= bvh_float_exact(v[k][a][lane]);
+		}
+	}
+	return exact;
+}
+
+static void store_block_float(struct bvh_tri4f *q, double v[3][3][BVH_WIDTH],
+			      const uint32_t object[BVH_WIDTH], const uint32_t prim[BVH_WIDTH])
+{
+	for (int k = 0; k < 3; k++)
+		for (int a = 0; a < 3; a++)
+			for (int lane = 0; lane < BVH_WIDTH; lane++)
+				q->v[k][a][lane] = (float)v[k][a][lane];
+	memcpy(q->object, object, sizeof q->object);
+	memcpy(q->prim, prim, sizeof q->prim);
+}
+
+static void store_block(struct bvh_tri4 *q, double v[3][3][BVH_WIDTH],
+			const uint32_t object[BVH_WIDTH], const uint32_t prim[BVH_WIDTH])
+{
+	memcpy(q->v, v, sizeof q->v);
+	memcpy(q->object, object, sizeof q->object);
+	memcpy(q->prim, prim, sizeof q->prim);
+}
+
+/* A leaf of triangles counted and listed, its block written later: its
+ * kind from the references' marks, which say what leaf_corners will. */
+static uint32_t defer_leaf(struct builder *bd, const struct range *r)
+{
+	bool exact = true;
+	for (size_t i = r->begin; i < r->end; i++)
+		exact &= ref_exact(&bd->refs[i]);
+	struct bvh *b = bd->bvh;
+	uint32_t index = (uint32_t)(exact ? b->ntris4f++ : b->ntris4++);
+	bd->jobs[bd->njobs++] =
+		(uint32_t)r->begin << 4 | (uint32_t)count(r) | (exact ? JOB_EXACT : 0);
+	return BVH_LEAF | (exact ? BVH_FLOAT : 0) | index;
+}
+
 static uint32_t make_leaf(struct builder *bd, const struct range *r)
 {
 	struct bvh *b = bd->bvh;
@@ -139,71 +245,27 @@ static uint32_t make_leaf(struct builder *bd, const struct range *r)
 		return BVH_LEAF | BVH_GENERIC | (uint32_t)first << 2 |
 		       (uint32_t)(count(r) - 1);
 	}
-	/* Leaves come depth first, over consecutive ranges of refs: the
-	 * index rows of the next few references' triangles are fetched now,
-	 * for the leaves after this one. The mesh's rows and vertices are in
-	 * file order, the references in space: these loads missed the cache
-	 * (three quarters of make_leaf's time, one after the other). */
-	for (size_t i = r->end; i < r->end + 2 * BVH_WIDTH && i < bd->end; i++) {
-		const struct shape *sh = &shapes[ref_object(&bd->refs[i])];
-		if (shape_has_triangles(sh))
-			__builtin_prefetch(sh->w.mesh->tri[ref_prim(&bd->refs[i])]);
-	}
+	if (bd->defer && count(r) > 0)
+		return defer_leaf(bd, r);
 	/* the block in double first; kept in float when that is exact */
 	double v[3][3][BVH_WIDTH];
 	uint32_t object[BVH_WIDTH], prim[BVH_WIDTH];
-	bool exact = true;
-	struct vec3 p[BVH_WIDTH][3];
-	/* all four triangles' corners fetched before any is used, so that
-	 * their loads overlap */
-	for (int lane = 0; lane < BVH_WIDTH; lane++) {
-		size_t i = r->begin + (size_t)lane;
-		if (i >= r->end)
-			continue;
-		object[lane] = ref_object(&bd->refs[i]);
-		prim[lane] = ref_prim(&bd->refs[i]);
-		shape_triangle(&shapes[object[lane]], prim[lane], p[lane]);
-	}
-	for (int lane = 0; lane < BVH_WIDTH; lane++) {
-		size_t i = r->begin + (size_t)lane;
-		if (i >= r->end) {
-			for (int k = 0; k < 3; k++)
-				v[0][k][lane] = v[1][k][lane] = v[2][k][lane] = NAN;
-			object[lane] = prim[lane] = UINT32_MAX;
-			continue;
-		}
-		for (int k = 0; k < 3; k++) {
-			struct vec3 *pk = &p[lane][k];
-			v[k][0][lane] = pk->x;
-			v[k][1][lane] = pk->y;
-			v[k][2][lane] = pk->z;
-			for (int a = 0; a < 3; a++)
-				exact &= bvh_float_exact(v[k][a][lane]);
-		}
-	}
+	size_t ahead = r->end + 2 * BVH_WIDTH < bd->end ? r->end + 2 * BVH_WIDTH : bd->end;
+	bool exact = leaf_corners(shapes, bd->refs, r->begin, r->end, ahead, v, object, prim);
 	if (exact) {
 		if (!grow_aligned((void **)&b->trisf, &b->cap_tris4f, b->ntris4f,
 				  sizeof *b->trisf)) {
 			bd->ok = false;
 			return 0;
 		}
-		struct bvh_tri4f *q = &b->trisf[b->ntris4f];
-		for (int k = 0; k < 3; k++)
-			for (int a = 0; a < 3; a++)
-				for (int lane = 0; lane < BVH_WIDTH; lane++)
-					q->v[k][a][lane] = (float)v[k][a][lane];
-		memcpy(q->object, object, sizeof object);
-		memcpy(q->prim, prim, sizeof prim);
+		store_block_float(&b->trisf[b->ntris4f], v, object, prim);
 		return BVH_LEAF | BVH_FLOAT | (uint32_t)b->ntris4f++;
 	}
 	if (!grow_aligned((void **)&b->tris, &b->cap_tris4, b->ntris4, sizeof *b->tris)) {
 		bd->ok = false;
 		return 0;
 	}
-	struct bvh_tri4 *q = &b->tris[b->ntris4];
-	memcpy(q->v, v, sizeof v);
-	memcpy(q->object, object, sizeof object);
-	memcpy(q->prim, prim, sizeof prim);
+	store_block(&b->tris[b->ntris4], v, object, prim);
 	return BVH_LEAF | (uint32_t)b->ntris4++;
 }
 
@@ -227,21 +289,39 @@ static void set_child_box(struct bvh_node *n, int k, const struct box *b)
 	}
 }
 
-static bool alloc_node(struct builder *bd, size_t *idx)
+/* A node without children: zeros, and boxes no ray meets. */
+static void node_clear(struct bvh_node *n)
 {
-	struct bvh *b = bd->bvh;
-	if (!grow_aligned((void **)&b->nodes, &b->cap_nodes, b->nnodes, sizeof *b->nodes)) {
-		bd->ok = false;
-		return false;
-	}
-	*idx = b->nnodes++;
-	struct bvh_node *n = &b->nodes[*idx];
 	memset(n, 0, sizeof *n);
 	for (int a = 0; a < 3; a++)
 		for (int k = 0; k < BVH_WIDTH; k++) {
 			n->lo[a][k] = INFINITY;
 			n->hi[a][k] = -INFINITY;
 		}
+}
+
+static bool alloc_node(struct builder *bd, size_t *idx)
+{
+	struct bvh *b = bd->bvh;
+	if (bd->nodes_borrowed && b->nnodes == b->cap_nodes) {
+		/* the window is full: an array of the part's own from here */
+		size_t nc = b->cap_nodes + b->cap_nodes / 2 + 16;
+		void *p = big_alloc(nc * sizeof *b->nodes);
+		if (!p) {
+			bd->ok = false;
+			return false;
+		}
+		memcpy(p, b->nodes, b->nnodes * sizeof *b->nodes);
+		b->nodes = p;
+		b->cap_nodes = nc;
+		bd->nodes_borrowed = false;
+	}
+	if (!grow_aligned((void **)&b->nodes, &b->cap_nodes, b->nnodes, sizeof *b->nodes)) {
+		bd->ok = false;
+		return false;
+	}
+	*idx = b->nnodes++;
+	node_clear(&b->nodes[*idx]);
 	return true;
 }
 
@@ -265,7 +345,8 @@ static int split_children(struct builder *bd, const struct range *r,
 		if (best < 0)
 			break;
 		struct range l, rr;
-		sah_split(bd->refs, bd->bvh->simd, &c[best], &l, &rr);
+		sah_split(bd->refs, bd->codes + c[best].begin, bd->bvh->simd, 1, &c[best], &l,
+			  &rr);
 		c[best] = l;
 		c[n++] = rr;
 	}
@@ -294,34 +375,51 @@ static uint32_t build_node(struct builder *bd, const struct range *r)
 
 /* ---- the root's subtrees on threads of their own */
 
-/* Runs fn on each of the n items (elem bytes apart from items), on
- * threads of their own but the first, which runs here (as does any
- * whose thread cannot be had); returns when all are done. */
-static void run_all(void *(*fn)(void *), void *items, size_t elem, int n)
+struct run_queue {
+	void *(*fn)(void *);
+	char *items;
+	size_t elem;
+	int n;
+	atomic_int next; /* the next item to take */
+};
+
+static void *run_queue_worker(void *arg)
 {
+	struct run_queue *q = arg;
+	for (int k; (k = atomic_fetch_add(&q->next, 1)) < q->n;)
+		q->fn(q->items + (size_t)k * q->elem);
+	return NULL;
+}
+
+/* Runs fn on each of the n items (elem bytes apart from items), on up
+ * to threads threads, this one among them, each taking the next item
+ * not yet taken (so that two threads share four subtrees of unequal
+ * sizes as they come); returns when all are done. Which thread runs an
+ * item never changes what it makes. */
+static void run_all(void *(*fn)(void *), void *items, size_t elem, int n, int threads)
+{
+	struct run_queue q = {fn, items, elem, n, 0};
 	pthread_t th[BVH_THREADS_MAX];
 	bool threaded[BVH_THREADS_MAX] = {false};
-	for (int k = 1; k < n; k++)
-		threaded[k] = pthread_create(&th[k], NULL, fn, (char *)items + (size_t)k * elem) == 0;
-	fn(items);
-	for (int k = 1; k < n; k++) {
+	for (int k = 1; k < n && k < threads; k++)
+		threaded[k] = pthread_create(&th[k], NULL, run_queue_worker, &q) == 0;
+	run_queue_worker(&q);
+	for (int k = 1; k < n && k < threads; k++)
 		if (threaded[k])
 			pthread_join(th[k], NULL);
-		else
-			fn((char *)items + (size_t)k * elem);
-	}
 }
 
 struct subtree {
-	struct builder bd; /* its own node and leaf arrays (bd.bvh) */
+	struct builder bd; /* its own node array and leaf list (bd.bvh) */
 	struct bvh part;
 	struct range r;
 	uint32_t ref;
 	bool used;
 	/* for merge_run: the whole tree, the offsets of the part in it, and
-	 * which of the root's children the part is */
+	 * which child of which node the part is */
 	struct bvh *into;
 	size_t node_off, tri_off, trif_off, prim_off;
+	size_t parent;
 	int child;
 };
 
@@ -330,14 +428,21 @@ static void *subtree_run(void *arg)
 	struct subtree *st = arg;
 	if (!st->used)
 		return NULL;
-	struct bvh *p = &st->part;
-	size_t n = count(&st->r);
-	presize(p, n, n);
-	if (!p->tris || !p->trisf || !p->nodes)
+	/* the nodes in their window (build_root_parallel); a leaf has a
+	 * reference at least */
+	st->bd.jobs = malloc(count(&st->r) * sizeof *st->bd.jobs);
+	if (!st->bd.jobs)
 		st->bd.ok = false;
+	else if (is_leaf(&st->bd, &st->r))
+		st->ref = make_leaf(&st->bd, &st->r);
 	else
 		st->ref = build_node(&st->bd, &st->r);
 	return NULL;
+}
+
+static void *subtree_run_at(void *arg)
+{
+	return subtree_run(*(struct subtree **)arg);
 }
 
 /* The offsets of a part's arrays in b. */
@@ -358,8 +463,11 @@ static uint32_t relocate(uint32_t ref, const struct offsets *o)
 }
 
 
-/* Copies one part into the whole tree at its offsets, its references
- * moved; the parts' copies run side by side. */
+/* Copies one part's nodes into the whole tree at its offsets, its
+ * references moved, and writes its listed leaves' blocks in their places
+ * there: each block is written once, into the memory it stays in (the
+ * copy of blocks built apart, and the fresh pages it took, were a fifth
+ * of the dragon's build). The parts run side by side. */
 static void *merge_run(void *arg)
 {
 	struct subtree *st = arg;
@@ -368,40 +476,90 @@ static void *merge_run(void *arg)
 	const struct bvh *p = &st->part;
 	struct bvh *b = st->into;
 	struct offsets o = {st->node_off, st->tri_off, st->trif_off, st->prim_off};
+	const struct builder *bd = &st->bd;
+	size_t trif = o.trif, tri = o.tri;
+	for (size_t j = 0; j < bd->njobs; j++) {
+		uint32_t job = bd->jobs[j];
+		size_t at = job >> 4, end = at + (job & JOB_COUNT);
+		/* the corners of the next leaf's triangles fetched ahead (their
+		 * rows were, for the leaf before this one) */
+		if (j + 1 < bd->njobs) {
+			uint32_t next = bd->jobs[j + 1];
+			for (size_t i = next >> 4; i < (next >> 4) + (next & JOB_COUNT); i++) {
+				const struct mesh *m = bd->shapes[ref_object(&bd->refs[i])].w.mesh;
+				const uint32_t *t = m->tri[ref_prim(&bd->refs[i])];
+				for (int k = 0; k < 3; k++)
+					__builtin_prefetch(&m->pos[t[k]]);
+			}
+		}
+		/* as make_leaf: the rows of the next eight references fetched
+		 * ahead */
+		size_t ahead = end + 2 * BVH_WIDTH < bd->end ? end + 2 * BVH_WIDTH : bd->end;
+		double v[3][3][BVH_WIDTH];
+		uint32_t object[BVH_WIDTH], prim[BVH_WIDTH];
+		leaf_corners(bd->shapes, bd->refs, at, end, ahead, v, object, prim);
+		if (job & JOB_EXACT)
+			store_block_float(&b->trisf[trif++], v, object, prim);
+		else
+			store_block(&b->tris[tri++], v, object, prim);
+	}
 	memcpy(b->nodes + o.node, p->nodes, p->nnodes * sizeof *p->nodes);
-	if (p->ntris4)
-		memcpy(b->tris + o.tri, p->tris, p->ntris4 * sizeof *p->tris);
-	if (p->ntris4f)
-		memcpy(b->trisf + o.trif, p->trisf, p->ntris4f * sizeof *p->trisf);
 	if (p->nprims)
 		memcpy(b->prims + o.prim, p->prims, p->nprims * sizeof *p->prims);
 	for (size_t i = o.node; i < o.node + p->nnodes; i++)
 		for (uint32_t j = 0; j < b->nodes[i].nchild; j++)
 			b->nodes[i].child[j] = relocate(b->nodes[i].child[j], &o);
-	b->nodes[0].child[st->child] = relocate(st->ref, &o);
+	b->nodes[st->parent].child[st->child] = relocate(st->ref, &o);
 	return NULL;
 }
 
-/* Appends the parts' arrays to b in order, their references moved. */
-static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
+/* The root's children split once more (build_node's first step), side
+ * by side: the grandchildren are the parts then built apart. */
+struct middle {
+	struct builder *bd;
+	struct range r;
+	struct range g[BVH_WIDTH];
+	int n; /* 0: the root's child is a leaf */
+};
+
+static void *middle_run(void *arg)
+{
+	struct middle *m = arg;
+	if (m->n)
+		m->n = split_children(m->bd, &m->r, m->g);
+	return NULL;
+}
+
+/* Lays the parts out in b as build_node would have made them, depth
+ * first: each middle node (a root's child that is no leaf) followed by
+ * its parts in order, each part's nodes and blocks in one piece; writes
+ * the middle nodes, then copies the parts in, their references moved. */
+static bool merge(struct builder *bd, struct middle mid[BVH_WIDTH], int nmid,
+		  struct subtree *st, int npart)
 {
 	struct bvh *b = bd->bvh;
 	size_t nodes = b->nnodes, tris = b->ntris4, trisf = b->ntris4f, prims = b->nprims;
-	for (int k = 0; k < n; k++) {
-		if (!st[k].used)
+	size_t middle_node[BVH_WIDTH];
+	int p = 0;
+	for (int k = 0; k < nmid; k++) {
+		if (!mid[k].n)
 			continue;
-		if (!st[k].bd.ok)
-			return false;
-		st[k].into = b;
-		st[k].child = k;
-		st[k].node_off = nodes;
-		st[k].tri_off = tris;
-		st[k].trif_off = trisf;
-		st[k].prim_off = prims;
-		nodes += st[k].part.nnodes;
-		tris += st[k].part.ntris4;
-		trisf += st[k].part.ntris4f;
-		prims += st[k].part.nprims;
+		middle_node[k] = nodes++;
+		for (int g = 0; g < mid[k].n; g++, p++) {
+			if (!st[p].bd.ok)
+				return false;
+			st[p].into = b;
+			st[p].parent = middle_node[k];
+			st[p].child = g;
+			st[p].node_off = nodes;
+			st[p].tri_off = tris;
+			st[p].trif_off = trisf;
+			st[p].prim_off = prims;
+			nodes += st[p].part.nnodes;
+			tris += st[p].part.ntris4;
+			trisf += st[p].part.ntris4f;
+			prims += st[p].part.nprims;
+		}
 	}
 	if (!resize((void **)&b->nodes, b->nnodes, &b->cap_nodes, nodes, sizeof *b->nodes) ||
 	    !resize((void **)&b->tris, b->ntris4, &b->cap_tris4, tris, sizeof *b->tris) ||
@@ -414,7 +572,17 @@ static bool merge(struct builder *bd, struct subtree st[BVH_WIDTH], int n)
 		b->prims = q;
 		b->cap_prims = prims;
 	}
-	run_all(merge_run, st, sizeof *st, n);
+	for (int k = 0; k < nmid; k++) {
+		if (!mid[k].n)
+			continue;
+		struct bvh_node *m = &b->nodes[middle_node[k]];
+		node_clear(m);
+		m->nchild = (uint32_t)mid[k].n;
+		for (int g = 0; g < mid[k].n; g++)
+			set_child_box(m, g, &mid[k].g[g].box);
+		b->nodes[0].child[k] = (uint32_t)middle_node[k];
+	}
+	run_all(merge_run, st, sizeof *st, npart, bd->threads);
 	b->nnodes = nodes;
 	b->ntris4 = tris;
 	b->ntris4f = trisf;
@@ -435,7 +603,8 @@ static void *half_run(void *arg)
 	h->n = 1;
 	h->c[0] = h->r;
 	if (!is_leaf(h->bd, &h->r)) {
-		sah_split(h->bd->refs, h->bd->bvh->simd, &h->r, &h->c[0], &h->c[1]);
+		sah_split(h->bd->refs, h->bd->codes + h->r.begin, h->bd->bvh->simd, 1, &h->r,
+			  &h->c[0], &h->c[1]);
 		h->n = 2;
 	}
 	return NULL;
@@ -450,8 +619,11 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 {
 	struct bvh *b = bd->bvh;
 	struct half h[2] = {{.bd = bd}, {.bd = bd}};
-	sah_split(bd->refs, b->simd, all, &h[0].r, &h[1].r);
-	run_all(half_run, h, sizeof *h, 2);
+	/* the root's binning shared by the threads (the halves' run side by
+	 * side already) */
+	sah_split(bd->refs, bd->codes + all->begin, b->simd, bd->threads, all, &h[0].r,
+		  &h[1].r);
+	run_all(half_run, h, sizeof *h, 2, bd->threads);
 	struct range c[BVH_WIDTH];
 	int n = 0;
 	for (int k = 0; k < 2; k++)
@@ -463,32 +635,83 @@ static void build_root_parallel(struct builder *bd, const struct range *all)
 	b->nodes[0].nchild = (uint32_t)n;
 	for (int k = 0; k < n; k++)
 		set_child_box(&b->nodes[0], k, &c[k].box);
-	struct subtree st[BVH_WIDTH];
-	memset(st, 0, sizeof st);
+	struct middle mid[BVH_WIDTH];
 	for (int k = 0; k < n && bd->ok; k++) {
+		mid[k] = (struct middle){.bd = bd, .r = c[k], .n = 1};
 		if (is_leaf(bd, &c[k])) {
 			b->nodes[0].child[k] = make_leaf(bd, &c[k]);
-			continue;
+			mid[k].n = 0;
 		}
-		st[k].used = true;
-		st[k].part.simd = b->simd;
-		st[k].bd = (struct builder){bd->shapes, bd->refs, c[k].end, &st[k].part, true};
-		st[k].r = c[k];
 	}
-	if (bd->ok)
-		run_all(subtree_run, st, sizeof *st, n);
-	if (bd->ok && !merge(bd, st, n))
+	if (!bd->ok)
+		return;
+	run_all(middle_run, mid, sizeof *mid, n, bd->threads);
+	/* the parts: every grandchild, leaf or not, in order */
+	struct subtree st[BVH_WIDTH * BVH_WIDTH];
+	memset(st, 0, sizeof st);
+	int np = 0;
+	for (int k = 0; k < n; k++)
+		for (int g = 0; g < mid[k].n; g++, np++) {
+			st[np].used = true;
+			st[np].part.simd = b->simd;
+			st[np].bd = (struct builder){.shapes = bd->shapes,
+						     .refs = bd->refs,
+						     .codes = bd->codes,
+						     .end = mid[k].g[g].end,
+						     .bvh = &st[np].part,
+						     .threads = bd->threads,
+						     .ok = true,
+						     .defer = true};
+			st[np].r = mid[k].g[g];
+		}
+	/* the parts' nodes in windows of one block (in huge pages: arrays of
+	 * their own, a megabyte or two each, faulted 3 700 small pages on the
+	 * dragon), room for the usual one node per six references; a part
+	 * that needs more moves to an array of its own. The blocks are
+	 * written straight into the whole tree's arrays (merge_run). */
+	size_t window = 0;
+	for (int k = 0; k < np; k++)
+		window += count(&st[k].r) / 6 + 1;
+	struct bvh_node *block = big_alloc(window * sizeof *block);
+	if (!block) {
 		bd->ok = false;
-	for (int k = 0; k < n; k++) {
-		free(st[k].part.nodes);
+		return;
+	}
+	window = 0;
+	for (int k = 0; k < np; k++) {
+		st[k].part.nodes = block + window;
+		st[k].part.cap_nodes = count(&st[k].r) / 6 + 1;
+		st[k].bd.nodes_borrowed = true;
+		window += st[k].part.cap_nodes;
+	}
+	/* the biggest first, so that the threads finish together */
+	struct subtree *order[BVH_WIDTH * BVH_WIDTH];
+	for (int k = 0; k < np; k++) {
+		int at = k;
+		while (at > 0 && count(&order[at - 1]->r) < count(&st[k].r)) {
+			order[at] = order[at - 1];
+			at--;
+		}
+		order[at] = &st[k];
+	}
+	run_all(subtree_run_at, order, sizeof *order, np, bd->threads);
+	if (!merge(bd, mid, n, st, np))
+		bd->ok = false;
+	for (int k = 0; k < np; k++) {
+		if (!st[k].bd.nodes_borrowed)
+			free(st[k].part.nodes);
 		free(st[k].part.tris);
 		free(st[k].part.trisf);
 		free(st[k].part.prims);
+		free(st[k].bd.jobs);
 	}
+	free(block);
 }
 
-/* Threads for the subtrees: only for big scenes, where the build takes
- * long enough to pay for them. */
+/* The root split four ways first, its subtrees built apart (on threads
+ * when there are processors for them): only for big scenes, where the
+ * build takes long enough to pay for the threads. Decided by the size
+ * alone, so that the tree is the same for any number of threads. */
 #define PARALLEL_MIN 65536
 
 /* A share of the reference array to fill: refs[begin .. end), and the
@@ -499,7 +722,93 @@ struct fill {
 	struct bref *refs;
 	size_t begin, end;
 	struct box box, cbox;
+	bool simd;
 };
+
+#ifdef BVH_FILL_AVX2
+/* A vertex as the lanes x, y, z, 0. */
+__attribute__((target("avx2"))) static inline __m256d vertex_avx2(const struct vec3 *v)
+{
+	return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&v->x)),
+				    _mm_load_sd(&v->z), 1);
+}
+
+/* The references of triangles first .. last - 1 of mesh shape object,
+ * at refs + at: fill_run's loop with the corners four lanes at a time.
+ * The same references: the box is shape_prim_bounds' (min and max from
+ * +-inf, the corner first, as its grow), rounded by float_down_avx2 and
+ * float_up_avx2; the mark is triangle_exact's round trip; the bounds
+ * grown as fill_run grows them. */
+__attribute__((target("avx2"))) static void fill_mesh_avx2(struct fill *f, uint32_t object,
+							  size_t first, size_t last,
+							  size_t at)
+{
+	const struct mesh *m = f->shapes[object].w.mesh;
+	__m256d inf = _mm256_set1_pd(INFINITY), ninf = _mm256_set1_pd(-INFINITY);
+	__m256d half = _mm256_set1_pd(0.5);
+	__m256d blo = _mm256_load_pd(f->box.lo), bhi = _mm256_load_pd(f->box.hi);
+	__m256d clo = _mm256_load_pd(f->cbox.lo), chi = _mm256_load_pd(f->cbox.hi);
+	__m128 objf = _mm_castsi128_ps(_mm_set1_epi32((int)object));
+	for (size_t p = first; p < last; p++) {
+		const uint32_t *t = m->tri[p];
+		__m256d v0 = vertex_avx2(&m->pos[t[0]]), v1 = vertex_avx2(&m->pos[t[1]]),
+			v2 = vertex_avx2(&m->pos[t[2]]);
+		__m256d lo = _mm256_min_pd(v2, _mm256_min_pd(v1, _mm256_min_pd(v0, inf)));
+		__m256d hi = _mm256_max_pd(v2, _mm256_max_pd(v1, _mm256_max_pd(v0, ninf)));
+		__m256d same = _mm256_and_pd(
+			_mm256_and_pd(_mm256_cmp_pd(_mm256_cvtps_pd(_mm256_cvtpd_ps(v0)), v0, _CMP_EQ_OQ),
+				      _mm256_cmp_pd(_mm256_cvtps_pd(_mm256_cvtpd_ps(v1)), v1, _CMP_EQ_OQ)),
+			_mm256_cmp_pd(_mm256_cvtps_pd(_mm256_cvtpd_ps(v2)), v2, _CMP_EQ_OQ));
+		uint32_t prim = (uint32_t)p | (_mm256_movemask_pd(same) == 15 ? REF_EXACT : 0);
+		/* lane 3 of each corner: object and prim (bvh_sah.h) */
+		__m128 flo = _mm_blend_ps(float_down_avx2(lo), objf, 8);
+		__m128 fhi = _mm_blend_ps(float_up_avx2(hi),
+					 _mm_castsi128_ps(_mm_set1_epi32((int)prim)), 8);
+		struct bref *r = &f->refs[at++];
+		_mm_store_ps(r->lo, flo);
+		_mm_store_ps(r->hi, fhi);
+		__m256d dlo = _mm256_cvtps_pd(flo), dhi = _mm256_cvtps_pd(fhi);
+		blo = _mm256_min_pd(dlo, blo);
+		bhi = _mm256_max_pd(dhi, bhi);
+		__m256d c = _mm256_add_pd(_mm256_mul_pd(half, dlo), _mm256_mul_pd(half, dhi));
+		clo = _mm256_min_pd(c, clo);
+		chi = _mm256_max_pd(c, chi);
+	}
+	_mm256_store_pd(f->box.lo, blo);
+	_mm256_store_pd(f->box.hi, bhi);
+	/* box_grow_point leaves the centroids' fourth lane alone */
+	_mm256_store_pd(f->cbox.lo, _mm256_blend_pd(clo, _mm256_load_pd(f->cbox.lo), 8));
+	_mm256_store_pd(f->cbox.hi, _mm256_blend_pd(chi, _mm256_load_pd(f->cbox.hi), 8));
+}
+#endif
+
+/* Are the nine coordinates of triangle prim floats exactly? What
+ * leaf_corners finds of each triangle of a leaf. On x86-64 by the round
+ * trip through float in SSE2 registers, two coordinates at a time (the
+ * same answer as bvh_float_exact's bits, NaN not equal to itself; a
+ * fifth of the cost; bvh.h says why not written as plain casts). */
+static bool triangle_exact(const struct shape *sh, uint32_t prim)
+{
+	struct vec3 p[3];
+	shape_triangle(sh, prim, p);
+#if defined(__x86_64__) && defined(__GNUC__)
+	__m128d a = _mm_setr_pd(p[0].x, p[0].y), b = _mm_setr_pd(p[0].z, p[1].x),
+		c = _mm_setr_pd(p[1].y, p[1].z), d = _mm_setr_pd(p[2].x, p[2].y),
+		e = _mm_set1_pd(p[2].z);
+	__m128d same = _mm_cmpeq_pd(_mm_cvtps_pd(_mm_cvtpd_ps(a)), a);
+	same = _mm_and_pd(same, _mm_cmpeq_pd(_mm_cvtps_pd(_mm_cvtpd_ps(b)), b));
+	same = _mm_and_pd(same, _mm_cmpeq_pd(_mm_cvtps_pd(_mm_cvtpd_ps(c)), c));
+	same = _mm_and_pd(same, _mm_cmpeq_pd(_mm_cvtps_pd(_mm_cvtpd_ps(d)), d));
+	same = _mm_and_pd(same, _mm_cmpeq_pd(_mm_cvtps_pd(_mm_cvtpd_ps(e)), e));
+	return _mm_movemask_pd(same) == 3;
+#else
+	bool exact = true;
+	for (int k = 0; k < 3; k++)
+		exact &= bvh_float_exact(p[k].x) & bvh_float_exact(p[k].y) &
+			 bvh_float_exact(p[k].z);
+	return exact;
+#endif
+}
 
 static void *fill_run(void *arg)
 {
@@ -511,11 +820,22 @@ static void *fill_run(void *arg)
 	double c[3];
 	for (size_t at = f->begin; at < f->end; i++, first = at) {
 		size_t k = shape_prim_count(&f->shapes[i]);
+		bool tri = shape_has_triangles(&f->shapes[i]);
+#ifdef BVH_FILL_AVX2
+		if (f->simd && f->shapes[i].kind == SHAPE_MESH) {
+			size_t p = at - first, last = k < p + (f->end - at) ? k : p + (f->end - at);
+			fill_mesh_avx2(f, (uint32_t)i, p, last, at);
+			at += last - p;
+			continue;
+		}
+#endif
 		for (size_t p = at - first; p < k && at < f->end; p++) {
 			struct bref *r = &f->refs[at++];
 			double lo[3], hi[3];
 			shape_prim_bounds(&f->shapes[i], (uint32_t)p, lo, hi);
 			ref_set(r, lo, hi, (uint32_t)i, (uint32_t)p);
+			if (tri && triangle_exact(&f->shapes[i], (uint32_t)p))
+				ref_mark_exact(r);
 			struct box b = ref_box(r);
 			centroid(&b, c);
 			box_grow_box(&f->box, &b);
@@ -525,9 +845,8 @@ static void *fill_run(void *arg)
 	return NULL;
 }
 
-/* The threads filling the reference array: the processors, up to
- * BVH_THREADS_MAX. */
-static int fill_threads(void)
+/* The threads of a build: the processors, up to BVH_THREADS_MAX. */
+static int build_threads(void)
 {
 	long n = sysconf(_SC_NPROCESSORS_ONLN);
 	return n < 1 ? 1 : n > BVH_THREADS_MAX ? BVH_THREADS_MAX : (int)n;
@@ -545,8 +864,15 @@ bool bvh_simd_available(void)
 
 struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_error *err)
 {
+	return bvh_build_threads(shapes, nshapes, build_threads(), err);
+}
+
+struct bvh *bvh_build_threads(const struct shape *shapes, size_t nshapes, int threads,
+			      struct srt_error *err)
+{
 	struct bvh *b = calloc(1, sizeof *b);
-	struct builder bd = {shapes, NULL, 0, b, true};
+	threads = threads < 1 ? 1 : threads > BVH_THREADS_MAX ? BVH_THREADS_MAX : threads;
+	struct builder bd = {.shapes = shapes, .bvh = b, .threads = threads, .ok = true};
 	if (!b)
 		goto nomem;
 	const char *no_simd = getenv("SEWERRT_NO_SIMD");
@@ -569,10 +895,13 @@ struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_err
 	bd.end = n;
 	if (n == 0)
 		return b;
-	bd.refs = big_alloc(n * sizeof *bd.refs);
+	/* the codes after the references, in the same huge pages: alone,
+	 * below big_alloc's 4 MB, they faulted 850 small pages */
+	bd.refs = big_alloc(n * (sizeof *bd.refs + sizeof *bd.codes));
 	if (!bd.refs)
 		goto nomem;
-	bool parallel = n >= PARALLEL_MIN && sysconf(_SC_NPROCESSORS_ONLN) > 1;
+	bd.codes = (uint32_t *)(bd.refs + n);
+	bool parallel = n >= PARALLEL_MIN;
 	/* the root alone here when the subtrees come in parts */
 	if (parallel)
 		presize(b, 1, 1);
@@ -583,12 +912,17 @@ struct bvh *bvh_build(const struct shape *shapes, size_t nshapes, struct srt_err
 
 	struct range all = {0, n, box_empty(), box_empty(), 0};
 	struct fill fill[BVH_THREADS_MAX];
-	int nfill = parallel ? fill_threads() : 1;
+	int nfill = parallel ? threads : 1;
 	for (int k = 0; k < nfill; k++)
-		fill[k] = (struct fill){shapes, nshapes, bd.refs, n * (size_t)k / (size_t)nfill,
-					n * (size_t)(k + 1) / (size_t)nfill, box_empty(),
-					box_empty()};
-	run_all(fill_run, fill, sizeof *fill, nfill);
+		fill[k] = (struct fill){.shapes = shapes,
+					.nshapes = nshapes,
+					.refs = bd.refs,
+					.begin = n * (size_t)k / (size_t)nfill,
+					.end = n * (size_t)(k + 1) / (size_t)nfill,
+					.box = box_empty(),
+					.cbox = box_empty(),
+					.simd = b->simd};
+	run_all(fill_run, fill, sizeof *fill, nfill, threads);
 	for (int k = 0; k < nfill; k++) {
 		box_grow_box(&all.box, &fill[k].box);
 		box_grow_box(&all.cbox, &fill[k].cbox);
