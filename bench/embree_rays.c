@@ -14,6 +14,8 @@
  * RTC_BUILD_QUALITY_MEDIUM (Embree's default), timed on a device with one
  * build thread and on one with --threads; its memory is what Embree's
  * memory monitor reports the commit to keep. Prints key=value lines. */
+/* pthread_setaffinity_np, for the 1-thread runs (rays_common.h) */
+#define _GNU_SOURCE
 #include <sys/types.h>
 
 #include <embree3/rtcore.h>
@@ -301,8 +303,8 @@ int main(int argc, char **argv)
 	for (size_t k = 0; k < np; k++)
 		bench_primary_ray(&view, k, &primary[k]);
 	struct trace_job job = {scene, primary, &view, answer};
-	double p1 = bench_throughput(1, o.repeat, np, trace_primary, &job);
-	double pn = bench_throughput(o.threads, o.repeat, np, trace_primary, &job);
+	double p1 = bench_throughput(1, o.repeat, np, trace_primary, &job, o.pin);
+	double pn = bench_throughput(o.threads, o.repeat, np, trace_primary, &job, o.pin);
 	printf("primary_rays=%zu\nprimary_mrays_1=%.4g\nprimary_mrays_n=%.4g\n", np, p1, pn);
 	if (!alone)
 		agreement("primary", rf.primary_hit, answer, np);
@@ -313,16 +315,16 @@ int main(int argc, char **argv)
 		goto done;
 	}
 	memcpy(single, answer, np);
-	double q1 = bench_throughput(1, o.repeat, np, trace_packets, &job);
-	double qn = bench_throughput(o.threads, o.repeat, np, trace_packets, &job);
+	double q1 = bench_throughput(1, o.repeat, np, trace_packets, &job, o.pin);
+	double qn = bench_throughput(o.threads, o.repeat, np, trace_packets, &job, o.pin);
 	printf("packet16_mrays_1=%.4g\npacket16_mrays_n=%.4g\n", q1, qn);
 	agreement("packet16", single, answer, np);
 	if (alone && make_shadow(scene, &view, primary, np, &rf) != 0)
 		goto done;
 
 	job.rays = rf.shadow;
-	double s1 = bench_throughput(1, o.repeat, rf.nshadow, trace_shadow, &job);
-	double sn = bench_throughput(o.threads, o.repeat, rf.nshadow, trace_shadow, &job);
+	double s1 = bench_throughput(1, o.repeat, rf.nshadow, trace_shadow, &job, o.pin);
+	double sn = bench_throughput(o.threads, o.repeat, rf.nshadow, trace_shadow, &job, o.pin);
 	printf("shadow_rays=%zu\nshadow_mrays_1=%.4g\nshadow_mrays_n=%.4g\n",
 	       (size_t)rf.nshadow, s1, sn);
 	if (!alone)

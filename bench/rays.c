@@ -11,6 +11,8 @@
  * key=value lines; the medians are over --repeat runs. Exit status 3 (and
  * a too_slow= line) when the rays would take longer than BENCH_RAY_BUDGET
  * seconds (default 600). */
+/* pthread_setaffinity_np, for the 1-thread runs (rays_common.h) */
+#define _GNU_SOURCE
 #include "alloc_count.h"
 #include "rays_common.h"
 
@@ -244,8 +246,8 @@ int main(int argc, char **argv)
 			goto free_rays;
 		}
 	}
-	double p1 = bench_throughput(1, o.repeat, np, trace_primary, &job);
-	double pn = bench_throughput(o.threads, o.repeat, np, trace_primary, &job);
+	double p1 = bench_throughput(1, o.repeat, np, trace_primary, &job, o.pin);
+	double pn = bench_throughput(o.threads, o.repeat, np, trace_primary, &job, o.pin);
 	printf("primary_rays=%zu\nprimary_hits=%zu\nprimary_mrays_1=%.4g\nprimary_mrays_n=%.4g\n",
 	       np, count_set(rf.primary_hit, np), p1, pn);
 
@@ -268,8 +270,8 @@ int main(int argc, char **argv)
 		for (int h = 4; h >= 2; h -= 2) {
 			pj.block_h = h;
 			pj.hits = NULL;
-			double q1 = bench_throughput(1, o.repeat, np, trace_packets, &pj);
-			double qn = bench_throughput(o.threads, o.repeat, np, trace_packets, &pj);
+			double q1 = bench_throughput(1, o.repeat, np, trace_packets, &pj, o.pin);
+			double qn = bench_throughput(o.threads, o.repeat, np, trace_packets, &pj, o.pin);
 			pj.hits = packet;
 			trace_packets(&pj, 0, np);
 			printf("packet%d_mrays_1=%.4g\npacket%d_mrays_n=%.4g\npacket%d_mismatch=%zu\n",
@@ -286,8 +288,8 @@ int main(int argc, char **argv)
 			rf.shadow[rf.nshadow++] = slots[k];
 	job.rays = rf.shadow;
 	job.answer = rf.occluded;
-	double s1 = bench_throughput(1, o.repeat, rf.nshadow, trace_shadow, &job);
-	double sn = bench_throughput(o.threads, o.repeat, rf.nshadow, trace_shadow, &job);
+	double s1 = bench_throughput(1, o.repeat, rf.nshadow, trace_shadow, &job, o.pin);
+	double sn = bench_throughput(o.threads, o.repeat, rf.nshadow, trace_shadow, &job, o.pin);
 	printf("shadow_rays=%zu\nshadow_occluded=%zu\nshadow_mrays_1=%.4g\nshadow_mrays_n=%.4g\n",
 	       (size_t)rf.nshadow, count_set(rf.occluded, rf.nshadow), s1, sn);
 	if (bench_rayfile_write(o.rayfile, &rf) == 0)

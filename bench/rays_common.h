@@ -18,6 +18,8 @@
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
+#include <sched.h>
+#include <stdbool.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -401,12 +403,14 @@ static inline double bench_parallel(int nthreads, size_t n, bench_range_fn fn, v
 struct bench_options {
 	const char *mesh, *rayfile;
 	int side, repeat, build_repeat, threads;
+	int pin; /* the CPU of the 1-thread runs, 0-based; -1: any */
 };
 
-/* MESH.ply RAYFILE [--side N] [--repeat N] [--build-repeat N] [--threads N] */
+/* MESH.ply RAYFILE [--side N] [--repeat N] [--build-repeat N] [--threads N]
+ * [--pin CPU] */
 static inline int bench_parse(int argc, char **argv, struct bench_options *o)
 {
-	*o = (struct bench_options){NULL, NULL, 1024, 5, 3, bench_online_cpus()};
+	*o = (struct bench_options){NULL, NULL, 1024, 5, 3, bench_online_cpus(), -1};
 	int pos = 0;
 	for (int k = 1; k < argc; k++) {
 		int *slot = NULL;
@@ -418,19 +422,22 @@ static inline int bench_parse(int argc, char **argv, struct bench_options *o)
 			slot = &o->build_repeat;
 		else if (strcmp(argv[k], "--threads") == 0)
 			slot = &o->threads;
+		else if (strcmp(argv[k], "--pin") == 0)
+			slot = &o->pin;
 		if (slot) {
 			char *end;
+			long lo = slot == &o->pin ? 0 : 1; /* CPUs count from 0 */
 			long v = k + 1 < argc ? strtol(argv[k + 1], &end, 10) : 0;
-			if (k + 1 >= argc || *end || v < 1 || v > 65536) {
-				fprintf(stderr, "%s: %s needs a whole number in 1..65536\n",
-					argv[0], argv[k]);
+			if (k + 1 >= argc || *end || v < lo || v > 65536) {
+				fprintf(stderr, "%s: %s needs a whole number in %ld..65536\n",
+					argv[0], argv[k], lo);
 				return -1;
 			}
 			*slot = (int)v;
 			k++;
 		} else if ((argv[k][0] == '-' && argv[k][1] != '\0') || pos == 2) {
 			fprintf(stderr, "usage: %s MESH.ply RAYFILE [--side N] [--repeat N] "
-				"[--build-repeat N] [--threads N]\n", argv[0]);
+				"[--build-repeat N] [--threads N] [--pin CPU]\n", argv[0]);
 			return -1;
 		} else if (pos++ == 0) {
 			o->mesh = argv[k];
@@ -440,22 +447,36 @@ static inline int bench_parse(int argc, char **argv, struct bench_options *o)
 	}
 	if (pos != 2) {
 		fprintf(stderr, "usage: %s MESH.ply RAYFILE [--side N] [--repeat N] "
-			"[--build-repeat N] [--threads N]\n", argv[0]);
+			"[--build-repeat N] [--threads N] [--pin CPU]\n", argv[0]);
 		return -1;
 	}
 	o->side = (o->side + 7) / 8 * 8;
 	return 0;
 }
 
-/* Median Mrays/s of repeat runs of fn over n rays on nthreads. */
+/* Median Mrays/s of repeat runs of fn over n rays on nthreads. A 1-thread
+ * run with pin >= 0 runs on that CPU alone (the calling thread pinned for
+ * it, then let go): this machine's CPUs differ by up to half in speed, and
+ * both harnesses (sewerrt's and Embree's) are given the same one, as
+ * bench/run.sh gives its other 1-thread runs. */
 static inline double bench_throughput(int nthreads, int repeat, size_t n,
-				      bench_range_fn fn, void *ctx)
+				      bench_range_fn fn, void *ctx, int pin)
 {
 	double *mr = malloc((size_t)repeat * sizeof *mr);
 	if (!mr)
 		return 0.0;
+	cpu_set_t was, one;
+	bool pinned = false;
+	if (nthreads == 1 && pin >= 0 && pin < CPU_SETSIZE &&
+	    pthread_getaffinity_np(pthread_self(), sizeof was, &was) == 0) {
+		CPU_ZERO(&one);
+		CPU_SET(pin, &one);
+		pinned = pthread_setaffinity_np(pthread_self(), sizeof one, &one) == 0;
+	}
 	for (int k = 0; k < repeat; k++)
 		mr[k] = (double)n / bench_parallel(nthreads, n, fn, ctx) * 1e-6;
+	if (pinned)
+		pthread_setaffinity_np(pthread_self(), sizeof was, &was);
 	double m = bench_median(mr, repeat);
 	free(mr);
 	return m;

@@ -543,8 +543,9 @@ for mesh in $MESHES; do
 		continue
 	fi
 	ours=$LOGS/rays_$mesh.txt theirs=$LOGS/embree_$mesh.txt
+	# shellcheck disable=SC2046
 	set -- "$ply" "$OUT/$mesh.rays" --side "$SIDE" --repeat "$RAY_REPEAT" \
-		--build-repeat "$BUILD_REPEAT" --threads "$NT"
+		--build-repeat "$BUILD_REPEAT" --threads "$NT" $([ -n "$PIN" ] && echo --pin "$PIN_CPU")
 	"$OUT/rays" "$@" >"$ours" 2>"$LOGS/rays_$mesh.err"
 	rc=$?
 	if [ $rc = 3 ]; then
