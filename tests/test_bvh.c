@@ -622,19 +622,25 @@ static void empty_and_single(void)
 	srt_scene_destroy(s);
 }
 
-/* Many triangles on one spot (no plane separates their centroids) and
- * spheres spaced exponentially (the SAH peels one off at a time): the
- * build halves instead past its depth bound, and queries still agree. */
-static void pathological_builds(void)
+/* n copies of one triangle: no plane separates their centroids. */
+static struct mesh *one_spot_mesh(size_t n)
 {
-	struct mesh *m = mesh_create(3, 5000, false, false, false, false);
+	struct mesh *m = mesh_create(3, n, false, false, false, false);
 	m->pos[0] = v3(0, 0, 0);
 	m->pos[1] = v3(1, 0, 0);
 	m->pos[2] = v3(0, 1, 0);
 	for (size_t i = 0; i < m->ntri; i++)
 		m->tri[i][0] = 0, m->tri[i][1] = 1, m->tri[i][2] = 2;
+	return m;
+}
+
+/* Many triangles on one spot (no plane separates their centroids) and
+ * spheres spaced exponentially (the SAH peels one off at a time): the
+ * build halves instead past its depth bound, and queries still agree. */
+static void pathological_builds(void)
+{
 	struct srt_scene *s = srt_scene_create(NULL);
-	scene_add_mesh(s, m, -1, NULL, NULL);
+	scene_add_mesh(s, one_spot_mesh(5000), -1, NULL, NULL);
 	for (int i = 0; i < 300; i++) {
 		double c = pow(1.6, i - 150.0);
 		srt_scene_add_sphere(s, (struct srt_vec3){c, 2, 0}, c / 4, -1, NULL, NULL);
@@ -835,13 +841,7 @@ static struct srt_scene *recorded_scene(int which)
 	} else if (which == 1) {
 		scene_add_mesh(s, soup(&g, 3000, 4, false), -1, NULL, NULL);
 	} else {
-		struct mesh *m = mesh_create(3, 5000, false, false, false, false);
-		m->pos[0] = v3(0, 0, 0);
-		m->pos[1] = v3(1, 0, 0);
-		m->pos[2] = v3(0, 1, 0);
-		for (size_t i = 0; i < m->ntri; i++)
-			m->tri[i][0] = 0, m->tri[i][1] = 1, m->tri[i][2] = 2;
-		scene_add_mesh(s, m, -1, NULL, NULL);
+		scene_add_mesh(s, one_spot_mesh(5000), -1, NULL, NULL);
 	}
 	return s;
 }
