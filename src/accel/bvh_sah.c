@@ -5,6 +5,7 @@
  * bins is taken, by the cost A_left N_left + A_right N_right (MacDonald
  * and Booth 1990), N counted in leaf blocks of four. */
 #include <pthread.h>
+#include <stdatomic.h>
 
 #include "accel/bvh.h"
 #include "accel/bvh_sah.h"
@@ -341,6 +342,40 @@ __attribute__((target("avx2"))) static void bins_union_avx2(const struct bref *b
 #endif
 
 #ifdef BVH_BUILD_AVX2
+struct run_queue {
+	void *(*fn)(void *);
+	char *items;
+	size_t elem;
+	int n;
+	atomic_int next; /* the next item to take */
+};
+
+static void *run_queue_worker(void *arg)
+{
+	struct run_queue *q = arg;
+	for (int k; (k = atomic_fetch_add(&q->next, 1)) < q->n;)
+		q->fn(q->items + (size_t)k * q->elem);
+	return NULL;
+}
+
+/* Runs fn on each of the n items (elem bytes apart from items), on up
+ * to threads threads, this one among them, each taking the next item
+ * not yet taken (so that two threads share four subtrees of unequal
+ * sizes as they come); returns when all are done. Which thread runs an
+ * item never changes what it makes. */
+void bvh_run_all(void *(*fn)(void *), void *items, size_t elem, int n, int threads)
+{
+	struct run_queue q = {fn, items, elem, n, 0};
+	pthread_t th[BVH_THREADS_MAX];
+	bool threaded[BVH_THREADS_MAX] = {false};
+	for (int k = 1; k < n && k < threads && k < BVH_THREADS_MAX; k++)
+		threaded[k] = pthread_create(&th[k], NULL, run_queue_worker, &q) == 0;
+	run_queue_worker(&q);
+	for (int k = 1; k < n && k < threads && k < BVH_THREADS_MAX; k++)
+		if (threaded[k])
+			pthread_join(th[k], NULL);
+}
+
 /* A share of a big range's binning, on a thread of its own. */
 struct bin_share {
 	const struct bref *refs;
@@ -376,8 +411,6 @@ __attribute__((target("avx2"))) static void bin_refs_shared(const struct bref *r
 							   int threads)
 {
 	struct bin_share sh[BIN_SHARES];
-	pthread_t th[BIN_SHARES];
-	bool threaded[BIN_SHARES] = {false};
 	int n = threads < BIN_SHARES ? threads : BIN_SHARES;
 	size_t count = in->end - in->begin;
 	for (int k = 0; k < n; k++) {
@@ -390,15 +423,7 @@ __attribute__((target("avx2"))) static void bin_refs_shared(const struct bref *r
 		sh[k].part.end = in->begin + count * (size_t)(k + 1) / (size_t)n;
 		sh[k].codes = codes + (sh[k].part.begin - in->begin);
 	}
-	for (int k = 1; k < n; k++)
-		threaded[k] = pthread_create(&th[k], NULL, bin_share_run, &sh[k]) == 0;
-	bin_share_run(&sh[0]);
-	for (int k = 1; k < n; k++) {
-		if (threaded[k])
-			pthread_join(th[k], NULL);
-		else
-			bin_share_run(&sh[k]);
-	}
+	bvh_run_all(bin_share_run, sh, sizeof *sh, n, n);
 	for (int a = 0; a < 3; a++)
 		for (int i = 0; i < nb; i++) {
 			__m256 acc = _mm256_load_ps(sh[0].bins.b[a][i].lo);

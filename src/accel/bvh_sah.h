@@ -1,6 +1,7 @@
 /* The pieces the BVH build shares between its files: primitive boxes,
- * the ranges of the reference array a node covers, and the binned-SAH
- * split of a range (accel/bvh_sah.c). */
+ * the ranges of the reference array a node covers, the binned-SAH split
+ * of a range and the build's threads (accel/bvh_sah.c), and the fill of
+ * the references (accel/bvh_refs.c). */
 #ifndef SRT_ACCEL_BVH_SAH_H
 #define SRT_ACCEL_BVH_SAH_H
 
@@ -225,5 +226,23 @@ static inline double half_area(const struct box *b, double s)
  * split. */
 void sah_split(struct bref *refs, uint32_t *codes, bool simd, int threads,
 	       const struct range *in, struct range *l, struct range *r);
+
+/* Threads a build runs at most at once: the root's subtrees, and the
+ * fill of the references over the processors. */
+#define BVH_THREADS_MAX 16
+
+/* Runs fn on each of the n items (elem bytes apart from items), on up to
+ * threads threads, this one among them, each taking the next item not yet
+ * taken; returns when all are done. Which thread runs an item never
+ * changes what it makes. */
+void bvh_run_all(void *(*fn)(void *), void *items, size_t elem, int n, int threads);
+
+struct shape;
+/* The references of the n primitives of shapes[0 .. nshapes) into refs,
+ * in parts (at most BVH_THREADS_MAX) on up to threads threads (accel/bvh_refs.c),
+ * all->box and all->cbox grown by their boxes and centroids; simd: the
+ * AVX2 fill of meshes, the same references. */
+void bvh_refs_fill(const struct shape *shapes, size_t nshapes, struct bref *refs, size_t n,
+		   int parts, int threads, bool simd, struct range *all);
 
 #endif
