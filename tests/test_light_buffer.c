@@ -314,14 +314,15 @@ static void glass_behind_glass_filters_in_one_order(void)
 	}
 }
 
-/* What goes to the hierarchy: a segment that does not end at its light
- * (farther than eta), one starting behind its origin (tmin < 0), and the
- * cells a mesh may cross; a scene beyond the budget has no buffer. */
-static void what_it_cannot_vouch_for_goes_to_the_hierarchy(void)
+/* A triangle at y = 5 under a point light at y = 10, with a unit sphere
+ * at the origin or not, committed; NULL (the checks failed) when the
+ * commit or the light buffer did not come. */
+static struct srt_scene *triangle_under_light(bool with_sphere)
 {
 	struct srt_error err = {.code = SRT_OK};
 	struct srt_scene *s = srt_scene_create(&err);
-	srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1.0, -1, NULL, &err);
+	if (with_sphere)
+		srt_scene_add_sphere(s, (struct srt_vec3){0, 0, 0}, 1.0, -1, NULL, &err);
 	struct mesh *m = mesh_create(3, 1, false, false, false, false);
 	m->pos[0] = v3(-1, 5, -1), m->pos[1] = v3(1, 5, -1), m->pos[2] = v3(0, 5, 1);
 	m->tri[0][0] = 0, m->tri[0][1] = 1, m->tri[0][2] = 2;
@@ -330,8 +331,19 @@ static void what_it_cannot_vouch_for_goes_to_the_hierarchy(void)
 	srt_scene_add_light(s, &L, &err);
 	if (!CHECK(srt_scene_commit(s, &err)) || !CHECK(s->light_buffer != NULL)) {
 		srt_scene_destroy(s);
-		return;
+		return NULL;
 	}
+	return s;
+}
+
+/* What goes to the hierarchy: a segment that does not end at its light
+ * (farther than eta), one starting behind its origin (tmin < 0), and the
+ * cells a mesh may cross; a scene beyond the budget has no buffer. */
+static void what_it_cannot_vouch_for_goes_to_the_hierarchy(void)
+{
+	struct srt_scene *s = triangle_under_light(true);
+	if (!s)
+		return;
 	uint32_t n;
 	/* straight down from the light: through the triangle's cells */
 	struct ray down = {v3(0, 1, 0), v3(0, 1, 0), 0.0, 9.0};
@@ -348,6 +360,8 @@ static void what_it_cannot_vouch_for_goes_to_the_hierarchy(void)
 	srt_scene_destroy(s);
 
 	/* the budget: more shapes than LIGHT_BUFFER_MAX_SHAPES */
+	struct srt_error err = {.code = SRT_OK};
+	struct srt_light L = {.position = {0, 10, 0}, .color = {1, 1, 1}, .intensity = 1};
 	s = srt_scene_create(&err);
 	size_t nshapes = LIGHT_BUFFER_MAX_SHAPES + 1;
 	for (size_t i = 0; i < nshapes; i++)
@@ -449,18 +463,9 @@ static void directions_of_any_length_keep_the_answers(void)
  * can reach still answer (an empty list, not "ask the hierarchy"). */
 static void a_scene_of_meshes_alone_has_empty_cells(void)
 {
-	struct srt_error err = {.code = SRT_OK};
-	struct srt_scene *s = srt_scene_create(&err);
-	struct mesh *m = mesh_create(3, 1, false, false, false, false);
-	m->pos[0] = v3(-1, 5, -1), m->pos[1] = v3(1, 5, -1), m->pos[2] = v3(0, 5, 1);
-	m->tri[0][0] = 0, m->tri[0][1] = 1, m->tri[0][2] = 2;
-	scene_add_mesh(s, m, -1, NULL, &err);
-	struct srt_light L = {.position = {0, 10, 0}, .color = {1, 1, 1}, .intensity = 1};
-	srt_scene_add_light(s, &L, &err);
-	if (!CHECK(srt_scene_commit(s, &err)) || !CHECK(s->light_buffer != NULL)) {
-		srt_scene_destroy(s);
+	struct srt_scene *s = triangle_under_light(false);
+	if (!s)
 		return;
-	}
 	uint32_t n = 7;
 	struct ray side = {v3(10, 10, 0), v3(-1, 0, 0), 0.0, 10.0};
 	CHECK(light_buffer_cell(s->light_buffer, 0, &side, &n) != NULL && n == 0);
